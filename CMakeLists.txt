@@ -1,0 +1,78 @@
+cmake_minimum_required(VERSION 3.22)
+project(scoopgrasp VERSION 0.1.0 LANGUAGES C CXX)
+
+# Options default to on only when scoopgrasp is the top-level project (fmt's pattern).
+set(_ssg_top OFF)
+if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
+  set(_ssg_top ON)
+endif()
+option(SSG_BUILD_TESTS "Build the GoogleTest suite" ${_ssg_top})
+option(SSG_BUILD_BENCH "Build the Google Benchmark binaries" ${_ssg_top})
+option(SSG_USE_LLD "Link with lld (much faster for PCL-heavy binaries)" OFF)
+option(SSG_ENABLE_ASAN "Build with AddressSanitizer and UBSan" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(SSG_USE_LLD)
+  add_link_options(-fuse-ld=lld)
+endif()
+if(SSG_ENABLE_ASAN)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(GNUInstallDirs)
+# Build tree mirrors the install tree, so the plugin search (<exe>/../lib/ssg/plugins)
+# works the same from build/bin/ssg and from <prefix>/bin/ssg.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(SSG_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/ssg/plugins)
+set(SSG_PLUGIN_BUILD_DIR ${PROJECT_BINARY_DIR}/lib/ssg/plugins)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+find_package(CycloneDDS REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(SsgPlugin)
+
+if(SSG_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  include(GoogleTest)
+endif()
+
+add_subdirectory(idl)
+add_subdirectory(framework)
+add_subdirectory(plugins)
+if(SSG_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(SSG_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+# Installable SDK: find_package(ssg) + ssg_add_plugin() for out-of-tree plugins.
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/ssgConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/ssgConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ssg)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/ssgConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/ssgConfig.cmake ${PROJECT_BINARY_DIR}/ssgConfigVersion.cmake
+  cmake/SsgPlugin.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ssg)
+install(EXPORT ssgTargets NAMESPACE ssg:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ssg)

@@ -1,0 +1,50 @@
+# ssg::framework: plugins, parameters, ports over Cyclone DDS, executor, deployments.
+# Knows nothing about grasping.
+configure_file(${PROJECT_SOURCE_DIR}/framework/version.h.in
+  ${CMAKE_CURRENT_BINARY_DIR}/include/ssg/framework/version.h @ONLY)
+
+ssg_idl_generate(core_idl_sources ssg/core.idl)
+
+add_library(ssg_framework SHARED
+  ${core_idl_sources}
+  src/clock.cc
+  src/component.cc
+  src/dds.cc
+  src/deployment.cc
+  src/executor.cc
+  src/log.cc
+  src/parameters.cc
+  src/plugin_loader.cc
+  src/qos.cc
+  src/registry.cc
+  src/runtime.cc
+  src/supervisor.cc
+  src/type_registry.cc)
+add_library(ssg::framework ALIAS ssg_framework)
+target_include_directories(ssg_framework PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+  $<BUILD_INTERFACE:${SSG_IDL_GEN_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(ssg_framework
+  PUBLIC CycloneDDS::ddsc fmt::fmt Threads::Threads
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+target_compile_features(ssg_framework PUBLIC cxx_std_17)
+target_compile_options(ssg_framework PRIVATE -Wall -Wextra)
+set_target_properties(ssg_framework PROPERTIES EXPORT_NAME framework OUTPUT_NAME ssg_framework)
+
+install(TARGETS ssg_framework EXPORT ssgTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/ssg/framework/version.h
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ssg/framework)
+
+# The ssg command line tool. CLI11 is expensive to compile: it is included in one TU.
+add_executable(ssg cli/ssg_main.cc cli/commands.cc cli/bus_tools.cc)
+target_link_libraries(ssg PRIVATE ssg::framework ssg::msgs CLI11::CLI11
+  nlohmann_json::nlohmann_json)
+target_compile_options(ssg PRIVATE -Wall -Wextra)
+install(TARGETS ssg RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+if(SSG_BUILD_TESTS)
+  add_subdirectory(test)
+endif()

@@ -1,0 +1,124 @@
+#include <unistd.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "ssg/framework/deployment.h"
+#include "ssg/framework/plugin_loader.h"
+
+namespace ssg::cli {
+namespace {
+
+std::string SelfExe() {
+  std::error_code ec;
+  auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string("ssg") : p.string();
+}
+
+}  // namespace
+
+int Plugins(bool json) {
+  PluginLoader loader;
+  loader.LoadAll();
+  auto all = loader.registry().All();
+  if (json) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto* d : all) {
+      out.push_back({{"id", d->id},
+                     {"kind", PluginKindName(d->kind)},
+                     {"library", d->library},
+                     {"version", d->version},
+                     {"description", d->description}});
+    }
+    std::cout << out.dump(2) << "\n";
+  } else {
+    for (const auto* d : all) {
+      std::cout << fmt::format("{:<32} {:<16} {:<8} {}\n", d->id, PluginKindName(d->kind), d->version,
+                               d->library);
+    }
+    if (all.empty()) {
+      std::cout << "no plugins found in:";
+      for (const auto& dir : loader.search_path()) std::cout << " " << dir;
+      std::cout << "\n";
+    }
+  }
+  for (const auto& p : loader.problems()) std::cerr << "ssg: warning: " << p.message << "\n";
+  return loader.problems().empty() ? 0 : 1;
+}
+
+int Validate(const std::string& file, bool json) {
+  std::vector<std::string> problems;
+  try {
+    Deployment d = Deployment::Load(file);
+    PluginLoader loader;
+    loader.LoadAll();
+    for (const auto& issue : ssg::Validate(d, loader)) problems.push_back(issue.ToString());
+  } catch (const DeploymentError& e) {
+    std::string all = e.what();
+    size_t start = 0;
+    while (start < all.size()) {
+      size_t end = all.find('\n', start);
+      if (end == std::string::npos) end = all.size();
+      problems.push_back(all.substr(start, end - start));
+      start = end + 1;
+    }
+  }
+  if (json) {
+    nlohmann::json out = {{"file", file}, {"valid", problems.empty()}, {"problems", problems}};
+    std::cout << out.dump(2) << "\n";
+  } else if (problems.empty()) {
+    std::cerr << file << ": valid\n";
+  }
+  if (!json) {
+    for (const auto& p : problems) std::cerr << p << "\n";
+    if (!problems.empty()) std::cerr << fmt::format("{}: {} problem(s)\n", file, problems.size());
+  }
+  return problems.empty() ? 0 : 1;
+}
+
+int Run(const std::string& file, const std::string& process, const std::string& host, int domain) {
+  Deployment d = Deployment::Load(file);
+  PluginLoader loader;
+  loader.LoadAll();
+  if (!process.empty()) {
+    // A child of the supervisor, or a process started by hand on its machine.
+    return RunProcess(d, process, loader, domain);
+  }
+  auto issues = ssg::Validate(d, loader);
+  if (!issues.empty()) {
+    for (const auto& i : issues) std::cerr << i.ToString() << "\n";
+    std::cerr << fmt::format("{}: {} problem(s); nothing started\n", file, issues.size());
+    return 2;
+  }
+  std::vector<ChildSpec> children;
+  for (const auto& p : d.processes) {
+    if (!host.empty() && p.host != host) continue;
+    ChildSpec c;
+    c.name = p.name;
+    c.argv = {SelfExe(), "run", file, "--process", p.name};
+    if (domain >= 0) {
+      c.argv.push_back("--domain");
+      c.argv.push_back(std::to_string(domain));
+    }
+    c.restart = p.restart;
+    c.max_restarts = p.max_restarts;
+    children.push_back(std::move(c));
+  }
+  if (children.empty()) {
+    std::string known;
+    for (const auto& h : d.hosts) known += (known.empty() ? "" : ", ") + h.name;
+    throw DeploymentError(fmt::format("{}: no process runs on host '{}'; hosts: {}", file, host,
+                                      known.empty() ? "(none declared)" : known));
+  }
+  std::cerr << fmt::format("ssg: starting {} process(es) of {} on DDS domain {}\n", children.size(),
+                           d.name.empty() ? file : d.name, domain >= 0 ? domain : static_cast<int>(d.domain));
+  SupervisorResult r = Supervise(children);
+  std::cerr << fmt::format("ssg: {} (exit code {})\n", r.reason, r.exit_code);
+  return r.exit_code;
+}
+
+}  // namespace ssg::cli

@@ -1,0 +1,21 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace ssg::cli {
+
+/// Options shared by the bus tools (topics, echo).
+struct BusOptions {
+  int domain = 0;
+  std::vector<std::string> interfaces{"lo"};
+  std::vector<std::string> peers;
+};
+
+int Plugins(bool json);
+int Validate(const std::string& file, bool json);
+int Run(const std::string& file, const std::string& process, const std::string& host, int domain);
+int Topics(const BusOptions& bus, double duration_s, bool json);
+int Echo(const BusOptions& bus, const std::string& topic, int count, double timeout_s, bool full);
+
+}  // namespace ssg::cli

@@ -1,0 +1,107 @@
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "ssg/framework/clock.h"
+#include "ssg/framework/component.h"
+#include "ssg/framework/dds.h"
+
+namespace ssg {
+
+/// What happens when a component throws from a hook or a callback.
+enum class OnError {
+  kExit,     ///< stop the process, exit code 1, with the reason (the default)
+  kDisable,  ///< mark the component failed, deactivate it, keep the others running
+};
+
+/// Runs the components of one process on one thread: data callbacks from a DDS
+/// waitset, periodic callbacks on the framework clock, lifecycle in order, and a clean
+/// shutdown (every active component deactivated) on request, SIGINT or SIGTERM.
+class Executor final : public ComponentHost {
+ public:
+  struct Options {
+    std::string process_name = "main";
+    uint32_t domain_id = 0;
+    dds::NetworkConfig network;  ///< loopback only by default
+    Clock::Source clock = Clock::Source::kWall;
+    /// [s] stop after this long on the framework clock; 0 = run until asked to stop.
+    double run_for_s = 0.0;
+  };
+
+  explicit Executor(Options options);
+  ~Executor() override;
+
+  /// Adds a component (constructed, parameters set). `plugin_id` is for messages.
+  void Add(std::unique_ptr<Component> component, const std::string& name,
+           const std::string& plugin_id, OnError on_error = OnError::kExit);
+
+  /// Configures and activates every component, runs until stopped, then deactivates
+  /// and shuts down every component. Returns the process exit code: 0 on a requested or
+  /// signalled stop, the code a component asked for, or 1 after a failure under kExit.
+  int Run();
+
+  /// Stops Run() from any thread.
+  void Stop(int exit_code, const std::string& reason);
+
+  /// SIGINT/SIGTERM stop every Executor of the process cleanly (exit code 0).
+  static void InstallSignalHandlers();
+  /// Whether a stop signal was received (0 if none, else the signal number).
+  static int received_signal();
+
+  struct ComponentStats {
+    std::string name;
+    std::string plugin_id;
+    bool failed = false;
+    std::string failure;
+    uint64_t missed_deadlines = 0;
+  };
+  std::vector<ComponentStats> stats() const;
+  const Clock& clock() const { return clock_; }
+
+  // ComponentHost
+  int64_t NowNs() const override { return clock_.NowNs(); }
+  void RequestShutdown(const Component& who, int exit_code,
+                       const std::string& reason) const override;
+  uint64_t MissedDeadlines(const Component& who) const override;
+
+ private:
+  struct Entry;
+  struct InputSlot;
+  struct Timer;
+
+  void CreatePorts(Entry& e);
+  void ReleasePorts(Entry& e);
+  /// Runs `fn`; on exception applies the entry's policy. Returns false if it threw.
+  template <typename Fn>
+  bool Guarded(Entry& e, const char* what, Fn&& fn);
+  void Fail(Entry& e, const std::string& what, const std::string& message);
+  void DrainInput(InputSlot& slot);
+  void DrainClock();
+  void FireTimers();
+  int64_t NextTimerNs() const;
+
+  Options options_;
+  Clock clock_;
+  std::unique_ptr<dds::Participant> participant_;
+  std::vector<std::unique_ptr<Entry>> entries_;
+  std::vector<std::unique_ptr<InputSlot>> inputs_;
+  std::vector<Timer> timers_;
+  std::vector<std::pair<std::string, dds::Entity>> topics_;
+  dds::Entity waitset_;
+  dds::Entity guard_;
+  dds::Entity clock_topic_;
+  dds::Entity clock_reader_;
+  dds::Entity clock_condition_;
+  dds_listener_t* listener_ = nullptr;
+
+  mutable std::mutex stop_mu_;
+  mutable std::atomic<bool> stop_{false};
+  mutable int exit_code_ = 0;
+  mutable std::string stop_reason_;
+};
+
+}  // namespace ssg

@@ -1,0 +1,634 @@
+#include "ssg/framework/deployment.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "ssg/framework/plugin_loader.h"
+
+namespace ssg {
+
+std::string SourceLocation::ToString() const {
+  return line > 0 ? fmt::format("{}:{}", file, line) : file;
+}
+
+Qos QosOverride::ApplyTo(Qos q) const {
+  if (reliability) q.reliability = *reliability;
+  if (durability) q.durability = *durability;
+  if (depth) q.depth = *depth;
+  if (deadline_s) q.deadline_s = *deadline_s;
+  return q;
+}
+
+namespace {
+
+const std::regex kName("[A-Za-z][A-Za-z0-9_]*");
+
+// Collects problems while walking the YAML tree; every message names file and line.
+class Parser {
+ public:
+  explicit Parser(std::string file) : file_(std::move(file)) {}
+
+  SourceLocation At(const YAML::Node& n) const {
+    return SourceLocation{file_, n.Mark().line >= 0 ? n.Mark().line + 1 : 0};
+  }
+  void Problem(const YAML::Node& n, const std::string& msg) {
+    errors_.push_back(At(n).ToString() + ": " + msg);
+  }
+  void Problem(const SourceLocation& w, const std::string& msg) {
+    errors_.push_back(w.ToString() + ": " + msg);
+  }
+  const std::vector<std::string>& errors() const { return errors_; }
+
+  // Checks that `n` is a map whose keys are all in `allowed`, each once.
+  bool Map(const YAML::Node& n, const std::string& what, const std::set<std::string>& allowed) {
+    if (!n.IsMap()) {
+      Problem(n, fmt::format("{} must be a mapping (key: value)", what));
+      return false;
+    }
+    std::set<std::string> seen;
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      std::string key = it->first.as<std::string>("");
+      if (!seen.insert(key).second) Problem(it->first, fmt::format("'{}' appears twice in {}", key, what));
+      if (!allowed.empty() && allowed.count(key) == 0) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        Problem(it->first, fmt::format("unknown key '{}' in {}; allowed: {}", key, what, list));
+      }
+    }
+    return true;
+  }
+
+  std::string String(const YAML::Node& n, const std::string& what) {
+    if (!n.IsScalar()) {
+      Problem(n, fmt::format("{} must be a single value", what));
+      return "";
+    }
+    return n.Scalar();
+  }
+
+  std::optional<double> Number(const YAML::Node& n, const std::string& what, double lo, double hi) {
+    if (!n.IsScalar()) {
+      Problem(n, fmt::format("{} must be a number", what));
+      return std::nullopt;
+    }
+    const std::string& s = n.Scalar();
+    char* end = nullptr;
+    errno = 0;
+    double v = std::strtod(s.c_str(), &end);
+    if (s.empty() || *end != '\0' || errno != 0 || !std::isfinite(v)) {
+      Problem(n, fmt::format("{} must be a number, got '{}'", what, s));
+      return std::nullopt;
+    }
+    if (v < lo || v > hi) {
+      Problem(n, fmt::format("{} {} is out of range: allowed [{}, {}]", what, s, lo, hi));
+      return std::nullopt;
+    }
+    return v;
+  }
+
+  std::optional<int64_t> Integer(const YAML::Node& n, const std::string& what, int64_t lo, int64_t hi) {
+    auto v = Number(n, what, static_cast<double>(lo), static_cast<double>(hi));
+    if (!v) return std::nullopt;
+    if (std::floor(*v) != *v) {
+      Problem(n, fmt::format("{} must be a whole number, got '{}'", what, n.Scalar()));
+      return std::nullopt;
+    }
+    return static_cast<int64_t>(*v);
+  }
+
+  std::optional<bool> Bool(const YAML::Node& n, const std::string& what) {
+    std::string s = String(n, what);
+    if (s == "true") return true;
+    if (s == "false") return false;
+    if (!s.empty()) Problem(n, fmt::format("{} must be true or false, got '{}'", what, s));
+    return std::nullopt;
+  }
+
+  std::vector<std::string> StringList(const YAML::Node& n, const std::string& what) {
+    std::vector<std::string> out;
+    if (!n.IsSequence()) {
+      Problem(n, fmt::format("{} must be a list, e.g. [a, b]", what));
+      return out;
+    }
+    for (const auto& item : n) out.push_back(String(item, what + " entry"));
+    return out;
+  }
+
+  std::string Choice(const YAML::Node& n, const std::string& what, const std::vector<std::string>& choices) {
+    std::string s = String(n, what);
+    for (const auto& c : choices) {
+      if (s == c) return s;
+    }
+    std::string list;
+    for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
+    if (n.IsScalar()) Problem(n, fmt::format("{} '{}' is not allowed; allowed: {}", what, s, list));
+    return "";
+  }
+
+  std::string Name(const YAML::Node& n, const std::string& what) {
+    std::string s = String(n, what);
+    if (n.IsScalar() && !std::regex_match(s, kName)) {
+      Problem(n, fmt::format("{} '{}' is not valid: use letters, digits and '_', starting with a "
+                             "letter", what, s));
+    }
+    return s;
+  }
+
+  dds::NetworkConfig Network(const YAML::Node& n, dds::NetworkConfig net) {
+    if (!Map(n, "network", {"interfaces", "peers", "allow_multicast", "max_participants"})) return net;
+    if (n["interfaces"]) net.interfaces = StringList(n["interfaces"], "network.interfaces");
+    if (n["peers"]) net.peers = StringList(n["peers"], "network.peers");
+    if (n["allow_multicast"]) {
+      if (auto b = Bool(n["allow_multicast"], "network.allow_multicast")) net.allow_multicast = *b;
+    }
+    if (n["max_participants"]) {
+      if (auto v = Integer(n["max_participants"], "network.max_participants", 1, 120)) {
+        net.max_participants = static_cast<int>(*v);
+      }
+    }
+    return net;
+  }
+
+  QosOverride QosOf(const YAML::Node& n, const std::string& what) {
+    QosOverride o;
+    o.where = At(n);
+    if (!Map(n, what, {"reliability", "durability", "depth", "deadline_s"})) return o;
+    if (n["reliability"]) {
+      std::string r = Choice(n["reliability"], what + ".reliability", {"reliable", "best_effort"});
+      if (r == "reliable") o.reliability = Qos::Reliability::kReliable;
+      if (r == "best_effort") o.reliability = Qos::Reliability::kBestEffort;
+    }
+    if (n["durability"]) {
+      std::string d = Choice(n["durability"], what + ".durability", {"volatile", "transient_local"});
+      if (d == "volatile") o.durability = Qos::Durability::kVolatile;
+      if (d == "transient_local") o.durability = Qos::Durability::kTransientLocal;
+    }
+    if (n["depth"]) {
+      if (auto v = Integer(n["depth"], what + ".depth (0 keeps all)", 0, 100000)) o.depth = static_cast<int32_t>(*v);
+    }
+    if (n["deadline_s"]) {
+      if (auto v = Number(n["deadline_s"], what + ".deadline_s", 0, 3600)) o.deadline_s = *v;
+    }
+    return o;
+  }
+
+  RawParam Raw(const YAML::Node& n) {
+    RawParam r;
+    r.where = At(n);
+    if (n.IsScalar()) {
+      r.kind = RawParam::Kind::kScalar;
+      r.scalar = n.Scalar();
+      r.quoted = n.Tag() == "!";
+    } else if (n.IsSequence()) {
+      r.kind = RawParam::Kind::kList;
+      for (const auto& item : n) {
+        if (!item.IsScalar()) {
+          r.kind = RawParam::Kind::kOther;
+          break;
+        }
+        r.items.push_back(item.Scalar());
+      }
+    } else {
+      r.kind = RawParam::Kind::kOther;
+    }
+    return r;
+  }
+
+  ComponentSpec Component(const YAML::Node& n) {
+    ComponentSpec c;
+    c.where = At(n);
+    if (!Map(n, "a component", {"name", "plugin", "on_error", "parameters", "remap", "qos"})) return c;
+    if (!n["name"]) Problem(n, "component has no 'name'");
+    else c.name = Name(n["name"], "component name");
+    if (!n["plugin"]) Problem(n, fmt::format("component '{}' has no 'plugin' (a plugin id such as "
+                                             "ssg.util.sequence_source; see 'ssg plugins')", c.name));
+    else c.plugin = String(n["plugin"], "plugin");
+    if (n["on_error"]) {
+      std::string p = Choice(n["on_error"], "on_error", {"exit", "disable"});
+      c.on_error = p == "disable" ? OnError::kDisable : OnError::kExit;
+    }
+    if (const auto& params = n["parameters"]) {
+      if (Map(params, "parameters", {})) {
+        for (auto it = params.begin(); it != params.end(); ++it) {
+          RawParam r = Raw(it->second);
+          r.where = At(it->first);
+          c.parameters[it->first.as<std::string>("")] = r;
+        }
+      }
+    }
+    if (const auto& remap = n["remap"]) {
+      if (Map(remap, "remap (port: topic)", {})) {
+        for (auto it = remap.begin(); it != remap.end(); ++it) {
+          std::string port = it->first.as<std::string>("");
+          std::string topic = String(it->second, "remap topic");
+          std::string why = dds::CheckTopicName(topic);
+          if (!why.empty() && it->second.IsScalar()) Problem(it->second, why);
+          c.remap[port] = topic;
+          c.remap_where[port] = At(it->first);
+        }
+      }
+    }
+    if (const auto& qos = n["qos"]) {
+      if (Map(qos, "qos (port: {...})", {})) {
+        for (auto it = qos.begin(); it != qos.end(); ++it) {
+          std::string port = it->first.as<std::string>("");
+          QosOverride o = QosOf(it->second, "qos." + port);
+          o.where = At(it->first);
+          c.qos[port] = o;
+        }
+      }
+    }
+    return c;
+  }
+
+  ProcessSpec Process(const YAML::Node& n) {
+    ProcessSpec p;
+    p.where = At(n);
+    if (!Map(n, "a process", {"name", "host", "restart", "max_restarts", "clock", "run_for_s", "components"})) {
+      return p;
+    }
+    if (!n["name"]) Problem(n, "process has no 'name'");
+    else p.name = Name(n["name"], "process name");
+    if (n["host"]) p.host = Name(n["host"], "host");
+    if (n["restart"]) {
+      std::string r = Choice(n["restart"], "restart", {"never", "on-failure", "always"});
+      if (r == "on-failure") p.restart = RestartPolicy::kOnFailure;
+      if (r == "always") p.restart = RestartPolicy::kAlways;
+    }
+    if (n["max_restarts"]) {
+      if (auto v = Integer(n["max_restarts"], "max_restarts", 0, 1000)) p.max_restarts = static_cast<int>(*v);
+    }
+    if (n["clock"]) {
+      std::string c = Choice(n["clock"], "clock", {"wall", "sim"});
+      p.clock = c == "sim" ? Clock::Source::kSim : Clock::Source::kWall;
+    }
+    if (n["run_for_s"]) {
+      if (auto v = Number(n["run_for_s"], "run_for_s (0 = until stopped)", 0, 1e7)) p.run_for_s = *v;
+    }
+    const auto& comps = n["components"];
+    if (!comps) {
+      Problem(n, fmt::format("process '{}' has no 'components' list", p.name));
+    } else if (!comps.IsSequence() || comps.size() == 0) {
+      Problem(comps, fmt::format("components of process '{}' must be a non-empty list", p.name));
+    } else {
+      for (const auto& c : comps) p.components.push_back(Component(c));
+    }
+    return p;
+  }
+
+  Deployment Top(const YAML::Node& root) {
+    Deployment d;
+    d.file = file_;
+    if (!root || root.IsNull()) {
+      errors_.push_back(file_ + ": the file is empty; a deployment needs at least 'processes'");
+      return d;
+    }
+    if (!Map(root, "the deployment", {"name", "domain", "network", "hosts", "processes"})) return d;
+    if (root["name"]) d.name = String(root["name"], "name");
+    if (root["domain"]) {
+      if (auto v = Integer(root["domain"], "domain", 0, 230)) d.domain = static_cast<uint32_t>(*v);
+    }
+    if (root["network"]) d.network = Network(root["network"], d.network);
+    if (const auto& hosts = root["hosts"]) {
+      if (!hosts.IsSequence()) {
+        Problem(hosts, "hosts must be a list of {name, network}");
+      } else {
+        for (const auto& h : hosts) {
+          HostSpec hs;
+          hs.where = At(h);
+          hs.network = d.network;
+          if (!Map(h, "a host", {"name", "network"})) continue;
+          if (!h["name"]) Problem(h, "host has no 'name'");
+          else hs.name = Name(h["name"], "host name");
+          if (h["network"]) hs.network = Network(h["network"], d.network);
+          d.hosts.push_back(hs);
+        }
+      }
+    }
+    const auto& procs = root["processes"];
+    if (!procs) {
+      Problem(root, "the deployment has no 'processes' list");
+    } else if (!procs.IsSequence() || procs.size() == 0) {
+      Problem(procs, "processes must be a non-empty list");
+    } else {
+      for (const auto& p : procs) d.processes.push_back(Process(p));
+    }
+    return d;
+  }
+
+ private:
+  std::string file_;
+  std::vector<std::string> errors_;
+};
+
+std::string Join(const std::vector<std::string>& v, const std::string& sep) {
+  std::string out;
+  for (size_t i = 0; i < v.size(); ++i) out += (i ? sep : "") + v[i];
+  return out;
+}
+
+}  // namespace
+
+Deployment Deployment::Parse(const std::string& text, const std::string& file) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw DeploymentError(fmt::format("{}:{}: YAML syntax error: {}", file, e.mark.line + 1, e.msg));
+  }
+  Parser parser(file);
+  Deployment d = parser.Top(root);
+  if (!parser.errors().empty()) throw DeploymentError(Join(parser.errors(), "\n"));
+  return d;
+}
+
+Deployment Deployment::Load(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw DeploymentError(fmt::format("cannot read deployment file '{}': {}", path, std::strerror(errno)));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return Parse(ss.str(), path);
+}
+
+const ProcessSpec* Deployment::FindProcess(const std::string& name) const {
+  for (const auto& p : processes) {
+    if (p.name == name) return &p;
+  }
+  return nullptr;
+}
+
+const HostSpec* Deployment::FindHost(const std::string& name) const {
+  for (const auto& h : hosts) {
+    if (h.name == name) return &h;
+  }
+  return nullptr;
+}
+
+const dds::NetworkConfig& Deployment::NetworkOf(const ProcessSpec& p) const {
+  if (const HostSpec* h = FindHost(p.host)) return h->network;
+  return network;
+}
+
+ParamValue ConvertParam(const RawParam& raw, const ParamSpec& spec) {
+  auto number = [&](const std::string& s, bool integer) -> ParamValue {
+    char* end = nullptr;
+    errno = 0;
+    if (integer) {
+      long long v = std::strtoll(s.c_str(), &end, 10);
+      if (!s.empty() && *end == '\0' && errno == 0) return static_cast<int64_t>(v);
+    } else {
+      double v = std::strtod(s.c_str(), &end);
+      if (!s.empty() && *end == '\0' && errno == 0) return v;
+    }
+    throw ParameterError(fmt::format("'{}' is not {}", s, spec.AllowedText()));
+  };
+  if (raw.kind == RawParam::Kind::kOther) {
+    throw ParameterError(fmt::format("a mapping is not a valid value: expected {}", spec.AllowedText()));
+  }
+  if (spec.type == ParamType::kDoubleList) {
+    if (raw.kind != RawParam::Kind::kList) {
+      throw ParameterError(fmt::format("'{}' is not a list: expected {}, e.g. [0.1, 0.2]", raw.scalar,
+                                       spec.AllowedText()));
+    }
+    std::vector<double> out;
+    for (const auto& item : raw.items) out.push_back(std::get<double>(number(item, false)));
+    return out;
+  }
+  if (raw.kind == RawParam::Kind::kList) {
+    throw ParameterError(fmt::format("a list is not a valid value: expected {}", spec.AllowedText()));
+  }
+  const std::string& s = raw.scalar;
+  switch (spec.type) {
+    case ParamType::kBool:
+      if (!raw.quoted && s == "true") return true;
+      if (!raw.quoted && s == "false") return false;
+      throw ParameterError(fmt::format("'{}' is not a bool: expected true or false", s));
+    case ParamType::kInt:
+      if (raw.quoted) throw ParameterError(fmt::format("\"{}\" is a string: expected {}", s, spec.AllowedText()));
+      return number(s, true);
+    case ParamType::kDouble:
+      if (raw.quoted) throw ParameterError(fmt::format("\"{}\" is a string: expected {}", s, spec.AllowedText()));
+      return number(s, false);
+    case ParamType::kString: return s;
+    case ParamType::kDoubleList: break;
+  }
+  throw ParameterError("unsupported parameter type");
+}
+
+namespace {
+
+// Applies parameters, remaps and QoS of `spec` to `c`; every problem goes to `issues`.
+void Configure(const ComponentSpec& spec, Component& c, std::vector<ValidationIssue>& issues) {
+  ParameterSet& params = c.mutable_parameters();
+  for (const auto& [key, raw] : spec.parameters) {
+    if (!params.Has(key)) {
+      std::string known;
+      std::string nearest;
+      size_t best = SIZE_MAX;
+      for (const auto& [k, s] : params.specs()) {
+        known += (known.empty() ? "" : ", ") + k;
+        size_t dist = EditDistance(key, k);
+        if (dist < best) {
+          best = dist;
+          nearest = k;
+        }
+      }
+      std::string hint = (!nearest.empty() && best <= 3) ? fmt::format(" (did you mean '{}'?)", nearest) : "";
+      issues.push_back({raw.where, fmt::format("component '{}' ({}): unknown parameter '{}'{}; its "
+                                               "parameters are: {}",
+                                               spec.name, spec.plugin, key, hint,
+                                               known.empty() ? "(none)" : known)});
+      continue;
+    }
+    const ParamSpec& ps = params.spec(key);
+    try {
+      params.Set(key, ConvertParam(raw, ps));
+    } catch (const ParameterError& e) {
+      std::string msg = e.what();
+      std::string prefix = fmt::format("parameter '{}': ", key);
+      if (msg.rfind(prefix, 0) == 0) msg = msg.substr(prefix.size());
+      issues.push_back({raw.where, fmt::format("component '{}' ({}): parameter '{}': {}", spec.name,
+                                               spec.plugin, key, msg)});
+    }
+  }
+  for (const auto& [port, topic] : spec.remap) {
+    PortBase* p = c.FindPort(port);
+    if (p == nullptr) {
+      std::string known;
+      for (const auto& q : c.ports()) known += (known.empty() ? "" : ", ") + q->name();
+      issues.push_back({spec.remap_where.at(port),
+                        fmt::format("component '{}' ({}): remap of unknown port '{}'; its ports are: {}",
+                                    spec.name, spec.plugin, port, known.empty() ? "(none)" : known)});
+      continue;
+    }
+    p->set_topic(topic);
+  }
+  for (const auto& [port, o] : spec.qos) {
+    PortBase* p = c.FindPort(port);
+    if (p == nullptr) {
+      issues.push_back({o.where, fmt::format("component '{}' ({}): qos for unknown port '{}'",
+                                             spec.name, spec.plugin, port)});
+      continue;
+    }
+    p->set_qos(o.ApplyTo(p->qos()));
+  }
+}
+
+}  // namespace
+
+std::unique_ptr<Component> Instantiate(const Deployment& d, const ComponentSpec& spec,
+                                       PluginLoader& loader) {
+  (void)d;
+  const PluginDescriptor* desc = nullptr;
+  try {
+    desc = &loader.Find(spec.plugin);
+  } catch (const PluginError& e) {
+    throw DeploymentError(fmt::format("{}: component '{}': {}", spec.where.ToString(), spec.name, e.what()));
+  }
+  std::unique_ptr<Component> c;
+  try {
+    c = desc->factory();
+  } catch (const std::exception& e) {
+    throw DeploymentError(fmt::format("{}: component '{}' ({}) failed in its constructor: {}",
+                                      spec.where.ToString(), spec.name, spec.plugin, e.what()));
+  }
+  std::vector<ValidationIssue> issues;
+  Configure(spec, *c, issues);
+  if (!issues.empty()) {
+    std::vector<std::string> lines;
+    for (const auto& i : issues) lines.push_back(i.ToString());
+    throw DeploymentError(Join(lines, "\n"));
+  }
+  return c;
+}
+
+std::vector<ValidationIssue> Validate(const Deployment& d, PluginLoader& loader) {
+  std::vector<ValidationIssue> issues;
+  SourceLocation file_loc{d.file, 0};
+
+  std::set<std::string> host_names;
+  for (const auto& h : d.hosts) {
+    if (!host_names.insert(h.name).second) issues.push_back({h.where, fmt::format("host name '{}' is used twice", h.name)});
+  }
+  auto check_net = [&](const dds::NetworkConfig& net, const SourceLocation& where, bool local) {
+    if (!local) return;  // another machine's interfaces cannot be checked from here
+    try {
+      dds::CheckNetworkConfig(net, where.ToString());
+    } catch (const Error& e) {
+      std::string msg = e.what();
+      std::string prefix = where.ToString() + ": ";
+      if (msg.rfind(prefix, 0) == 0) msg = msg.substr(prefix.size());
+      issues.push_back({where, msg});
+    }
+  };
+  if (d.hosts.empty()) check_net(d.network, file_loc, true);
+
+  struct Endpoint {
+    std::string component;
+    std::string port;
+    std::string type;
+    Qos qos;
+    SourceLocation where;
+  };
+  std::map<std::string, std::vector<Endpoint>> writers, readers;
+  std::set<std::string> proc_names, comp_names;
+
+  for (const auto& p : d.processes) {
+    if (!proc_names.insert(p.name).second) issues.push_back({p.where, fmt::format("process name '{}' is used twice", p.name)});
+    if (!d.hosts.empty() && p.host.empty()) {
+      issues.push_back({p.where, fmt::format("process '{}' names no host, but the file lists hosts: add 'host: <one of them>'", p.name)});
+    }
+    if (!p.host.empty() && d.FindHost(p.host) == nullptr) {
+      std::string known;
+      for (const auto& h : d.hosts) known += (known.empty() ? "" : ", ") + h.name;
+      issues.push_back({p.where, fmt::format("process '{}' runs on unknown host '{}'; hosts: {}", p.name, p.host,
+                                             known.empty() ? "(none declared)" : known)});
+    }
+    for (const auto& cs : p.components) {
+      if (!comp_names.insert(cs.name).second) {
+        issues.push_back({cs.where, fmt::format("component name '{}' is used twice (names are unique in a deployment)", cs.name)});
+      }
+      const PluginDescriptor* desc = nullptr;
+      try {
+        desc = &loader.Find(cs.plugin);
+      } catch (const PluginError& e) {
+        issues.push_back({cs.where, fmt::format("component '{}': {}", cs.name, e.what())});
+        continue;
+      }
+      std::unique_ptr<Component> c;
+      try {
+        c = desc->factory();
+      } catch (const std::exception& e) {
+        issues.push_back({cs.where, fmt::format("component '{}' ({}) failed in its constructor: {}", cs.name, cs.plugin, e.what())});
+        continue;
+      }
+      Configure(cs, *c, issues);
+      for (const auto& port : c->ports()) {
+        Endpoint ep{cs.name, port->name(), port->type_name(), port->qos(), cs.where};
+        if (auto it = cs.remap_where.find(port->name()); it != cs.remap_where.end()) ep.where = it->second;
+        std::string why = dds::CheckTopicName(port->topic());
+        if (!why.empty()) issues.push_back({ep.where, why});
+        (port->direction() == PortDirection::kOutput ? writers : readers)[port->topic()].push_back(ep);
+      }
+    }
+  }
+  // With hosts, interfaces are another machine's: 'ssg run --host' checks them there.
+
+  // Topic types must agree among all endpoints of a topic.
+  std::set<std::string> topics;
+  for (const auto& [t, v] : writers) topics.insert(t);
+  for (const auto& [t, v] : readers) topics.insert(t);
+  for (const auto& t : topics) {
+    std::vector<const Endpoint*> all;
+    for (const auto& e : writers[t]) all.push_back(&e);
+    for (const auto& e : readers[t]) all.push_back(&e);
+    const Endpoint* first = all.front();
+    for (const Endpoint* e : all) {
+      if (e->type != first->type) {
+        issues.push_back({e->where, fmt::format("topic '{}' has two types: {}.{} uses {}, {}.{} uses {}", t,
+                                                first->component, first->port, first->type, e->component,
+                                                e->port, e->type)});
+      }
+    }
+  }
+  for (const auto& [t, rs] : readers) {
+    const auto& ws = writers[t];
+    for (const auto& r : rs) {
+      if (ws.empty()) {
+        // Suggest outputs of the same type: the usual cause is a missing remap.
+        std::string same;
+        for (const auto& [wt, wv] : writers) {
+          for (const auto& w : wv) {
+            if (w.type == r.type) same += fmt::format("{}{}.{} (topic '{}')", same.empty() ? "" : ", ", w.component, w.port, wt);
+          }
+        }
+        issues.push_back({r.where, fmt::format("input {}.{} (topic '{}', type {}) has no producer in this deployment{}",
+                                               r.component, r.port, t, r.type,
+                                               same.empty() ? "" : "; outputs of that type: " + same + " (remap one of them)")});
+        continue;
+      }
+      for (const auto& w : ws) {
+        if (w.type != r.type) continue;
+        for (const auto& why : QosIncompatibilities(w.qos, r.qos)) {
+          issues.push_back({r.where, fmt::format("QoS of input {}.{} is incompatible with output {}.{} on topic '{}': {}",
+                                                 r.component, r.port, w.component, w.port, t, why)});
+        }
+      }
+    }
+  }
+  std::stable_sort(issues.begin(), issues.end(), [](const ValidationIssue& a, const ValidationIssue& b) {
+    return a.where.line < b.where.line;
+  });
+  return issues;
+}
+
+}  // namespace ssg

@@ -1,0 +1,429 @@
+#include "ssg/framework/executor.h"
+
+#include <csignal>
+#include <cstring>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "ssg/core.h"
+
+namespace ssg {
+namespace {
+
+std::atomic<int> g_signal{0};
+
+void OnSignal(int sig) { g_signal.store(sig); }
+
+constexpr int kTakeBatch = 16;
+// Longest a waitset wait may last, so that a signal is seen promptly.
+constexpr int64_t kMaxWaitNs = 50'000'000;
+constexpr dds_attach_t kGuardArg = std::numeric_limits<dds_attach_t>::max();
+constexpr dds_attach_t kClockArg = kGuardArg - 1;
+
+const char* PolicyName(uint32_t id) {
+  switch (id) {
+    case DDS_RELIABILITY_QOS_POLICY_ID: return "reliability";
+    case DDS_DURABILITY_QOS_POLICY_ID: return "durability";
+    case DDS_DEADLINE_QOS_POLICY_ID: return "deadline";
+    case DDS_HISTORY_QOS_POLICY_ID: return "history";
+    case DDS_LIVELINESS_QOS_POLICY_ID: return "liveliness";
+    case DDS_OWNERSHIP_QOS_POLICY_ID: return "ownership";
+    case DDS_PRESENTATION_QOS_POLICY_ID: return "presentation";
+    case DDS_DESTINATIONORDER_QOS_POLICY_ID: return "destination order";
+    case DDS_LATENCYBUDGET_QOS_POLICY_ID: return "latency budget";
+    case DDS_DATA_REPRESENTATION_QOS_POLICY_ID: return "data representation";
+    default: return "another policy";
+  }
+}
+
+}  // namespace
+
+// One component and its bookkeeping.
+struct Executor::Entry {
+  std::unique_ptr<Component> component;
+  std::string name;
+  std::string plugin_id;
+  OnError on_error;
+  bool configured = false;
+  bool active = false;
+  bool failed = false;
+  std::string failure;
+  uint64_t missed_deadlines = 0;
+  std::vector<dds::Entity> endpoints;
+  std::vector<dds_listener_t*> listeners;
+  // Listener arguments, one per port ("name.port (topic 't', input)"), so a QoS
+  // callback on a Cyclone thread can name the port.
+  std::vector<std::unique_ptr<std::string>> contexts;
+};
+
+struct Executor::InputSlot {
+  Entry* entry;
+  InputBase* port;
+  dds_entity_t reader;
+  dds::Entity condition;
+};
+
+struct Executor::Timer {
+  Entry* entry;
+  const Component::Periodic* periodic;
+  int64_t period_ns;
+  int64_t next_ns;
+};
+
+Executor::Executor(Options options) : options_(std::move(options)), clock_(options_.clock) {}
+
+Executor::~Executor() {
+  for (auto& e : entries_) ReleasePorts(*e);
+  inputs_.clear();
+}
+
+void Executor::InstallSignalHandlers() {
+  struct sigaction sa;
+  std::memset(&sa, 0, sizeof(sa));
+  sa.sa_handler = OnSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+int Executor::received_signal() { return g_signal.load(); }
+
+void Executor::Add(std::unique_ptr<Component> component, const std::string& name,
+                   const std::string& plugin_id, OnError on_error) {
+  for (const auto& e : entries_) {
+    if (e->name == name) throw Error(fmt::format("component name '{}' is used twice", name));
+  }
+  auto entry = std::make_unique<Entry>();
+  component->AttachHost(this, name);
+  entry->component = std::move(component);
+  entry->name = name;
+  entry->plugin_id = plugin_id;
+  entry->on_error = on_error;
+  entries_.push_back(std::move(entry));
+}
+
+void Executor::Stop(int exit_code, const std::string& reason) {
+  std::lock_guard<std::mutex> lock(stop_mu_);
+  if (!stop_.load()) {
+    exit_code_ = exit_code;
+    stop_reason_ = reason;
+  } else if (exit_code_ == 0 && exit_code != 0) {
+    exit_code_ = exit_code;
+    stop_reason_ = reason;
+  }
+  stop_.store(true);
+  if (guard_) dds_set_guardcondition(guard_.get(), true);
+}
+
+void Executor::RequestShutdown(const Component& who, int exit_code,
+                               const std::string& reason) const {
+  LogInfo(who.name(), "requests shutdown (exit code {}): {}", exit_code, reason);
+  const_cast<Executor*>(this)->Stop(exit_code, who.name() + ": " + reason);
+}
+
+uint64_t Executor::MissedDeadlines(const Component& who) const {
+  for (const auto& e : entries_) {
+    if (e->component.get() == &who) return e->missed_deadlines;
+  }
+  return 0;
+}
+
+std::vector<Executor::ComponentStats> Executor::stats() const {
+  std::vector<ComponentStats> out;
+  for (const auto& e : entries_) {
+    out.push_back(ComponentStats{e->name, e->plugin_id, e->failed, e->failure, e->missed_deadlines});
+  }
+  return out;
+}
+
+void Executor::Fail(Entry& e, const std::string& what, const std::string& message) {
+  e.failed = true;
+  e.failure = fmt::format("{} threw: {}", what, message);
+  std::string full = fmt::format("component '{}' ({}) {}", e.name, e.plugin_id, e.failure);
+  if (e.on_error == OnError::kExit) {
+    LogError(options_.process_name, "{}; stopping the process (on_error: exit)", full);
+    Stop(1, full);
+  } else {
+    LogError(options_.process_name, "{}; component disabled, the others go on (on_error: disable)",
+             full);
+  }
+}
+
+template <typename Fn>
+bool Executor::Guarded(Entry& e, const char* what, Fn&& fn) {
+  try {
+    fn();
+    return true;
+  } catch (const std::exception& ex) {
+    Fail(e, what, ex.what());
+  } catch (...) {
+    Fail(e, what, "an exception not derived from std::exception");
+  }
+  return false;
+}
+
+namespace {
+
+void OnOfferedIncompatible(dds_entity_t, const dds_offered_incompatible_qos_status_t status,
+                           void* arg) {
+  auto* ctx = static_cast<const std::string*>(arg);
+  LogError(*ctx, "a reader on the bus cannot be served: incompatible {} QoS ({} in all)",
+           PolicyName(status.last_policy_id), status.total_count);
+}
+
+void OnRequestedIncompatible(dds_entity_t, const dds_requested_incompatible_qos_status_t status,
+                             void* arg) {
+  auto* ctx = static_cast<const std::string*>(arg);
+  LogError(*ctx, "a writer on the bus cannot serve this reader: incompatible {} QoS ({} in all)",
+           PolicyName(status.last_policy_id), status.total_count);
+}
+
+void OnRequestedDeadlineMissed(dds_entity_t, const dds_requested_deadline_missed_status_t status,
+                               void* arg) {
+  // First miss and then every 100th: a stale stream should be visible, not flood the log.
+  if (status.total_count == 1 || status.total_count % 100 == 0) {
+    auto* ctx = static_cast<const std::string*>(arg);
+    LogWarn(*ctx, "no sample within the requested deadline ({} misses so far)",
+            status.total_count);
+  }
+}
+
+}  // namespace
+
+void Executor::CreatePorts(Entry& e) {
+  for (const auto& port : e.component->ports()) {
+    dds_entity_t topic = 0;
+    for (const auto& [name, t] : topics_) {
+      if (name == port->topic()) topic = t.get();
+    }
+    if (topic == 0) {
+      topics_.emplace_back(port->topic(),
+                           dds::CreateTopic(*participant_, port->descriptor(), port->topic()));
+      topic = topics_.back().second.get();
+    }
+    const bool is_input = port->direction() == PortDirection::kInput;
+    // The listener's argument must outlive the endpoint: it lives in the entry.
+    e.contexts.push_back(std::make_unique<std::string>(
+        fmt::format("{}.{} (topic '{}', {})", e.name, port->name(), port->topic(),
+                    is_input ? "input" : "output")));
+    const std::string& ctx = *e.contexts.back();
+    dds_listener_t* l = dds_create_listener(const_cast<std::string*>(&ctx));
+    e.listeners.push_back(l);
+    if (is_input) {
+      dds_lset_requested_incompatible_qos(l, OnRequestedIncompatible);
+      dds_lset_requested_deadline_missed(l, OnRequestedDeadlineMissed);
+      dds::Entity r = dds::CreateReader(*participant_, topic, port->qos(), l);
+      port->set_entity(r.get());
+      auto slot = std::make_unique<InputSlot>();
+      slot->entry = &e;
+      slot->port = static_cast<InputBase*>(port.get());
+      slot->reader = r.get();
+      dds_entity_t cond = dds_create_readcondition(r.get(), DDS_ANY_STATE);
+      dds::Check(cond, "creating a read condition for " + ctx);
+      slot->condition = dds::Entity(cond);
+      dds::Check(dds_waitset_attach(waitset_.get(), cond, static_cast<dds_attach_t>(inputs_.size())),
+                 "attaching " + ctx + " to the waitset");
+      inputs_.push_back(std::move(slot));
+      e.endpoints.push_back(std::move(r));
+    } else {
+      dds_lset_offered_incompatible_qos(l, OnOfferedIncompatible);
+      dds::Entity w = dds::CreateWriter(*participant_, topic, port->qos(), l);
+      port->set_entity(w.get());
+      e.endpoints.push_back(std::move(w));
+    }
+  }
+}
+
+void Executor::ReleasePorts(Entry& e) {
+  for (auto& slot : inputs_) {
+    if (slot && slot->entry == &e && slot->condition) {
+      dds_waitset_detach(waitset_.get(), slot->condition.get());
+      slot->condition.reset();
+      slot->reader = 0;
+    }
+  }
+  for (const auto& port : e.component->ports()) port->set_entity(0);
+  e.endpoints.clear();
+  for (auto* l : e.listeners) dds_delete_listener(l);
+  e.listeners.clear();
+  e.contexts.clear();
+}
+
+void Executor::DrainInput(InputSlot& slot) {
+  Entry& e = *slot.entry;
+  if (e.failed || !e.active || slot.reader == 0) return;
+  void* samples[kTakeBatch];
+  dds_sample_info_t infos[kTakeBatch];
+  for (;;) {
+    samples[0] = nullptr;
+    dds_return_t n = dds_take(slot.reader, samples, infos, kTakeBatch, kTakeBatch);
+    if (n <= 0) break;
+    int64_t now = clock_.NowNs();
+    bool ok = true;
+    for (dds_return_t i = 0; i < n && ok; ++i) {
+      if (!infos[i].valid_data) continue;
+      SampleInfo info{infos[i].source_timestamp, now};
+      ok = Guarded(e, "callback of input", [&] { slot.port->Dispatch(samples[i], info); });
+      if (!ok) e.failure = fmt::format("input '{}': {}", slot.port->name(), e.failure);
+    }
+    dds_return_loan(slot.reader, samples, n);
+    if (!ok || n < kTakeBatch || stop_.load()) break;
+  }
+}
+
+void Executor::DrainClock() {
+  void* samples[kTakeBatch];
+  dds_sample_info_t infos[kTakeBatch];
+  for (;;) {
+    samples[0] = nullptr;
+    dds_return_t n = dds_take(clock_reader_.get(), samples, infos, kTakeBatch, kTakeBatch);
+    if (n <= 0) break;
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (!infos[i].valid_data) continue;
+      clock_.AdvanceSim(static_cast<const ssg_core_Clock*>(samples[i])->sim_time_ns);
+    }
+    dds_return_loan(clock_reader_.get(), samples, n);
+    if (n < kTakeBatch) break;
+  }
+}
+
+int64_t Executor::NextTimerNs() const {
+  int64_t next = std::numeric_limits<int64_t>::max();
+  for (const auto& t : timers_) {
+    if (!t.entry->failed && t.entry->active) next = std::min(next, t.next_ns);
+  }
+  return next;
+}
+
+void Executor::FireTimers() {
+  const bool sim = clock_.source() == Clock::Source::kSim;
+  for (auto& t : timers_) {
+    // On the simulation clock every period is run (lock-step: a 1 kHz controller runs
+    // once per simulated millisecond however fast the host is); on the wall clock a
+    // late timer runs once and counts the periods it missed.
+    while (!stop_.load() && t.entry->active && !t.entry->failed && clock_.NowNs() >= t.next_ns) {
+      Entry& e = *t.entry;
+      Guarded(e, "periodic callback", [&] { t.periodic->fn(); });
+      t.next_ns += t.period_ns;
+      if (!sim) {
+        int64_t now = clock_.NowNs();
+        if (now >= t.next_ns) {
+          int64_t behind = (now - t.next_ns) / t.period_ns + 1;
+          e.missed_deadlines += static_cast<uint64_t>(behind);
+          t.next_ns += behind * t.period_ns;
+        }
+        break;
+      }
+    }
+  }
+}
+
+int Executor::Run() {
+  participant_ = std::make_unique<dds::Participant>(options_.domain_id, options_.network);
+  waitset_ = dds::Entity(dds::Check(dds_create_waitset(participant_->get()), "creating a waitset"));
+  guard_ = dds::Entity(
+      dds::Check(dds_create_guardcondition(participant_->get()), "creating a guard condition"));
+  dds::Check(dds_waitset_attach(waitset_.get(), guard_.get(), kGuardArg), "attaching the guard");
+  if (stop_.load()) dds_set_guardcondition(guard_.get(), true);
+
+  if (clock_.source() == Clock::Source::kSim) {
+    clock_topic_ = dds::CreateTopic(*participant_, &ssg_core_Clock_desc, "clock");
+    clock_reader_ = dds::CreateReader(*participant_, clock_topic_.get(), Qos::Reliable(100));
+    dds_entity_t c = dds_create_readcondition(clock_reader_.get(), DDS_ANY_STATE);
+    clock_condition_ = dds::Entity(dds::Check(c, "creating the clock read condition"));
+    dds::Check(dds_waitset_attach(waitset_.get(), c, kClockArg), "attaching the clock");
+  }
+
+  for (auto& e : entries_) {
+    e->configured = Guarded(*e, "OnConfigure", [&] { e->component->OnConfigure(); });
+    if (!e->configured) e->failure = "configure: " + e->failure;
+    if (stop_.load()) break;
+  }
+  for (auto& e : entries_) {
+    if (stop_.load() || !e->configured) continue;
+    if (!Guarded(*e, "creating ports", [&] { CreatePorts(*e); })) continue;
+    e->active = Guarded(*e, "OnActivate", [&] { e->component->OnActivate(); });
+    if (e->active) {
+      for (const auto& p : e->component->periodics()) {
+        int64_t period = static_cast<int64_t>(1e9 / p.rate_hz);
+        timers_.push_back(Timer{e.get(), &p, period, clock_.NowNs() + period});
+      }
+    }
+  }
+  const int64_t start_ns = clock_.NowNs();
+
+  std::vector<dds_attach_t> triggered(inputs_.size() + 2);
+  while (!stop_.load()) {
+    if (int sig = g_signal.load()) {
+      Stop(0, fmt::format("received {}", sig == SIGINT ? "SIGINT" : "SIGTERM"));
+      break;
+    }
+    int64_t now = clock_.NowNs();
+    if (options_.run_for_s > 0 && now - start_ns >= static_cast<int64_t>(options_.run_for_s * 1e9)) {
+      Stop(0, fmt::format("ran for {} s", options_.run_for_s));
+      break;
+    }
+    // Deadlines on the simulation clock are met when clock samples arrive, so the wait
+    // is only bounded by the signal poll there.
+    dds_time_t wake = Clock::WallNowNs() + kMaxWaitNs;
+    if (clock_.source() == Clock::Source::kWall) {
+      int64_t next = NextTimerNs();
+      if (next < wake) wake = next;
+    }
+    dds_return_t n = dds_waitset_wait_until(waitset_.get(), triggered.data(),
+                                            triggered.size(), wake);
+    if (n < 0) {
+      LogError(options_.process_name, "waitset wait failed: {}", dds_strretcode(n));
+      Stop(1, "waitset failure");
+      break;
+    }
+    for (dds_return_t i = 0; i < n && !stop_.load(); ++i) {
+      dds_attach_t a = triggered[i];
+      if (a == kGuardArg) {
+        dds_set_guardcondition(guard_.get(), false);
+      } else if (a == kClockArg) {
+        DrainClock();
+      } else if (a < inputs_.size()) {
+        DrainInput(*inputs_[a]);
+      }
+    }
+    FireTimers();
+    // A component disabled by its policy gives back its endpoints now.
+    for (auto& e : entries_) {
+      if (e->failed && e->active) {
+        e->active = false;
+        Guarded(*e, "OnDeactivate", [&] { e->component->OnDeactivate(); });
+        ReleasePorts(*e);
+      }
+    }
+  }
+
+  for (auto it = entries_.rbegin(); it != entries_.rend(); ++it) {
+    Entry& e = **it;
+    if (e.active) {
+      e.active = false;
+      Guarded(e, "OnDeactivate", [&] { e.component->OnDeactivate(); });
+    }
+    ReleasePorts(e);
+  }
+  for (auto it = entries_.rbegin(); it != entries_.rend(); ++it) {
+    Entry& e = **it;
+    if (e.configured) Guarded(e, "OnShutdown", [&] { e.component->OnShutdown(); });
+  }
+  timers_.clear();
+  inputs_.clear();
+  topics_.clear();
+  clock_condition_.reset();
+  clock_reader_.reset();
+  clock_topic_.reset();
+  guard_.reset();
+  waitset_.reset();
+  participant_.reset();
+
+  std::lock_guard<std::mutex> lock(stop_mu_);
+  LogInfo(options_.process_name, "stopped: {} (exit code {})", stop_reason_, exit_code_);
+  return exit_code_;
+}
+
+}  // namespace ssg

@@ -1,0 +1,278 @@
+#include "ssg/framework/deployment.h"
+
+#include <gtest/gtest.h>
+
+#include "ssg/framework/plugin_loader.h"
+
+namespace ssg {
+namespace {
+
+std::string ParseError(const std::string& yaml) {
+  try {
+    Deployment::Parse(yaml, "t.yaml");
+  } catch (const DeploymentError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+PluginLoader& Loader() {
+  static PluginLoader* loader = [] {
+    auto* l = new PluginLoader(std::vector<std::string>{});
+    l->Load(SSG_SOURCE_PLUGIN);
+    l->Load(SSG_CHECKER_PLUGIN);
+    l->Load(SSG_RELAY_PLUGIN);
+    return l;
+  }();
+  return *loader;
+}
+
+std::vector<std::string> Issues(const std::string& yaml) {
+  std::vector<std::string> out;
+  for (const auto& i : Validate(Deployment::Parse(yaml, "t.yaml"), Loader())) out.push_back(i.ToString());
+  return out;
+}
+
+bool Contains(const std::vector<std::string>& v, const std::string& needle) {
+  for (const auto& s : v) {
+    if (s.find(needle) != std::string::npos) return true;
+  }
+  return false;
+}
+
+std::string Dump(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& s : v) out += s + "\n";
+  return out;
+}
+
+const char* kGood = R"(name: good
+domain: 7
+processes:
+  - name: producer
+    components:
+      - name: source
+        plugin: ssg.util.sequence_source
+        parameters: {count: 10, rate_hz: 200}
+        remap: {out: demo/samples}
+  - name: consumer
+    restart: on-failure
+    max_restarts: 2
+    components:
+      - name: checker
+        plugin: ssg.util.sequence_checker
+        parameters:
+          expect: 10
+        remap: {in: demo/samples}
+)";
+
+TEST(DeploymentTest, ParsesAGoodFile) {
+  Deployment d = Deployment::Parse(kGood, "t.yaml");
+  EXPECT_EQ(d.name, "good");
+  EXPECT_EQ(d.domain, 7u);
+  ASSERT_EQ(d.processes.size(), 2u);
+  EXPECT_EQ(d.processes[1].restart, RestartPolicy::kOnFailure);
+  EXPECT_EQ(d.processes[1].max_restarts, 2);
+  EXPECT_EQ(d.processes[0].components[0].remap.at("out"), "demo/samples");
+  EXPECT_EQ(d.processes[1].components[0].parameters.at("expect").where.line, 17);
+  EXPECT_EQ(d.network.interfaces, std::vector<std::string>{"lo"});
+  EXPECT_TRUE(Issues(kGood).empty()) << Dump(Issues(kGood));
+}
+
+TEST(DeploymentTest, YamlSyntaxErrorHasLine) {
+  std::string e = ParseError("processes:\n  - name: a\n    components: [\n");
+  EXPECT_NE(e.find("t.yaml:"), std::string::npos) << e;
+  EXPECT_NE(e.find("YAML syntax error"), std::string::npos) << e;
+}
+
+TEST(DeploymentTest, UnknownKeyIsReportedWithItsLine) {
+  std::string e = ParseError("processes:\n  - name: a\n    compnents: []\n");
+  EXPECT_NE(e.find("t.yaml:3: unknown key 'compnents' in a process"), std::string::npos) << e;
+}
+
+TEST(DeploymentTest, EveryProblemIsListed) {
+  std::string e = ParseError(
+      "domain: 999\n"
+      "processes:\n"
+      "  - name: a\n"
+      "    restart: sometimes\n"
+      "    components:\n"
+      "      - plugin: ssg.util.relay\n");
+  EXPECT_NE(e.find("t.yaml:1: domain 999 is out of range: allowed [0, 230]"), std::string::npos) << e;
+  EXPECT_NE(e.find("t.yaml:4: restart 'sometimes' is not allowed; allowed: never, on-failure, always"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("t.yaml:6: component has no 'name'"), std::string::npos) << e;
+}
+
+TEST(DeploymentTest, EmptyFileIsAnError) {
+  EXPECT_NE(ParseError("").find("the file is empty"), std::string::npos);
+}
+
+TEST(DeploymentTest, MissingFileIsNamed) {
+  try {
+    Deployment::Load("/nonexistent/deploy.yaml");
+    FAIL();
+  } catch (const DeploymentError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot read deployment file '/nonexistent/deploy.yaml'"),
+              std::string::npos);
+  }
+}
+
+TEST(DeploymentTest, BadQosValueIsReported) {
+  std::string e = ParseError(
+      "processes:\n  - name: a\n    components:\n      - name: r\n        plugin: ssg.util.relay\n"
+      "        qos: {out: {reliability: sometimes}}\n");
+  EXPECT_NE(e.find("t.yaml:6: qos.out.reliability 'sometimes' is not allowed"), std::string::npos) << e;
+}
+
+TEST(DeploymentTest, UnknownPluginSuggestsNearest) {
+  auto v = Issues("processes:\n  - name: a\n    components:\n      - name: r\n        plugin: ssg.util.rely\n");
+  EXPECT_TRUE(Contains(v, "t.yaml:4: component 'r': unknown plugin id 'ssg.util.rely'; did you mean 'ssg.util.relay'?"))
+      << Dump(v);
+}
+
+TEST(DeploymentTest, ParameterProblemsNameFileLineComponentAndAllowed) {
+  auto v = Issues(
+      "processes:\n"
+      "  - name: a\n"
+      "    components:\n"
+      "      - name: source\n"
+      "        plugin: ssg.util.sequence_source\n"
+      "        parameters:\n"
+      "          rate_hz: 50000\n"
+      "          count: many\n"
+      "          rate: 3\n");
+  EXPECT_TRUE(Contains(v, "t.yaml:7: component 'source' (ssg.util.sequence_source): parameter 'rate_hz': value 50000 is out of range: allowed in [0.01, 10000] Hz"))
+      << Dump(v);
+  EXPECT_TRUE(Contains(v, "t.yaml:8: component 'source' (ssg.util.sequence_source): parameter 'count': 'many' is not an int"))
+      << Dump(v);
+  EXPECT_TRUE(Contains(v, "t.yaml:9: component 'source' (ssg.util.sequence_source): unknown parameter 'rate' (did you mean 'rate_hz'?)"))
+      << Dump(v);
+}
+
+TEST(DeploymentTest, InputWithoutProducerSuggestsRemap) {
+  auto v = Issues(
+      "processes:\n"
+      "  - name: a\n"
+      "    components:\n"
+      "      - name: source\n"
+      "        plugin: ssg.util.sequence_source\n"
+      "      - name: checker\n"
+      "        plugin: ssg.util.sequence_checker\n");
+  EXPECT_TRUE(Contains(v, "t.yaml:6: input checker.in (topic 'in', type ssg::core::Blob) has no producer"))
+      << Dump(v);
+  EXPECT_TRUE(Contains(v, "source.out (topic 'out')")) << Dump(v);
+}
+
+TEST(DeploymentTest, IncompatibleQosIsReportedByName) {
+  auto v = Issues(
+      "processes:\n"
+      "  - name: a\n"
+      "    components:\n"
+      "      - name: source\n"
+      "        plugin: ssg.util.sequence_source\n"
+      "        qos: {out: {reliability: best_effort}}\n"
+      "      - name: checker\n"
+      "        plugin: ssg.util.sequence_checker\n"
+      "        remap: {in: out}\n"
+      "        qos: {in: {durability: transient_local}}\n");
+  EXPECT_TRUE(Contains(v, "QoS of input checker.in is incompatible with output source.out on topic 'out': reliability: the reader requests reliable, the writer offers best_effort"))
+      << Dump(v);
+  EXPECT_TRUE(Contains(v, "durability: the reader requests transient_local, the writer offers volatile")) << Dump(v);
+}
+
+TEST(DeploymentTest, DuplicateNamesAndUnknownPortsAreReported) {
+  auto v = Issues(
+      "processes:\n"
+      "  - name: a\n"
+      "    components:\n"
+      "      - name: x\n"
+      "        plugin: ssg.util.sequence_source\n"
+      "        remap: {output: t}\n"
+      "  - name: a\n"
+      "    components:\n"
+      "      - name: x\n"
+      "        plugin: ssg.util.relay\n");
+  EXPECT_TRUE(Contains(v, "t.yaml:7: process name 'a' is used twice")) << Dump(v);
+  EXPECT_TRUE(Contains(v, "t.yaml:9: component name 'x' is used twice")) << Dump(v);
+  EXPECT_TRUE(Contains(v, "t.yaml:6: component 'x' (ssg.util.sequence_source): remap of unknown port 'output'; its ports are: out"))
+      << Dump(v);
+}
+
+TEST(DeploymentTest, MissingInterfaceIsReported) {
+  Deployment d = Deployment::Parse(kGood, "t.yaml");
+  d.network.interfaces = {"no_such_if0"};
+  auto v = Validate(d, Loader());
+  ASSERT_FALSE(v.empty());
+  EXPECT_NE(v[0].message.find("network interface 'no_such_if0' does not exist"), std::string::npos);
+}
+
+TEST(DeploymentTest, HostsMustBeDeclaredAndUsed) {
+  auto v = Issues(
+      "hosts:\n"
+      "  - name: arm_pc\n"
+      "    network: {interfaces: [eth9], peers: [10.1.1.2]}\n"
+      "processes:\n"
+      "  - name: a\n"
+      "    host: camera_pc\n"
+      "    components:\n"
+      "      - name: r\n"
+      "        plugin: ssg.util.sequence_source\n"
+      "  - name: b\n"
+      "    components:\n"
+      "      - name: c\n"
+      "        plugin: ssg.util.sequence_checker\n"
+      "        remap: {in: out}\n");
+  EXPECT_TRUE(Contains(v, "t.yaml:5: process 'a' runs on unknown host 'camera_pc'; hosts: arm_pc")) << Dump(v);
+  EXPECT_TRUE(Contains(v, "t.yaml:10: process 'b' names no host")) << Dump(v);
+}
+
+TEST(DeploymentTest, InstantiateAppliesParametersRemapAndQos) {
+  Deployment d = Deployment::Parse(
+      "processes:\n  - name: a\n    components:\n      - name: s\n        plugin: ssg.util.sequence_source\n"
+      "        parameters: {rate_hz: 25, frame_id: \"cam\"}\n        remap: {out: x/y}\n"
+      "        qos: {out: {depth: 3, deadline_s: 0.5}}\n",
+      "t.yaml");
+  auto c = Instantiate(d, d.processes[0].components[0], Loader());
+  EXPECT_DOUBLE_EQ(c->parameters().GetDouble("rate_hz"), 25.0);
+  EXPECT_EQ(c->parameters().GetString("frame_id"), "cam");
+  EXPECT_EQ(c->FindPort("out")->topic(), "x/y");
+  EXPECT_EQ(c->FindPort("out")->qos().depth, 3);
+  EXPECT_DOUBLE_EQ(c->FindPort("out")->qos().deadline_s, 0.5);
+  EXPECT_EQ(c->FindPort("out")->qos().reliability, Qos::Reliability::kReliable);
+}
+
+TEST(QosTest, RequestedVersusOfferedRules) {
+  EXPECT_TRUE(QosIncompatibilities(Qos::Reliable(), Qos::Sensor()).empty());
+  EXPECT_EQ(QosIncompatibilities(Qos::Sensor(), Qos::Reliable()).size(), 1u);
+  EXPECT_TRUE(QosIncompatibilities(Qos::Latched(), Qos::Reliable()).empty());
+  Qos fast = Qos::Reliable();
+  fast.deadline_s = 0.01;
+  Qos slow = Qos::Reliable();
+  slow.deadline_s = 0.1;
+  EXPECT_TRUE(QosIncompatibilities(fast, slow).empty());
+  EXPECT_EQ(QosIncompatibilities(slow, fast).size(), 1u);
+  EXPECT_EQ(QosIncompatibilities(Qos::Reliable(), fast).size(), 1u);
+}
+
+TEST(NetworkConfigTest, DefaultIsLoopbackUnicastOnly) {
+  std::string xml = dds::MakeCycloneConfig(dds::NetworkConfig{});
+  EXPECT_NE(xml.find("<NetworkInterface name=\"lo\"/>"), std::string::npos) << xml;
+  EXPECT_NE(xml.find("<AllowMulticast>false</AllowMulticast>"), std::string::npos) << xml;
+  EXPECT_NE(xml.find("<Peer address=\"127.0.0.1\"/>"), std::string::npos) << xml;
+  EXPECT_NE(xml.find("<MaxAutoParticipantIndex>100</MaxAutoParticipantIndex>"), std::string::npos) << xml;
+  // Exactly one interface element: nothing else may be used.
+  EXPECT_EQ(xml.find("<NetworkInterface", xml.find("<NetworkInterface") + 1), std::string::npos) << xml;
+}
+
+TEST(NetworkConfigTest, NonLoopbackWithoutMulticastNeedsPeers) {
+  dds::NetworkConfig net;
+  net.interfaces = {"lo", "lo"};
+  EXPECT_NO_THROW(dds::CheckNetworkConfig(net, "x"));
+  net.interfaces = {"bad name with spaces"};
+  EXPECT_THROW(dds::CheckNetworkConfig(net, "x"), Error);
+}
+
+}  // namespace
+}  // namespace ssg

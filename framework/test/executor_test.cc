@@ -1,0 +1,191 @@
+#include "ssg/framework/executor.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <thread>
+
+#include "ssg/framework/plugin_loader.h"
+
+namespace ssg {
+namespace {
+
+// A private domain per test process, so parallel tests never see each other's samples.
+uint32_t TestDomain() { return 1 + static_cast<uint32_t>(getpid()) % 200; }
+
+PluginLoader& Loader() {
+  static PluginLoader* loader = [] {
+    auto* l = new PluginLoader(std::vector<std::string>{});
+    l->Load(SSG_SOURCE_PLUGIN);
+    l->Load(SSG_CHECKER_PLUGIN);
+    l->Load(SSG_RELAY_PLUGIN);
+    l->Load(SSG_FAULTY_PLUGIN);
+    return l;
+  }();
+  return *loader;
+}
+
+std::unique_ptr<Component> Make(const std::string& id) { return Loader().Find(id).factory(); }
+
+Executor::Options Opts(double run_for_s = 10.0) {
+  Executor::Options o;
+  o.process_name = "test";
+  o.domain_id = TestDomain();
+  o.run_for_s = run_for_s;
+  return o;
+}
+
+std::string UniqueTopic(const std::string& base) {
+  return "test/" + std::to_string(getpid()) + "/" +
+         testing::UnitTest::GetInstance()->current_test_info()->name() + "/" + base;
+}
+
+// Tests that samples pass from a source through a relay to a checker in one process,
+// every one in order: the checker stops the process with 0 only if all 50 arrived.
+TEST(ExecutorTest, SamplesFlowInOrderWithinAProcess) {
+  Executor ex(Opts());
+  auto src = Make("ssg.util.sequence_source");
+  src->mutable_parameters().Set("count", int64_t{50});
+  src->mutable_parameters().Set("rate_hz", 500.0);
+  src->mutable_parameters().Set("payload_bytes", int64_t{1024});
+  src->mutable_parameters().Set("wait_for_readers", int64_t{1});
+  src->FindPort("out")->set_topic(UniqueTopic("a"));
+  auto relay = Make("ssg.util.relay");
+  relay->FindPort("in")->set_topic(UniqueTopic("a"));
+  relay->FindPort("out")->set_topic(UniqueTopic("b"));
+  auto chk = Make("ssg.util.sequence_checker");
+  chk->mutable_parameters().Set("expect", int64_t{50});
+  chk->FindPort("in")->set_topic(UniqueTopic("b"));
+  // The checker ends the run; the source must not stop it first, so it runs forever-ish.
+  src->mutable_parameters().Set("count", int64_t{0});
+  Component* checker = chk.get();
+  ex.Add(std::move(src), "source", "ssg.util.sequence_source");
+  ex.Add(std::move(relay), "relay", "ssg.util.relay");
+  ex.Add(std::move(chk), "checker", "ssg.util.sequence_checker");
+  int64_t t0 = Clock::MonotonicNowNs();
+  EXPECT_EQ(ex.Run(), 0);
+  double elapsed_s = (Clock::MonotonicNowNs() - t0) * 1e-9;
+  EXPECT_LT(elapsed_s, 5.0);
+  auto* in = static_cast<InputBase*>(checker->FindPort("in"));
+  EXPECT_EQ(in->received(), 50u);
+}
+
+TEST(ExecutorTest, PeriodicRunsAtItsRate) {
+  Executor ex(Opts(0.5));
+  auto src = Make("ssg.util.sequence_source");
+  src->mutable_parameters().Set("count", int64_t{0});
+  src->mutable_parameters().Set("rate_hz", 200.0);
+  src->FindPort("out")->set_topic(UniqueTopic("p"));
+  Component* s = src.get();
+  ex.Add(std::move(src), "source", "ssg.util.sequence_source");
+  EXPECT_EQ(ex.Run(), 0);
+  auto* out = static_cast<OutputBase*>(s->FindPort("out"));
+  // 0.5 s at 200 Hz is 100 calls; allow for start-up and a loaded 2-core machine.
+  EXPECT_GE(out->published(), 80u);
+  EXPECT_LE(out->published(), 101u);
+}
+
+TEST(ExecutorTest, ThrowInConfigureStopsTheProcessWithTheReason) {
+  Executor ex(Opts());
+  auto f = Make("ssg.test.faulty");
+  f->mutable_parameters().Set("throw_in", std::string("configure"));
+  f->FindPort("in")->set_topic(UniqueTopic("f"));
+  ex.Add(std::move(f), "faulty", "ssg.test.faulty");
+  EXPECT_EQ(ex.Run(), 1);
+  auto st = ex.stats();
+  ASSERT_EQ(st.size(), 1u);
+  EXPECT_TRUE(st[0].failed);
+  EXPECT_NE(st[0].failure.find("injected fault in configure"), std::string::npos) << st[0].failure;
+}
+
+TEST(ExecutorTest, DisablePolicyKeepsTheOthersRunning) {
+  Executor ex(Opts(0.4));
+  auto f = Make("ssg.test.faulty");
+  f->mutable_parameters().Set("throw_in", std::string("periodic"));
+  f->FindPort("in")->set_topic(UniqueTopic("f"));
+  auto src = Make("ssg.util.sequence_source");
+  src->mutable_parameters().Set("count", int64_t{0});
+  src->mutable_parameters().Set("rate_hz", 100.0);
+  src->FindPort("out")->set_topic(UniqueTopic("s"));
+  Component* s = src.get();
+  ex.Add(std::move(f), "faulty", "ssg.test.faulty", OnError::kDisable);
+  ex.Add(std::move(src), "source", "ssg.util.sequence_source");
+  EXPECT_EQ(ex.Run(), 0);
+  auto st = ex.stats();
+  EXPECT_TRUE(st[0].failed);
+  EXPECT_NE(st[0].failure.find("injected fault in periodic"), std::string::npos);
+  EXPECT_FALSE(st[1].failed);
+  EXPECT_GE(static_cast<OutputBase*>(s->FindPort("out"))->published(), 25u);
+}
+
+TEST(ExecutorTest, ThrowInCallbackUnderExitPolicyStopsWithCodeOne) {
+  Executor ex(Opts());
+  auto f = Make("ssg.test.faulty");
+  f->mutable_parameters().Set("throw_in", std::string("callback"));
+  f->FindPort("in")->set_topic(UniqueTopic("c"));
+  auto src = Make("ssg.util.sequence_source");
+  src->mutable_parameters().Set("count", int64_t{0});
+  src->mutable_parameters().Set("rate_hz", 100.0);
+  src->FindPort("out")->set_topic(UniqueTopic("c"));
+  ex.Add(std::move(f), "faulty", "ssg.test.faulty");
+  ex.Add(std::move(src), "source", "ssg.util.sequence_source");
+  EXPECT_EQ(ex.Run(), 1);
+  EXPECT_NE(ex.stats()[0].failure.find("input 'in'"), std::string::npos) << ex.stats()[0].failure;
+}
+
+TEST(ExecutorTest, StopFromAnotherThreadDeactivatesCleanly) {
+  Executor ex(Opts(0));
+  auto src = Make("ssg.util.sequence_source");
+  src->mutable_parameters().Set("count", int64_t{0});
+  src->FindPort("out")->set_topic(UniqueTopic("s"));
+  ex.Add(std::move(src), "source", "ssg.util.sequence_source");
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    ex.Stop(0, "test done");
+  });
+  int64_t t0 = Clock::MonotonicNowNs();
+  EXPECT_EQ(ex.Run(), 0);
+  stopper.join();
+  EXPECT_LT((Clock::MonotonicNowNs() - t0) * 1e-9, 2.0);
+}
+
+// Tests that periodic callbacks follow the simulation clock: 20 ms of simulated time
+// at 1 kHz is exactly 20 calls, however long the host takes to deliver the clock.
+TEST(ExecutorTest, SimClockDrivesPeriodicsInLockStep) {
+  Executor::Options o = Opts(0);
+  o.clock = Clock::Source::kSim;
+  Executor ex(o);
+  auto src = Make("ssg.util.sequence_source");
+  src->mutable_parameters().Set("count", int64_t{0});
+  src->mutable_parameters().Set("rate_hz", 1000.0);
+  src->FindPort("out")->set_topic(UniqueTopic("s"));
+  Component* s = src.get();
+  ex.Add(std::move(src), "source", "ssg.util.sequence_source");
+
+  std::thread clock_thread([&] {
+    dds::Participant p(TestDomain());
+    dds::Entity topic = dds::CreateTopic(p, &ssg_core_Clock_desc, "clock");
+    dds::Entity w = dds::CreateWriter(p, topic.get(), Qos::Reliable(100));
+    dds_publication_matched_status_t st{};
+    for (int i = 0; i < 200 && st.current_count == 0; ++i) {
+      dds_get_publication_matched_status(w.get(), &st);
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    // Slower than real time on purpose: 1 ms of simulated time every 5 ms of wall time.
+    for (int step = 1; step <= 20; ++step) {
+      ssg_core_Clock c{step * 1'000'000LL, static_cast<uint64_t>(step)};
+      dds_write(w.get(), &c);
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    dds_wait_for_acks(w.get(), DDS_SECS(2));
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    ex.Stop(0, "clock done");
+  });
+  EXPECT_EQ(ex.Run(), 0);
+  clock_thread.join();
+  EXPECT_EQ(static_cast<OutputBase*>(s->FindPort("out"))->published(), 20u);
+  EXPECT_EQ(ex.clock().NowNs(), 20'000'000);
+}
+
+}  // namespace
+}  // namespace ssg

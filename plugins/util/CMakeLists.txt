@@ -1,0 +1,3 @@
+add_subdirectory(sequence_source)
+add_subdirectory(sequence_checker)
+add_subdirectory(relay)

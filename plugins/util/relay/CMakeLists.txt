@@ -1,0 +1,1 @@
+ssg_add_plugin(relay SOURCES relay.cc)

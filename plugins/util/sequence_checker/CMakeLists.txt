@@ -1,0 +1,1 @@
+ssg_add_plugin(sequence_checker SOURCES sequence_checker.cc)

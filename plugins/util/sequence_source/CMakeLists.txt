@@ -1,0 +1,1 @@
+ssg_add_plugin(sequence_source SOURCES sequence_source.cc)
