@@ -30,6 +30,7 @@ target_link_libraries(ssg_framework
   PUBLIC CycloneDDS::ddsc fmt::fmt Threads::Threads
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_features(ssg_framework PUBLIC cxx_std_17)
+target_compile_definitions(ssg_framework PRIVATE SSG_PLUGIN_INSTALL_RELDIR="${SSG_PLUGIN_INSTALL_DIR}")
 target_compile_options(ssg_framework PRIVATE -Wall -Wextra)
 set_target_properties(ssg_framework PROPERTIES EXPORT_NAME framework OUTPUT_NAME ssg_framework)
 

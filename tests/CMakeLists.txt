@@ -2,3 +2,19 @@
 add_executable(msgs_json_test msgs_json_test.cc)
 target_link_libraries(msgs_json_test PRIVATE ssg::msgs GTest::gtest_main nlohmann_json::nlohmann_json)
 gtest_discover_tests(msgs_json_test DISCOVERY_TIMEOUT 30)
+
+add_executable(cli_test cli_test.cc)
+target_link_libraries(cli_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(cli_test PRIVATE SSG_BIN="$<TARGET_FILE:ssg>" SSG_VERSION="${PROJECT_VERSION}")
+add_dependencies(cli_test ssg ssg_plugin_sequence_source ssg_plugin_sequence_checker ssg_plugin_relay)
+gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+
+# The installable SDK: install, build a plugin out of tree, load it (tests/sdk/).
+add_test(NAME sdk_out_of_tree_plugin
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sdk/sdk_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(sdk_out_of_tree_plugin PROPERTIES TIMEOUT 300)
+
+# Network safety: nothing but loopback, checked in a network namespace (tests/network/).
+add_test(NAME network_loopback_only
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/network/loopback_only_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(network_loopback_only PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)

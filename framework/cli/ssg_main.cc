@@ -1,15 +1,59 @@
 // The ssg command line tool. The only translation unit that includes CLI11 (it costs
 // several seconds of compile time per unit).
 #include <CLI/CLI.hpp>
+#include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+
+#include <filesystem>
 #include <iostream>
+#include <set>
 
 #include "commands.h"
 #include "ssg/framework/error.h"
 #include "ssg/framework/version.h"
 
+namespace {
+
+const std::set<std::string> kBuiltins = {"plugins", "validate", "run", "topics", "echo"};
+
+std::filesystem::path ExeDir() {
+  std::error_code ec;
+  auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::filesystem::path(".") : p.parent_path();
+}
+
+// Domain commands (ssg cs, ssg segment, ...) are separate executables ssg-<command>
+// next to this one, git-style: the framework's tool stays free of grasping code, and
+// each domain library brings its own command.
+std::vector<std::string> DomainCommands() {
+  std::vector<std::string> out;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(ExeDir(), ec)) {
+    std::string name = e.path().filename().string();
+    if (name.rfind("ssg-", 0) == 0 && access(e.path().c_str(), X_OK) == 0) out.push_back(name.substr(4));
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  if (argc >= 2 && argv[1][0] != '-' && kBuiltins.count(argv[1]) == 0) {
+    std::filesystem::path tool = ExeDir() / (std::string("ssg-") + argv[1]);
+    if (access(tool.c_str(), X_OK) == 0) {
+      execv(tool.c_str(), argv + 1);
+      std::cerr << "ssg: cannot run " << tool << ": " << std::strerror(errno) << "\n";
+      return 2;
+    }
+  }
   CLI::App app{"scoopgrasp: autonomous scoop grasping with the Soft ScoopGripper"};
+  std::string domain_list;
+  for (const auto& c : DomainCommands()) domain_list += " " + c;
+  if (!domain_list.empty()) app.footer("Domain commands (ssg <command> --help):" + domain_list);
   app.set_version_flag("--version", SSG_VERSION_STRING);
   app.require_subcommand(1);
 

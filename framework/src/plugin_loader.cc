@@ -52,7 +52,13 @@ std::vector<std::string> PluginLoader::DefaultSearchPath() {
     }
   }
   std::string exe_dir = ExecutableDir();
-  if (!exe_dir.empty()) dirs.push_back((fs::path(exe_dir) / ".." / "lib" / "ssg" / "plugins").string());
+  if (!exe_dir.empty()) {
+    // The build tree uses lib/; an install may use a multiarch libdir (lib/x86_64-linux-gnu).
+    for (const char* rel : {"lib/ssg/plugins", SSG_PLUGIN_INSTALL_RELDIR}) {
+      std::string d = (fs::path(exe_dir) / ".." / rel).lexically_normal().string();
+      if (std::find(dirs.begin(), dirs.end(), d) == dirs.end()) dirs.push_back(d);
+    }
+  }
   return dirs;
 }
 

@@ -45,7 +45,7 @@ using Clock = std::chrono::steady_clock;
 // Longer lines are cut into pieces of this size so one runaway child cannot make the
 // supervisor buffer without bound.
 constexpr size_t kMaxLineBytes = size_t{1} << 20;
-constexpr size_t kReadChunkBytes = 64 * 1024;
+constexpr size_t kReadChunkBytes = size_t{64} << 10;
 // Bounds the final drain, in case an escaped grandchild keeps writing forever.
 constexpr size_t kMaxFinalDrainReads = 4 * kMaxLineBytes / kReadChunkBytes;
 // Wake up now and then even without events, so a lost SIGCHLD (e.g. the signal was
