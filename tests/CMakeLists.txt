@@ -18,3 +18,6 @@ set_tests_properties(sdk_out_of_tree_plugin PROPERTIES TIMEOUT 300)
 add_test(NAME network_loopback_only
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/network/loopback_only_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(network_loopback_only PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+add_test(NAME network_two_hosts
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/network/two_hosts_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(network_two_hosts PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
