@@ -281,7 +281,11 @@ void Executor::DrainClock() {
     if (n <= 0) break;
     for (dds_return_t i = 0; i < n; ++i) {
       if (!infos[i].valid_data) continue;
-      clock_.AdvanceSim(static_cast<const ssg_core_Clock*>(samples[i])->sim_time_ns);
+      const auto* c = static_cast<const ssg_core_Clock*>(samples[i]);
+      if (clock_.AdvanceSim(c->sim_time_ns)) {
+        clock_step_ = c->step;
+        clock_advanced_ = true;
+      }
     }
     dds_return_loan(clock_reader_.get(), samples, n);
     if (n < kTakeBatch) break;
@@ -333,6 +337,8 @@ int Executor::Run() {
     dds_entity_t c = dds_create_readcondition(clock_reader_.get(), DDS_ANY_STATE);
     clock_condition_ = dds::Entity(dds::Check(c, "creating the clock read condition"));
     dds::Check(dds_waitset_attach(waitset_.get(), c, kClockArg), "attaching the clock");
+    ack_topic_ = dds::CreateTopic(*participant_, &ssg_core_ClockAck_desc, "clock_ack");
+    ack_writer_ = dds::CreateWriter(*participant_, ack_topic_.get(), Qos::Reliable(100));
   }
 
   for (auto& e : entries_) {
@@ -389,6 +395,14 @@ int Executor::Run() {
       }
     }
     FireTimers();
+    if (clock_advanced_ && !stop_.load()) {
+      clock_advanced_ = false;
+      ssg_core_ClockAck ack{};
+      dds::Borrow(ack.process, options_.process_name);
+      ack.sim_time_ns = clock_.NowNs();
+      ack.step = clock_step_;
+      dds_write(ack_writer_.get(), &ack);
+    }
     // A component disabled by its policy gives back its endpoints now.
     for (auto& e : entries_) {
       if (e->failed && e->active) {
@@ -414,6 +428,8 @@ int Executor::Run() {
   timers_.clear();
   inputs_.clear();
   topics_.clear();
+  ack_writer_.reset();
+  ack_topic_.reset();
   clock_condition_.reset();
   clock_reader_.reset();
   clock_topic_.reset();

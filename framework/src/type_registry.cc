@@ -59,6 +59,11 @@ Json ClockToJson(const ssg_core_Clock& c, bool) {
   return Json{{"sim_time_ns", c.sim_time_ns}, {"step", c.step}};
 }
 
+Json ClockAckToJson(const ssg_core_ClockAck& a, bool) {
+  return Json{{"process", a.process != nullptr ? a.process : ""}, {"sim_time_ns", a.sim_time_ns},
+              {"step", a.step}};
+}
+
 Json BlobToJson(const ssg_core_Blob& b, bool full) {
   // A null buffer with a length is malformed; print it as empty rather than crash.
   const uint32_t size = b.data._buffer != nullptr ? b.data._length : 0;
@@ -75,6 +80,7 @@ TypeRegistry* MakeGlobal() {
   auto* registry = new TypeRegistry;
   registry->Add(MakeInfo<ssg_core_Header>(&HeaderToJson));
   registry->Add(MakeInfo<ssg_core_Clock>(&ClockToJson));
+  registry->Add(MakeInfo<ssg_core_ClockAck>(&ClockAckToJson));
   registry->Add(MakeInfo<ssg_core_Blob>(&BlobToJson));
   return registry;
 }

@@ -149,8 +149,9 @@ TEST(ExecutorTest, StopFromAnotherThreadDeactivatesCleanly) {
   EXPECT_LT((Clock::MonotonicNowNs() - t0) * 1e-9, 2.0);
 }
 
-// Tests that periodic callbacks follow the simulation clock: 20 ms of simulated time
-// at 1 kHz is exactly 20 calls, however long the host takes to deliver the clock.
+// Tests that periodic callbacks follow the simulation clock in lock-step: the clock
+// advances 1 ms at a time, each step only after the process acknowledged the previous
+// one on "clock_ack"; 20 ms at 1 kHz is exactly 20 calls and 20 acknowledgements.
 TEST(ExecutorTest, SimClockDrivesPeriodicsInLockStep) {
   Executor::Options o = Opts(0);
   o.clock = Clock::Source::kSim;
@@ -162,29 +163,47 @@ TEST(ExecutorTest, SimClockDrivesPeriodicsInLockStep) {
   Component* s = src.get();
   ex.Add(std::move(src), "source", "ssg.util.sequence_source");
 
+  std::vector<int64_t> acked;
   std::thread clock_thread([&] {
     dds::Participant p(TestDomain());
     dds::Entity topic = dds::CreateTopic(p, &ssg_core_Clock_desc, "clock");
     dds::Entity w = dds::CreateWriter(p, topic.get(), Qos::Reliable(100));
+    dds::Entity ack_topic = dds::CreateTopic(p, &ssg_core_ClockAck_desc, "clock_ack");
+    dds::Entity r = dds::CreateReader(p, ack_topic.get(), Qos::Reliable(100));
     dds_publication_matched_status_t st{};
     for (int i = 0; i < 200 && st.current_count == 0; ++i) {
       dds_get_publication_matched_status(w.get(), &st);
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
-    // Slower than real time on purpose: 1 ms of simulated time every 5 ms of wall time.
+    // Lock-step: step k+1 only after the process acknowledged step k.
     for (int step = 1; step <= 20; ++step) {
       ssg_core_Clock c{step * 1'000'000LL, static_cast<uint64_t>(step)};
       dds_write(w.get(), &c);
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      bool got = false;
+      for (int i = 0; i < 2000 && !got; ++i) {
+        void* samples[1] = {nullptr};
+        dds_sample_info_t info[1];
+        if (dds_take(r.get(), samples, info, 1, 1) == 1) {
+          const auto* ack = static_cast<const ssg_core_ClockAck*>(samples[0]);
+          if (info[0].valid_data && std::string(ack->process) == "test") {
+            acked.push_back(ack->sim_time_ns);
+            got = static_cast<uint64_t>(step) == ack->step;
+          }
+          dds_return_loan(r.get(), samples, 1);
+        } else {
+          std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        }
+      }
+      if (!got) break;
     }
-    dds_wait_for_acks(w.get(), DDS_SECS(2));
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
     ex.Stop(0, "clock done");
   });
   EXPECT_EQ(ex.Run(), 0);
   clock_thread.join();
   EXPECT_EQ(static_cast<OutputBase*>(s->FindPort("out"))->published(), 20u);
   EXPECT_EQ(ex.clock().NowNs(), 20'000'000);
+  ASSERT_EQ(acked.size(), 20u);
+  for (size_t i = 0; i < acked.size(); ++i) EXPECT_EQ(acked[i], static_cast<int64_t>(i + 1) * 1'000'000);
 }
 
 }  // namespace

@@ -160,4 +160,5 @@ inline void Borrow(char*& field, const std::string& s) { field = const_cast<char
 #include "ssg/core.h"
 SSG_DDS_MESSAGE(ssg_core_Header);
 SSG_DDS_MESSAGE(ssg_core_Clock);
+SSG_DDS_MESSAGE(ssg_core_ClockAck);
 SSG_DDS_MESSAGE(ssg_core_Blob);

@@ -96,6 +96,10 @@ class Executor final : public ComponentHost {
   dds::Entity clock_topic_;
   dds::Entity clock_reader_;
   dds::Entity clock_condition_;
+  dds::Entity ack_topic_;
+  dds::Entity ack_writer_;
+  uint64_t clock_step_ = 0;
+  bool clock_advanced_ = false;
   dds_listener_t* listener_ = nullptr;
 
   mutable std::mutex stop_mu_;
