@@ -23,7 +23,10 @@ void OutputBase::WriteRaw(const void* sample) {
   if (entity_ <= 0) {
     throw DdsError("output '" + name_ + "' published before the component was activated");
   }
-  dds::Check(dds_write(entity_, sample), "publishing on topic '" + topic_ + "'");
+  // The message is built only on failure: on the hot path it would cost ~10 % of a
+  // small write (bench/README.md, finding 2).
+  const dds_return_t rc = dds_write(entity_, sample);
+  if (rc < 0) dds::Check(rc, "publishing on topic '" + topic_ + "'");
   ++published_;
 }
 

@@ -48,6 +48,9 @@ std::string MakeCycloneConfig(const NetworkConfig& net) {
   for (const auto& p : peers) peer_xml += fmt::format("<Peer address=\"{}\"/>", XmlEscape(p));
   // MaxMessageSize: loopback and veth carry 64 KiB datagrams, which cuts the number of
   // fragments of a 2.6 MB point cloud by four against Cyclone's 14720 B default.
+  // SocketReceiveBufferSize max 4 MiB: a 2.6 MB cloud arrives as ~41 datagrams in one
+  // burst; with Cyclone's 1 MiB the receiver drops some and stalls 200-400 ms until the
+  // NACK round trip (bench/README.md, finding 3). The kernel caps it at net.core.rmem_max.
   return fmt::format(
       "<CycloneDDS><Domain id=\"any\">"
       "<General><Interfaces>{}</Interfaces><AllowMulticast>{}</AllowMulticast>"
@@ -55,7 +58,7 @@ std::string MakeCycloneConfig(const NetworkConfig& net) {
       "<Discovery><ParticipantIndex>auto</ParticipantIndex>"
       "<MaxAutoParticipantIndex>{}</MaxAutoParticipantIndex>"
       "<Peers>{}</Peers></Discovery>"
-      "<Internal><SocketReceiveBufferSize min=\"default\"/></Internal>"
+      "<Internal><SocketReceiveBufferSize min=\"default\" max=\"4MiB\"/></Internal>"
       "</Domain></CycloneDDS>",
       ifaces, net.allow_multicast ? "true" : "false", net.max_participants, peer_xml);
 }

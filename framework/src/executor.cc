@@ -1,8 +1,11 @@
 #include "ssg/framework/executor.h"
 
+#include <malloc.h>
+
 #include <csignal>
 #include <cstring>
 #include <limits>
+#include <mutex>
 
 #include <fmt/format.h>
 
@@ -324,6 +327,17 @@ void Executor::FireTimers() {
 }
 
 int Executor::Run() {
+  // Samples of several MB (point clouds) are deserialised into fresh buffers on take and
+  // serialised into fresh ones on write. With glibc's dynamic thresholds a component that
+  // publishes from its callback, while the loaned input is still alive, makes the heap
+  // top grow and be trimmed back on every sample: ~1300 page faults (~3 ms) per 2.6 MB
+  // sample (bench/README.md, finding 1). Keep such blocks on the heap, and freed memory
+  // for reuse. Setting one threshold turns the dynamic ones off, so both are set.
+  static std::once_flag malloc_once;
+  std::call_once(malloc_once, [] {
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    mallopt(M_TRIM_THRESHOLD, 64 << 20);
+  });
   participant_ = std::make_unique<dds::Participant>(options_.domain_id, options_.network);
   waitset_ = dds::Entity(dds::Check(dds_create_waitset(participant_->get()), "creating a waitset"));
   guard_ = dds::Entity(

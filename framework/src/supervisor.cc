@@ -247,6 +247,9 @@ enum class ReadResult { kData, kWouldBlock, kClosed };
   // with SIGTTIN, and nobody could ever answer anyway.
   if (null_fd >= 0) dup2(null_fd, 0);
   if (dup2(out_fd, 1) < 0 || dup2(err_fd, 2) < 0) _exit(126);
+  // Nothing else crosses exec: Cyclone opens its sockets without FD_CLOEXEC, and a
+  // child must never inherit the parent's DDS sockets (or any other descriptor).
+  closefrom(3);
 
   // execvpe looks PATH up in `environ`, not in envp; setting both makes an overridden
   // PATH apply to the search, like `env PATH=... cmd` does.
