@@ -1,0 +1,2 @@
+# Shared libraries of the plugins: math and models with no transport in them.
+add_subdirectory(perception)

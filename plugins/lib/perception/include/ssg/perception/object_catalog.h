@@ -1,0 +1,85 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace ssg::perception {
+
+/// A malformed catalog, scene or PCD file. The message names the file, the entry and
+/// the field that is wrong, and what is expected instead.
+class FormatError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The primitive that approximates an object (docs/formats.md).
+enum class Shape { kBox, kCylinder, kSphere, kCapsule, kEllipsoid };
+
+/// "box", "cylinder", ...
+const char* ShapeName(Shape shape);
+
+/// One catalog entry: an object as it lies on the table. The shape exactly fills the
+/// box size_m = [w, l, h] (w along the object's x, l along y, h along z = table
+/// normal), so that box is the ground truth of the segmenter (thesis Table 4.1).
+struct ObjectSpec {
+  std::string name;
+  Shape shape = Shape::kBox;
+  Eigen::Vector3d size_m = Eigen::Vector3d::Zero();  ///< [m] w, l, h
+  /// For cylinders and capsules: the box side (0 = w, 1 = l, 2 = h) the axis runs along.
+  int axis = 2;
+  double mass_kg = 0.0;
+  std::optional<double> friction;
+};
+
+/// The object catalog: entries by name, in file order.
+class ObjectCatalog {
+ public:
+  /// Parses a catalog file; throws FormatError naming the file, entry and field.
+  static ObjectCatalog Load(const std::string& path);
+  /// Parses catalog YAML text; `source` names it in error messages.
+  static ObjectCatalog Parse(const std::string& yaml_text, const std::string& source);
+
+  const std::vector<ObjectSpec>& objects() const { return objects_; }
+  /// The entry called `name`, or throws std::out_of_range listing the known names.
+  const ObjectSpec& Get(const std::string& name) const;
+  bool Has(const std::string& name) const { return index_.count(name) != 0; }
+
+ private:
+  std::vector<ObjectSpec> objects_;
+  std::map<std::string, size_t> index_;
+};
+
+/// The table: a box whose top face is horizontal at top_z_m in the robot base frame.
+struct TableSpec {
+  double top_z_m = -0.02;  ///< [m] thesis section 3.3.1: a 6 cm box centred at z = 0.01
+  double thickness_m = 0.04;
+  Eigen::Vector2d center_xy_m{0.7, 0.0};
+  Eigen::Vector2d size_xy_m{1.0, 1.2};
+};
+
+/// A catalog object placed in the robot base frame.
+struct PlacedObject {
+  std::string object;  ///< catalog name
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double yaw_rad = 0.0;
+  /// [m] height of the box bottom above the table top; 0 = resting on the table.
+  double lift_m = 0.0;
+};
+
+/// A scene file: the table plus placed objects (docs/formats.md).
+struct Scene {
+  TableSpec table;
+  std::vector<PlacedObject> objects;
+
+  /// Parses a scene file; object names are checked against `catalog`.
+  static Scene Load(const std::string& path, const ObjectCatalog& catalog);
+  static Scene Parse(const std::string& yaml_text, const std::string& source,
+                     const ObjectCatalog& catalog);
+};
+
+}  // namespace ssg::perception

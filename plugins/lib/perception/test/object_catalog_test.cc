@@ -1,0 +1,87 @@
+#include "ssg/perception/object_catalog.h"
+
+#include <gtest/gtest.h>
+
+namespace ssg::perception {
+namespace {
+
+// Tests that the shipped catalog holds the 15 object-poses of thesis Table 4.1 with
+// the thesis's sizes and masses.
+TEST(ObjectCatalogTest, ThesisCatalogHasTheFifteenObjectPoses) {
+  const ObjectCatalog c = ObjectCatalog::Load(SSG_THESIS_OBJECTS);
+  EXPECT_EQ(c.objects().size(), 15u);
+  for (const char* name : {"apple", "banana", "box", "cbox", "red_box", "blue_box", "orange_box",
+                           "pasta_pack", "plastic_bottle", "spray_bottle", "candy_tube",
+                           "teddy_bear", "water_bottle", "box_upright", "water_bottle_upright"}) {
+    EXPECT_TRUE(c.Has(name)) << name;
+  }
+  const ObjectSpec& pasta = c.Get("pasta_pack");
+  EXPECT_EQ(pasta.shape, Shape::kBox);
+  EXPECT_DOUBLE_EQ(pasta.mass_kg, 0.510);
+  EXPECT_TRUE(pasta.size_m.isApprox(Eigen::Vector3d(0.065, 0.114, 0.182)));
+  const ObjectSpec& bottle = c.Get("water_bottle");
+  EXPECT_EQ(bottle.shape, Shape::kCylinder);
+  EXPECT_EQ(bottle.axis, 1);
+  EXPECT_EQ(c.Get("water_bottle_upright").axis, 2);
+  for (const ObjectSpec& o : c.objects()) EXPECT_LE(o.size_m[0], o.size_m[1]) << o.name;
+}
+
+void ExpectError(const std::string& yaml, const std::vector<std::string>& parts) {
+  try {
+    ObjectCatalog::Parse(yaml, "cat.yaml");
+    FAIL() << "accepted: " << yaml;
+  } catch (const FormatError& e) {
+    for (const auto& p : parts)
+      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+  }
+}
+
+TEST(ObjectCatalogTest, MalformedEntriesNameFileEntryAndField) {
+  ExpectError("objects:\n  - {name: a, shape: cone, size_m: [1, 1, 1], mass_kg: 1}\n",
+              {"cat.yaml", "'a'", "'shape'", "cone"});
+  ExpectError("objects:\n  - {name: a, shape: box, size_m: [1, 1], mass_kg: 1}\n",
+              {"cat.yaml", "entry #1 'a'", "'size_m'", "3 numbers"});
+  ExpectError("objects:\n  - {name: a, shape: box, size_m: [1, 1, 1], mass_kg: -1}\n",
+              {"'mass_kg'", "> 0"});
+  ExpectError("objects:\n  - {name: a, shape: box, size_m: [2, 1, 1], mass_kg: 1}\n",
+              {"'size_m'", "w must be <= l"});
+  ExpectError("objects:\n  - {name: a, shape: cylinder, size_m: [1, 1, 1], mass_kg: 1}\n",
+              {"'axis'"});
+  ExpectError("objects:\n  - {name: a, shape: box, size_m: [1, 1, 1], mass_kg: 1, colour: red}\n",
+              {"'colour'", "unknown field"});
+  ExpectError("objects:\n  - {name: a, shape: box, size_m: [1, 1, 1], mass_kg: x}\n",
+              {"'mass_kg'", "not a number"});
+  ExpectError("objects: [\n", {"cat.yaml", "not valid YAML"});
+  ExpectError(
+      "objects:\n  - {name: a, shape: box, size_m: [1, 1, 1], mass_kg: 1}\n"
+      "  - {name: a, shape: box, size_m: [1, 1, 1], mass_kg: 1}\n",
+      {"entry #2", "duplicate"});
+}
+
+TEST(ObjectCatalogTest, MissingFileSaysSo) {
+  EXPECT_THROW(ObjectCatalog::Load("/nonexistent/objects.yaml"), FormatError);
+}
+
+TEST(SceneTest, ParsesTableAndObjectsAndChecksNames) {
+  const ObjectCatalog c = ObjectCatalog::Load(SSG_THESIS_OBJECTS);
+  const Scene s = Scene::Parse(
+      "table: {top_z_m: -0.03, size_xy_m: [0.8, 1.0]}\n"
+      "objects:\n  - {object: apple, x_m: 0.6, y_m: 0.1, yaw_rad: 0.5}\n",
+      "scene.yaml", c);
+  EXPECT_DOUBLE_EQ(s.table.top_z_m, -0.03);
+  EXPECT_DOUBLE_EQ(s.table.size_xy_m.x(), 0.8);
+  ASSERT_EQ(s.objects.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.objects[0].yaw_rad, 0.5);
+  try {
+    Scene::Parse("objects:\n  - {object: pear, x_m: 0.6, y_m: 0.1}\n", "scene.yaml", c);
+    FAIL();
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("scene.yaml: object #1 'pear': field 'object'"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(Scene::Parse("objects:\n  - {object: apple, y_m: 0.1}\n", "s", c), FormatError);
+}
+
+}  // namespace
+}  // namespace ssg::perception

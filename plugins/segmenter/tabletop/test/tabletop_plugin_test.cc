@@ -1,0 +1,179 @@
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <limits>
+
+#include "ssg/framework/executor.h"
+#include "ssg/framework/plugin_loader.h"
+#include "ssg/msgs/types.h"
+
+namespace ssg {
+namespace {
+
+uint32_t TestDomain() { return 1 + static_cast<uint32_t>(getpid()) % 200; }
+
+std::string UniqueTopic(const std::string& base) {
+  return "test/" + std::to_string(getpid()) + "/" +
+         testing::UnitTest::GetInstance()->current_test_info()->name() + "/" + base;
+}
+
+std::unique_ptr<Component> Make(const std::string& id) {
+  static PluginLoader* loader = [] {
+    auto* l = new PluginLoader(std::vector<std::string>{});
+    l->Load(SSG_TABLETOP_PLUGIN);
+    l->Load(SSG_SIM_DEPTH_PLUGIN);
+    return l;
+  }();
+  return loader->Find(id).factory();
+}
+
+struct Box {
+  double x, y, z, w, l, h;
+  uint32_t points;
+};
+
+// Keeps every DetectedObjects message; stops after `stop_after` of them.
+class Collector final : public Component {
+ public:
+  explicit Collector(size_t stop_after) {
+    DeclareInput<ssg_msgs_DetectedObjects>(
+        "objects", Qos::Reliable(10),
+        [this, stop_after](const ssg_msgs_DetectedObjects& m, const SampleInfo&) {
+          std::vector<Box> boxes;
+          for (uint32_t i = 0; i < m.objects._length; ++i) {
+            const auto& b = m.objects._buffer[i];
+            boxes.push_back({b.pose.position_m.x, b.pose.position_m.y, b.pose.position_m.z, b.w_m,
+                             b.l_m, b.h_m, b.point_count});
+          }
+          frame_id = m.header.frame_id;
+          messages.push_back(boxes);
+          if (messages.size() >= stop_after) RequestShutdown(0, "collected");
+        });
+  }
+  std::vector<std::vector<Box>> messages;
+  std::string frame_id;
+};
+
+// Tests the pipeline camera -> segmenter: the three objects of the scene arrive as
+// boxes in the base frame with their catalog heights.
+TEST(TabletopPluginTest, SegmentsTheSimulatedSceneIntoBoxesInTheBaseFrame) {
+  Executor::Options o;
+  o.domain_id = TestDomain();
+  o.run_for_s = 20;
+  Executor ex(o);
+  auto col = std::make_unique<Collector>(2);
+  col->FindPort("objects")->set_topic(UniqueTopic("objects"));
+  Collector* c = col.get();
+  auto seg = Make("ssg.segmenter.tabletop");
+  seg->FindPort("cloud")->set_topic(UniqueTopic("cloud"));
+  seg->FindPort("camera_pose")->set_topic(UniqueTopic("pose"));
+  seg->FindPort("objects")->set_topic(UniqueTopic("objects"));
+  auto cam = Make("ssg.sensor.sim_depth");
+  cam->mutable_parameters().Set("objects_file", std::string(SSG_THESIS_OBJECTS));
+  cam->mutable_parameters().Set("scene_file", std::string(SSG_SCENES_DIR) + "/three_objects.yaml");
+  cam->FindPort("cloud")->set_topic(UniqueTopic("cloud"));
+  cam->FindPort("camera_pose")->set_topic(UniqueTopic("pose"));
+  ex.Add(std::move(col), "collector", "test.collector");
+  ex.Add(std::move(seg), "segmenter", "ssg.segmenter.tabletop");
+  ex.Add(std::move(cam), "camera", "ssg.sensor.sim_depth");
+  ASSERT_EQ(ex.Run(), 0);
+  ASSERT_GE(c->messages.size(), 2u);
+  EXPECT_EQ(c->frame_id, "base");
+  const std::vector<Box>& boxes = c->messages.back();
+  ASSERT_EQ(boxes.size(), 3u);
+  // three_objects.yaml: box (h 0.051) at 0.75, -0.2; water_bottle (h 0.072) at 0.6, 0.15;
+  // red_box (h 0.159) at 0.85, 0.1.
+  const Box truth[] = {{0.75, -0.2, 0, 0, 0, 0.051, 0},
+                       {0.6, 0.15, 0, 0, 0, 0.072, 0},
+                       {0.85, 0.1, 0, 0, 0, 0.159, 0}};
+  for (const Box& t : truth) {
+    int found = 0;
+    for (const Box& b : boxes) {
+      if (std::hypot(b.x - t.x, b.y - t.y) < 0.01) {
+        ++found;
+        EXPECT_NEAR(b.h, t.h, 0.01);
+        EXPECT_NEAR(b.z, -0.02 + t.h / 2, 0.01);
+        EXPECT_GT(b.points, 100u);
+      }
+    }
+    EXPECT_EQ(found, 1) << t.x << ", " << t.y;
+  }
+}
+
+// Publishes one malformed cloud (size mismatch), one empty cloud and one all-NaN
+// cloud once the segmenter listens.
+class BadSource final : public Component {
+ public:
+  BadSource() {
+    out_ = &DeclareOutput<ssg_msgs_PointCloud>("cloud", Qos::Reliable(10));
+    DeclarePeriodic("tick", 20.0, [this] { Tick(); });
+    nan_.assign(3 * 64 * 48, std::numeric_limits<float>::quiet_NaN());
+  }
+
+ private:
+  void Tick() {
+    if (out_->matched_readers() == 0 || step_ > 2) return;
+    ssg_msgs_PointCloud m{};
+    if (step_ == 0) {  // width * height * 3 != length
+      m.width = 64;
+      m.height = 48;
+      dds::Borrow(m.xyz_m, nan_.data(), 100);
+    } else if (step_ == 1) {  // empty
+      m.width = 0;
+      m.height = 0;
+    } else {  // all NaN
+      m.width = 64;
+      m.height = 48;
+      dds::Borrow(m.xyz_m, nan_);
+    }
+    out_->Publish(m);
+    ++step_;
+  }
+  Output<ssg_msgs_PointCloud>* out_;
+  std::vector<float> nan_;
+  int step_ = 0;
+};
+
+// Tests that bad clouds on the bus neither crash the segmenter nor produce boxes: the
+// malformed and empty ones are skipped, the all-NaN one yields an empty detection.
+TEST(TabletopPluginTest, BadCloudsAreLoggedAndSkipped) {
+  Executor::Options o;
+  o.domain_id = TestDomain();
+  o.run_for_s = 10;
+  Executor ex(o);
+  auto col = std::make_unique<Collector>(1);
+  col->FindPort("objects")->set_topic(UniqueTopic("objects"));
+  Collector* c = col.get();
+  auto seg = Make("ssg.segmenter.tabletop");
+  seg->FindPort("cloud")->set_topic(UniqueTopic("cloud"));
+  seg->FindPort("camera_pose")->set_topic(UniqueTopic("pose"));
+  seg->FindPort("objects")->set_topic(UniqueTopic("objects"));
+  auto bad = std::make_unique<BadSource>();
+  bad->FindPort("cloud")->set_topic(UniqueTopic("cloud"));
+  ex.Add(std::move(col), "collector", "test.collector");
+  ex.Add(std::move(seg), "segmenter", "ssg.segmenter.tabletop");
+  ex.Add(std::move(bad), "bad", "test.bad");
+  EXPECT_EQ(ex.Run(), 0);
+  for (const auto& st : ex.stats()) EXPECT_FALSE(st.failed) << st.name << ": " << st.failure;
+  ASSERT_EQ(c->messages.size(), 1u);
+  EXPECT_TRUE(c->messages[0].empty());
+}
+
+TEST(TabletopPluginTest, BadSelfFilterListIsRefusedAtConfigure) {
+  Executor::Options o;
+  o.domain_id = TestDomain();
+  o.run_for_s = 2;
+  Executor ex(o);
+  auto seg = Make("ssg.segmenter.tabletop");
+  seg->mutable_parameters().Set("self_filter_capsules", std::vector<double>{1, 2, 3});
+  seg->FindPort("cloud")->set_topic(UniqueTopic("cloud"));
+  seg->FindPort("camera_pose")->set_topic(UniqueTopic("pose"));
+  seg->FindPort("objects")->set_topic(UniqueTopic("objects"));
+  ex.Add(std::move(seg), "segmenter", "ssg.segmenter.tabletop");
+  EXPECT_EQ(ex.Run(), 1);
+  EXPECT_NE(ex.stats()[0].failure.find("multiple of 7"), std::string::npos)
+      << ex.stats()[0].failure;
+}
+
+}  // namespace
+}  // namespace ssg

@@ -1,0 +1,2 @@
+add_subdirectory(sim_depth)
+add_subdirectory(pcd_replay)

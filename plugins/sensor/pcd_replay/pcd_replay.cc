@@ -1,0 +1,84 @@
+#include "pcd_replay.h"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "ssg/framework/registry.h"
+#include "ssg/perception/pcd_io.h"
+
+namespace ssg::sensor {
+
+PcdReplay::PcdReplay() {
+  out_ = &DeclareOutput<ssg_msgs_PointCloud>("cloud", Qos::Reliable(2));
+  DeclareString("path", "", {}, "a .pcd file or a folder of .pcd files (replayed in name order)");
+  DeclareDouble("rate_hz", 30.0, 0.01, 1000.0, "Hz", "frame rate");
+  DeclareBool("loop", true, "start again after the last file; false: publish each file once");
+  DeclareBool("exit_when_done", false,
+              "without loop: stop the process (exit 0) after the last file");
+  DeclareString("frame_id", "camera_depth_optical_frame", {}, "frame of the clouds");
+  DeclareInt("wait_for_readers", 0, 0, 1000, "",
+             "hold the replay until this many readers are matched (a volatile topic drops "
+             "what is published before)");
+}
+
+void PcdReplay::OnConfigure() {
+  namespace fs = std::filesystem;
+  const std::string path = parameters().GetString("path");
+  if (path.empty())
+    throw ParameterError("ssg.sensor.pcd_replay: set 'path' to a .pcd file or folder");
+  std::error_code ec;
+  files_.clear();
+  if (fs::is_directory(path, ec)) {
+    for (const auto& e : fs::directory_iterator(path, ec)) {
+      if (e.is_regular_file() && e.path().extension() == ".pcd")
+        files_.push_back(e.path().string());
+    }
+    std::sort(files_.begin(), files_.end());
+    if (files_.empty()) {
+      throw ParameterError("ssg.sensor.pcd_replay: no .pcd files in folder '" + path + "'");
+    }
+  } else {
+    files_.push_back(path);  // ReadPcd reports a missing file with its name
+  }
+  frames_.clear();
+  for (const auto& f : files_) frames_.push_back(perception::ReadPcd(f));
+  frame_id_ = parameters().GetString("frame_id");
+  loop_ = parameters().GetBool("loop");
+  exit_when_done_ = parameters().GetBool("exit_when_done");
+  wait_for_readers_ = static_cast<int>(parameters().GetInt("wait_for_readers"));
+  next_ = 0;
+  done_ = false;
+  shutdown_requested_ = false;
+  Info("replaying {} file(s) from '{}' at {} Hz{}", files_.size(), path,
+       parameters().GetDouble("rate_hz"), loop_ ? ", looping" : "");
+  DeclarePeriodic("replay", parameters().GetDouble("rate_hz"), [this] { Tick(); });
+}
+
+void PcdReplay::Tick() {
+  if (done_) {
+    // One period after the last frame, so that readers had the time to take it.
+    if (exit_when_done_ && !shutdown_requested_) {
+      shutdown_requested_ = true;
+      out_->WaitForAcks(5.0);
+      RequestShutdown(0, "replayed every file");
+    }
+    return;
+  }
+  if (out_->matched_readers() < wait_for_readers_) return;
+  perception::OrganizedCloud& f = frames_[next_];
+  ssg_msgs_PointCloud msg{};
+  dds::Borrow(msg.header.frame_id, frame_id_);
+  msg.width = f.width;
+  msg.height = f.height;
+  dds::Borrow(msg.xyz_m, f.xyz_m);
+  out_->Publish(msg);
+  if (++next_ < frames_.size()) return;
+  next_ = 0;
+  if (loop_) return;
+  done_ = true;
+  Info("published all {} file(s) once", frames_.size());
+}
+
+}  // namespace ssg::sensor
+
+SSG_REGISTER_PLUGINS(registry) { registry.Add<ssg::sensor::PcdReplay>("ssg.sensor.pcd_replay"); }
