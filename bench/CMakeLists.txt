@@ -7,3 +7,4 @@ add_executable(ssg_pubsub_bench
 target_link_libraries(ssg_pubsub_bench PRIVATE ssg::framework ssg::msgs benchmark::benchmark)
 target_compile_options(ssg_pubsub_bench PRIVATE -Wall -Wextra)
 add_subdirectory(perception)
+add_subdirectory(hand)

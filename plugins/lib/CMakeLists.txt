@@ -1,2 +1,3 @@
 # Shared libraries of the plugins: math and models with no transport in them.
+add_subdirectory(hand)
 add_subdirectory(perception)

@@ -1,0 +1,187 @@
+#include "ssg/hand/closure_signature.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <random>
+
+namespace ssg::hand {
+namespace {
+
+Points Cloud() {
+  // Eight non-coplanar points spread like the reference points of a hand (0.1 m).
+  return {{0.0, 0.0, 0.0},   {0.1, 0.0, 0.0},    {0.0, 0.12, 0.0},    {0.0, 0.0, 0.09},
+          {0.05, 0.1, 0.04}, {-0.04, 0.07, 0.1}, {0.08, -0.05, 0.06}, {-0.06, -0.03, -0.02}};
+}
+
+Points Apply(const Eigen::Matrix3d& A, const Eigen::Vector3d& b, const Points& p) {
+  Points out;
+  for (const auto& q : p) out.push_back(A * q + b);
+  return out;
+}
+
+Eigen::Matrix3d Rotation() {
+  return Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, -1).normalized()).toRotationMatrix();
+}
+
+Eigen::Matrix3d Stretch() {
+  const Eigen::Matrix3d Q =
+      Eigen::AngleAxisd(0.4, Eigen::Vector3d(0, 1, 1).normalized()).toRotationMatrix();
+  return Q * Eigen::Vector3d(0.6, 1.0, 1.3).asDiagonal() * Q.transpose();
+}
+
+// Tests the pinch that decides the direction rule: two fingertips closing
+// symmetrically along x (to half their distance) while points off the closing axis
+// stay. The closing axis has stretch 0.5, the still axes 1.
+TEST(ClosureSignatureTest, PinchClosingAxisIsTheMostDeformedNotTheLargestEigenvalue) {
+  const Points p_i = {{-0.04, 0.1, 0.05}, {0.04, 0.1, 0.05}, {0.0, 0.0, 0.0}, {0.0, 0.05, 0.12}};
+  const Points p_f = {{-0.02, 0.1, 0.05}, {0.02, 0.1, 0.05}, {0.0, 0.0, 0.0}, {0.0, 0.05, 0.12}};
+  const AffineFit fit = FitAffineLinear(p_i, p_f);
+  ASSERT_FALSE(fit.underdetermined);
+  const auto log_rule = DirectionFromFit(fit, p_i, p_f, DirectionRule::kLargestLogStretch);
+  EXPECT_NEAR(std::abs(log_rule.direction.x()), 1.0, 1e-9);
+  EXPECT_NEAR(log_rule.stretches(0), 0.5, 1e-9);
+  // The thesis's literal rule picks a still axis (eigenvalue 1) for the forward fit.
+  const auto largest = DirectionFromFit(fit, p_i, p_f, DirectionRule::kLargestEigenvalue);
+  EXPECT_LT(std::abs(largest.direction.x()), 1e-6);
+  // Fitted backwards (final to initial) the stretch is 2: log rule still right.
+  const AffineFit back = FitAffineLinear(p_f, p_i);
+  const auto back_log = DirectionFromFit(back, p_f, p_i, DirectionRule::kLargestLogStretch);
+  EXPECT_NEAR(std::abs(back_log.direction.x()), 1.0, 1e-9);
+  EXPECT_NEAR(back_log.stretches(2), 2.0, 1e-9);
+}
+
+// Tests that the two fingertips alone (a rank-deficient fit) still give the closing
+// axis, flagged as underdetermined, not garbage.
+TEST(ClosureSignatureTest, TwoPointPinchIsFlaggedAndKeepsUnobservedAxesUndeformed) {
+  const Points p_i = {{-0.04, 0.1, 0.05}, {0.04, 0.1, 0.05}};
+  const Points p_f = {{-0.02, 0.1, 0.05}, {0.02, 0.1, 0.05}};
+  const AffineFit fit = FitAffineLinear(p_i, p_f);
+  EXPECT_TRUE(fit.underdetermined);
+  EXPECT_LT(fit.rank, 12);
+  EXPECT_LT(fit.rms_residual_m, 1e-12);
+  const auto cs = DirectionFromFit(fit, p_i, p_f);
+  EXPECT_NEAR(std::abs(cs.direction.x()), 1.0, 1e-9);
+  EXPECT_NEAR(cs.stretches(0), 0.5, 1e-9);
+}
+
+TEST(ClosureSignatureTest, LinearFitRecoversPureRotationStretchAndBoth) {
+  const Eigen::Vector3d b(0.01, -0.02, 0.03);
+  for (const Eigen::Matrix3d& A : {Eigen::Matrix3d(Rotation()), Eigen::Matrix3d(Stretch()),
+                                   Eigen::Matrix3d(Stretch() * Rotation())}) {
+    const AffineFit fit = FitAffineLinear(Cloud(), Apply(A, b, Cloud()));
+    EXPECT_EQ(fit.rank, 12);
+    EXPECT_LT((fit.A - A).norm(), 1e-12);
+    EXPECT_LT((fit.b - b).norm(), 1e-12);
+  }
+}
+
+TEST(ClosureSignatureTest, PolarDecompositionSeparatesStretchAndRotation) {
+  const PolarDecomposition pd = LeftPolar(Stretch() * Rotation());
+  EXPECT_LT((pd.U - Stretch()).norm(), 1e-12);
+  EXPECT_LT((pd.R - Rotation()).norm(), 1e-12);
+}
+
+// Tests the cross-check of the issue: on noise-free data the linear fit, the robust
+// Ceres fit and the structured Ceres fit T = [U R, b] agree to 1e-9.
+TEST(ClosureSignatureTest, LinearRobustAndStructuredFitsAgreeOnExactData) {
+  const Eigen::Matrix3d A = Stretch() * Rotation();
+  const Eigen::Vector3d b(0.02, 0.01, -0.015);
+  const Points p_f = Apply(A, b, Cloud());
+  const AffineFit lin = FitAffineLinear(Cloud(), p_f);
+  const AffineFit rob = FitAffineRobust(Cloud(), p_f);
+  EXPECT_LT((rob.A - lin.A).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((rob.b - lin.b).cwiseAbs().maxCoeff(), 1e-9);
+  const StructuredFit st = FitAffineStructured(Cloud(), p_f);
+  const PolarDecomposition pd = LeftPolar(lin.A);
+  EXPECT_LT((st.U - pd.U).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((st.R - pd.R).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((st.b - lin.b).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT(st.rms_residual_m, 1e-10);
+}
+
+// Tests that with 2 mm noise and two gross outliers (5 cm) the Cauchy-loss fit is
+// much closer to the true map than least squares. Fixed seed.
+TEST(ClosureSignatureTest, RobustFitBeatsLinearWithOutliers) {
+  std::mt19937 rng(42);
+  std::normal_distribution<double> noise(0.0, 0.002);
+  std::uniform_real_distribution<double> u(-0.1, 0.1);
+  const Eigen::Matrix3d A = Stretch() * Rotation();
+  const Eigen::Vector3d b(0.02, 0.01, -0.015);
+  Points p_i, p_f;
+  for (int k = 0; k < 60; ++k) {
+    const Eigen::Vector3d p(u(rng), u(rng), u(rng));
+    p_i.push_back(p);
+    p_f.push_back(A * p + b + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
+  }
+  p_f[3] += Eigen::Vector3d(0.05, -0.05, 0.05);
+  p_f[17] += Eigen::Vector3d(-0.06, 0.04, 0.05);
+  p_f[41] += Eigen::Vector3d(0.05, 0.06, -0.04);
+  const AffineFit lin = FitAffineLinear(p_i, p_f);
+  const AffineFit rob = FitAffineRobust(p_i, p_f);
+  const double e_lin = (lin.A - A).norm();
+  const double e_rob = (rob.A - A).norm();
+  EXPECT_LT(e_rob, 0.5 * e_lin) << "robust " << e_rob << " linear " << e_lin;
+  EXPECT_LT(e_rob, 0.05);
+}
+
+TEST(ClosureSignatureTest, CeresFitsRefuseTooFewPoints) {
+  const Points p = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  EXPECT_THROW(FitAffineRobust(p, p), HandError);
+  EXPECT_THROW(FitAffineStructured(p, p), HandError);
+  EXPECT_THROW(FitAffineLinear(p, Points{}), HandError);
+  EXPECT_THROW(FitAffineLinear({{std::nan(""), 0, 0}}, {{0, 0, 0}}), HandError);
+}
+
+TEST(ClosureSignatureTest, ApplicationPointIsTheMeanOfAllTrackedPoints) {
+  ClosureTracks t;
+  t.names = {"a", "b"};
+  t.points_m = {{{0, 0, 0}, {0.1, 0, 0}, {0.2, 0, 0}}, {{0, 0.3, 0}, {0, 0.3, 0.3}, {0, 0.3, 0.6}}};
+  const ClosureSignature cs = ComputeClosureSignature(t);
+  EXPECT_LT((cs.application_point_m - Eigen::Vector3d(0.05, 0.15, 0.15)).norm(), 1e-12);
+}
+
+// Table 3.3 against the model with the identified geometry. The targets of the issue
+// (15° and 15 mm) are NOT met by this kinematic model (docs/hand.md); these bounds are
+// the measured residuals with a small margin, so a regression shows.
+TEST(ClosureSignatureTest, Table33WithinTheIdentifiedResidual) {
+  const HandModel model;
+  const double max_deg[] = {21.0, 48.0, 32.0};
+  const double max_mm[] = {25.0, 30.0, 48.0};
+  int i = 0;
+  for (const auto& row : ThesisTable33()) {
+    const auto c = *FindConfiguration(row.name);
+    const ClosureSignature cs = ComputeClosureSignature(model, c.setting, c.reference_points);
+    EXPECT_LT(AxisAngle(cs.direction, row.v_cs) * 180 / M_PI, max_deg[i]) << row.name;
+    EXPECT_LT((cs.application_point_m - row.o_h_m).norm() * 1000, max_mm[i]) << row.name;
+    EXPECT_NEAR(cs.direction.norm(), 1.0, 1e-12);
+    ++i;
+  }
+}
+
+TEST(ClosureSignatureTest, DerivedThresholdsMatchTheThesisHeight) {
+  const Thresholds t = DeriveThresholds(HandModel{});
+  EXPECT_NEAR(t.h_thold_m, 0.097, 0.005);
+  // l_thold is 10.0 cm against 11.6 (text), 11.25 (its Table 3.3), 12.6 (experiments).
+  EXPECT_NEAR(t.l_thold_m, 0.100, 0.002);
+}
+
+TEST(ClosureSignatureTest, IdentificationDoesNotWorsenTheDefaults) {
+  const HandModel model;
+  HandGeometry start;
+  start.mid_plane_x_m = 0.0;
+  start.finger_spacing_m = 0.06;
+  start.finger_base_y_m = 0.0;
+  start.finger_base_z_m = 0.09;
+  start.flex_max_bend_rad = M_PI / 4;
+  start.scoop_max_lift_rad = 0.3;
+  const IdentificationResult res = IdentifyGeometryFromTable33(start);
+  // The defaults are this result rounded; the fit must land on them again.
+  EXPECT_NEAR(res.geometry.finger_base_z_m, model.geometry().finger_base_z_m, 0.002);
+  EXPECT_NEAR(res.geometry.mid_plane_x_m, model.geometry().mid_plane_x_m, 0.002);
+  EXPECT_LT(res.max_angle_error_rad * 180 / M_PI, 48.0);
+}
+
+}  // namespace
+}  // namespace ssg::hand

@@ -1,0 +1,154 @@
+#include "ssg/hand/config_selector.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+namespace ssg::hand {
+namespace {
+
+struct Table41Row {
+  const char* object;
+  BoxSize box;  // w, l, h [m]
+  const char* config;
+};
+
+// Table 4.1; the Box and the Water Bottle were used in two poses (second pose: the
+// same box standing on another face, w <= l kept).
+const Table41Row kTable41[] = {
+    {"Apple", {0.075, 0.075, 0.063}, "C1"},
+    {"Banana", {0.035, 0.185, 0.033}, "C1"},
+    {"Box (flat)", {0.14, 0.18, 0.051}, "C1"},
+    {"Box (standing)", {0.051, 0.18, 0.14}, "C3"},
+    {"CBox", {0.065, 0.065, 0.057}, "C1"},
+    {"Red Box", {0.057, 0.126, 0.159}, "C3"},
+    {"Blue Box", {0.074, 0.153, 0.125}, "C3"},
+    {"Orange Box", {0.044, 0.225, 0.285}, "C3"},
+    {"Pasta Pack", {0.065, 0.114, 0.182}, "C2"},
+    {"Plastic Bottle", {0.09, 0.09, 0.342}, "C2"},
+    {"Spray Bottle", {0.05, 0.05, 0.185}, "C2"},
+    {"Candy Tube", {0.036, 0.036, 0.228}, "C2"},
+    {"Teddy Bear", {0.20, 0.22, 0.173}, "C3"},
+    {"Water Bottle (lying)", {0.072, 0.237, 0.072}, "C1"},
+    {"Water Bottle (standing)", {0.072, 0.072, 0.237}, "C2"},
+};
+
+// Note that the table lists the Banana as 18.5 × 3.5 with w > l; the selector wants
+// w <= l, so it is given as 3.5 × 18.5.
+TEST(ConfigSelectorTest, ThesisRuleGivesEveryTable41ObjectItsConfiguration) {
+  const ThesisSelector sel(HandModel{}, Thresholds{});
+  for (const auto& row : kTable41) {
+    EXPECT_EQ(sel.Select(row.box).config, row.config) << row.object;
+  }
+}
+
+TEST(ConfigSelectorTest, ThesisRuleApproachAndAlignmentFollowSection333) {
+  const ThesisSelector sel(HandModel{}, Thresholds{});
+  const Selection c1 = sel.Select({0.075, 0.075, 0.063});
+  EXPECT_EQ(c1.approach, ApproachAxis::kObjectX);
+  EXPECT_EQ(c1.aligned_with, 'w');
+  const Selection c2 = sel.Select({0.05, 0.05, 0.185});
+  EXPECT_EQ(c2.approach, ApproachAxis::kObjectY);
+  EXPECT_EQ(c2.aligned_with, 'h');
+  const Selection c3 = sel.Select({0.057, 0.126, 0.159});
+  EXPECT_EQ(c3.aligned_with, 'l');
+  // α is the tilt that brings v_CS onto the side: after it the projection is aligned.
+  for (const Selection& s : {c1, c3}) {
+    const double a = std::atan2(s.closure_direction.z(), s.closure_direction.y());
+    EXPECT_NEAR(std::sin(a - s.alpha_rad), 0.0, 1e-12);
+  }
+  // Q_DC is the distance of eq. 3.2.5.
+  EXPECT_NEAR(c1.q_dc_m, (c1.cm_in_hand_m - c1.closure_point_m).norm(), 1e-15);
+  EXPECT_NEAR(c1.cm_in_hand_m.z(), 0.0315, 1e-15);
+  // The CM is on the scoop, as close to o_h as that allows.
+  EXPECT_LE(c1.cm_in_hand_m.y(), HandModel{}.geometry().scoop_length_m + 1e-12);
+}
+
+// Tests that the thresholds decide exactly at the values: h = h_thold is no longer C1.
+TEST(ConfigSelectorTest, ThresholdsAreStrict) {
+  const ThesisSelector sel(HandModel{}, Thresholds{0.097, 0.116});
+  EXPECT_EQ(sel.Select({0.05, 0.2, 0.0969}).config, "C1");
+  EXPECT_EQ(sel.Select({0.05, 0.116, 0.097}).config, "C2");
+  EXPECT_EQ(sel.Select({0.05, 0.1161, 0.097}).config, "C3");
+}
+
+TEST(ConfigSelectorTest, BadBoxesAreRefusedWithTheReason) {
+  const ThesisSelector sel(HandModel{}, Thresholds{});
+  auto message = [&](const BoxSize& b) {
+    try {
+      sel.Select(b);
+    } catch (const HandError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(message({0.2, 0.1, 0.1}).find("larger than l"), std::string::npos);
+  EXPECT_NE(message({std::nan(""), 0.1, 0.1}).find("side w"), std::string::npos);
+  EXPECT_NE(message({0.1, 0.1, -0.1}).find("side h"), std::string::npos);
+  EXPECT_NE(message({0.1, 0.1, 0.0}).find("(0, 2]"), std::string::npos);
+  EXPECT_THROW(ThesisSelector(HandModel{}, Thresholds{-1.0, 0.1}), HandError);
+}
+
+TEST(ConfigSelectorTest, ClosureSignatureSelectorSearchesTheGrid) {
+  const ClosureSignatureSelector sel(HandModel{}, SettingGrid{});
+  EXPECT_EQ(sel.candidate_count(), 3u + 13u * 13u - 3u);
+  EXPECT_TRUE(sel.spec().searches_custom_settings);
+}
+
+// Tests the feasibility rules: a box taller than the finger bases cannot be grasped
+// from the top (the open fingers would go through it), a flat one not from the side
+// (the fingers close above it).
+TEST(ConfigSelectorTest, ClosureSignatureSelectorDiscardsInfeasibleSettings) {
+  const ClosureSignatureSelector sel(HandModel{}, SettingGrid{});
+  const HandModel model;
+  for (const auto& e : sel.EvaluateAll({0.03, 0.03, 0.2})) {
+    if (e.feasible) {
+      EXPECT_EQ(e.selection.approach, ApproachAxis::kObjectY) << e.selection.config;
+    }
+  }
+  for (const auto& e : sel.EvaluateAll({0.05, 0.15, 0.03})) {
+    if (e.feasible) {
+      EXPECT_EQ(e.selection.approach, ApproachAxis::kObjectX) << e.selection.config;
+    }
+  }
+  const Selection flat = sel.Select({0.05, 0.15, 0.03});
+  EXPECT_EQ(flat.approach, ApproachAxis::kObjectX);
+  const Selection tall = sel.Select({0.03, 0.03, 0.2});
+  EXPECT_EQ(tall.approach, ApproachAxis::kObjectY);
+  // The chosen one minimises Q_DC among the feasible.
+  for (const auto& e : sel.EvaluateAll({0.03, 0.03, 0.2})) {
+    if (e.feasible) {
+      EXPECT_GE(e.selection.q_dc_m, tall.q_dc_m - 1e-3);
+    }
+  }
+  EXPECT_THROW(sel.Select({1.5, 1.5, 1.5}), HandError);
+  // Wider than the opening between the open fingers (spacing - thickness) from the side,
+  // taller than the finger bases from the top: nothing is feasible.
+  EXPECT_THROW(sel.Select({0.06, 0.06, 0.2}), HandError);
+}
+
+// Tests that a custom setting whose CS runs across the approach (along {H} x) is
+// reported as aligned with the other side on the table, with no tilt.
+TEST(ConfigSelectorTest, CrossApproachClosureSignatureNeedsNoTilt) {
+  const HandModel model;
+  ClosureSignature cs;
+  cs.direction = Eigen::Vector3d(0.99, -0.1, 0.1).normalized();
+  cs.application_point_m = Eigen::Vector3d(0.03, 0.09, 0.12);
+  const Selection s = Describe(model, "custom", {M_PI / 2, -M_PI / 2}, cs, {0.05, 0.1, 0.2});
+  EXPECT_EQ(s.aligned_with, 'w');
+  EXPECT_EQ(s.alpha_rad, 0.0);
+}
+
+// Tests the soft-finger allowance: the rigid model refuses the 9 cm Plastic Bottle
+// (wider than the 4.15 cm opening), a 2.5 cm yield per finger takes it from the side.
+TEST(ConfigSelectorTest, FingerYieldWidensTheOpening) {
+  const BoxSize bottle{0.09, 0.09, 0.342};
+  EXPECT_THROW(ClosureSignatureSelector(HandModel{}, SettingGrid{}).Select(bottle), HandError);
+  const Selection s = ClosureSignatureSelector(HandModel{}, SettingGrid{}, 0.025).Select(bottle);
+  EXPECT_EQ(s.approach, ApproachAxis::kObjectY);
+  EXPECT_THROW(ClosureSignatureSelector(HandModel{}, SettingGrid{}, -0.01), HandError);
+}
+
+}  // namespace
+}  // namespace ssg::hand

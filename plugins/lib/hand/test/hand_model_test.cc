@@ -1,0 +1,84 @@
+#include "ssg/hand/hand_model.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace ssg::hand {
+namespace {
+
+TEST(HandModelTest, StraightFingerHasTheLengthOfTable31) {
+  const HandModel model;
+  // 4 rigid modules of 23 mm and 3 flexible of 17.5 mm: 144.5 mm against the 144 mm of Table 3.1.
+  EXPECT_NEAR(model.geometry().FingerLength(), 0.1445, 1e-12);
+  const FingerPose open = model.Finger(Side::kLeft, 0.3, 0.0);
+  EXPECT_NEAR((open.tip_m - model.FingerBase(Side::kLeft)).norm(), 0.1445, 1e-12);
+  EXPECT_NEAR((open.tip_m - model.FingerBase(Side::kLeft)).normalized().y(), 1.0, 1e-12);
+}
+
+// Tests that bending keeps every module's length (arcs have their arc length) and
+// moves the tip along the bend direction of the dovetail angle.
+TEST(HandModelTest, BendingPreservesModuleLengthsAndFollowsTheDovetailAngle) {
+  const HandModel model;
+  const HandGeometry& g = model.geometry();
+  const double theta = M_PI / 2;
+  const FingerPose closed = model.Finger(Side::kLeft, theta, 1.0);
+  ASSERT_EQ(closed.nodes_m.size(), 8u);
+  for (size_t k = 1; k < closed.nodes_m.size(); k += 2) {
+    EXPECT_NEAR((closed.nodes_m[k] - closed.nodes_m[k - 1]).norm(), g.rigid_length_m, 1e-12);
+  }
+  // A chord of an arc of angle β and length L is 2 L sin(β/2)/β.
+  const double beta = g.flex_max_bend_rad;
+  const double chord = 2 * g.flex_length_m * std::sin(beta / 2) / beta;
+  EXPECT_NEAR((closed.nodes_m[2] - closed.nodes_m[1]).norm(), chord, 1e-12);
+  // θ = π/2 bends the left finger towards +x, in the plane z = base z.
+  const Eigen::Vector3d d = closed.tip_m - model.FingerBase(Side::kLeft);
+  EXPECT_GT(d.x(), 0.03);
+  EXPECT_NEAR(d.z(), 0.0, 1e-12);
+  EXPECT_NEAR(HandModel::BendDirection(0.0).z(), -1.0, 1e-15);
+}
+
+TEST(HandModelTest, ClosureWindsTheScoopOnlyAfterTheFingers) {
+  const HandModel model;
+  const ClosureState mid = model.FreeClosure(0.25);
+  EXPECT_NEAR(mid.left, 0.5, 1e-12);
+  EXPECT_EQ(mid.scoop, 0.0);
+  const ClosureState late = model.FreeClosure(0.75);
+  EXPECT_EQ(late.left, 1.0);
+  EXPECT_NEAR(late.scoop, 0.5, 1e-12);
+}
+
+TEST(HandModelTest, TrackClosureStartsOpenAndEndsClosed) {
+  const HandModel model;
+  const auto c1 = *FindConfiguration("C1");
+  const ClosureTracks tracks = model.TrackClosure(c1.setting, c1.reference_points, 11);
+  ASSERT_EQ(tracks.points_m.size(), 3u);
+  EXPECT_EQ(tracks.names[0], "left_tip");
+  ASSERT_EQ(tracks.points_m[0].size(), 11u);
+  EXPECT_NEAR((tracks.points_m[0].front() - model.Finger(Side::kLeft, 0, 0).tip_m).norm(), 0,
+              1e-12);
+  EXPECT_NEAR((tracks.points_m[0].back() - model.Finger(Side::kLeft, 0, 1).tip_m).norm(), 0, 1e-12);
+}
+
+TEST(HandModelTest, InvalidGeometryIsRefusedWithTheFieldName) {
+  HandGeometry g;
+  g.finger_spacing_m = -0.01;
+  try {
+    HandModel model(g);
+    FAIL() << "a negative spacing was accepted";
+  } catch (const HandError& e) {
+    EXPECT_NE(std::string(e.what()).find("finger_spacing_m"), std::string::npos) << e.what();
+  }
+  g = HandGeometry{};
+  g.flex_max_bend_rad = std::nan("");
+  EXPECT_THROW(HandModel{g}, HandError);
+}
+
+TEST(HandModelTest, NonFiniteSettingIsRefused) {
+  const HandModel model;
+  EXPECT_THROW(model.TrackClosure({std::nan(""), 0.0}, DefaultReferencePoints()), HandError);
+  EXPECT_THROW(model.TrackClosure({0.0, 0.0}, DefaultReferencePoints(), 1), HandError);
+}
+
+}  // namespace
+}  // namespace ssg::hand

@@ -1,0 +1,69 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "../../common/selector_test_support.h"
+
+namespace ssg::selector {
+namespace {
+
+using testing::Box;
+
+PluginLoader& Loader() {
+  static PluginLoader* loader = [] {
+    auto* l = new PluginLoader(std::vector<std::string>{});
+    l->Load(SSG_SELECTOR_PLUGIN);
+    return l;
+  }();
+  return *loader;
+}
+
+std::unique_ptr<Component> Make() { return Loader().Find("ssg.selector.thesis").factory(); }
+
+TEST(ThesisSelectorPluginTest, IsAConfigSelectorWithDocumentedParameters) {
+  const auto& d = Loader().Find("ssg.selector.thesis");
+  EXPECT_EQ(d.kind, PluginKind::kConfigSelector);
+  auto c = Make();
+  EXPECT_DOUBLE_EQ(c->parameters().GetDouble("h_thold_m"), 0.097);
+  EXPECT_DOUBLE_EQ(c->parameters().GetDouble("l_thold_m"), 0.116);
+  EXPECT_THROW(c->mutable_parameters().Set("h_thold_m", -1.0), ParameterError);
+  EXPECT_THROW(c->mutable_parameters().Set("thresholds", std::string("magic")), ParameterError);
+}
+
+// Tests the plugin over DDS: the Apple gets C1 approached along its x, the Red Box C3
+// approached along its y; the NaN box, the w > l box and the empty detection are
+// logged and skipped without stopping the process.
+TEST(ThesisSelectorPluginTest, PublishesTheThesisConfigurationsAndSkipsBadObjects) {
+  const auto got =
+      testing::RunSelector(Make(), "ssg.selector.thesis",
+                           {{},
+                            {Box(1, 0.075, 0.075, 0.063), Box(2, std::nan(""), 0.1, 0.1),
+                             Box(3, 0.057, 0.126, 0.159), Box(4, 0.2, 0.1, 0.1)}},
+                           2);
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0].object_id, 1u);
+  EXPECT_EQ(got[0].name, "C1");
+  EXPECT_EQ(got[0].frame_id, "base");
+  EXPECT_NEAR(got[0].approach_axis.x, 1.0, 1e-12);
+  EXPECT_NEAR(got[0].theta_left_rad, 0.0, 1e-12);
+  EXPECT_EQ(got[1].object_id, 3u);
+  EXPECT_EQ(got[1].name, "C3");
+  EXPECT_NEAR(got[1].theta_left_rad, M_PI / 2, 1e-12);
+  EXPECT_NEAR(got[1].theta_right_rad, -M_PI / 2, 1e-12);
+  EXPECT_NEAR(got[1].approach_axis.y, 1.0, 1e-12);
+  const auto& v = got[1].closure_direction;
+  EXPECT_NEAR(std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z), 1.0, 1e-12);
+}
+
+TEST(ThesisSelectorPluginTest, DerivedThresholdsComeFromTheHandModel) {
+  auto c = Make();
+  c->mutable_parameters().Set("thresholds", std::string("derived"));
+  // h = 0.098 m is above the thesis's 9.7 cm but below the model's derived 9.9 cm.
+  const auto got =
+      testing::RunSelector(std::move(c), "ssg.selector.thesis", {{Box(7, 0.05, 0.2, 0.098)}}, 1);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].name, "C1");
+}
+
+}  // namespace
+}  // namespace ssg::selector
