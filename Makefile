@@ -14,7 +14,7 @@ build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
 run: build
-	@$(BUILD_DIR)/bin/ssg run deployments/demo_two_process.yaml
+	@$(BUILD_DIR)/bin/ssg run deployments/perception_demo.yaml
 
 test: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 300

@@ -5,8 +5,10 @@ gtest_discover_tests(msgs_json_test DISCOVERY_TIMEOUT 30)
 
 add_executable(cli_test cli_test.cc)
 target_link_libraries(cli_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
-target_compile_definitions(cli_test PRIVATE SSG_BIN="$<TARGET_FILE:ssg>" SSG_VERSION="${PROJECT_VERSION}")
-add_dependencies(cli_test ssg ssg_plugin_sequence_source ssg_plugin_sequence_checker ssg_plugin_relay)
+target_compile_definitions(cli_test PRIVATE SSG_BIN="$<TARGET_FILE:ssg>" SSG_VERSION="${PROJECT_VERSION}"
+  SSG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(cli_test ssg ssg_plugin_sequence_source ssg_plugin_sequence_checker ssg_plugin_relay
+  ssg_plugin_object_logger ssg_plugin_sim_depth ssg_plugin_tabletop)
 gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 
 # The installable SDK: install, build a plugin out of tree, load it (tests/sdk/).

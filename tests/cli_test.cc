@@ -263,6 +263,22 @@ TEST(CliTest, EchoAndTopicsSeeALiveStream) {
   EXPECT_EQ(WaitExit(src, 10), 0);
 }
 
+// Tests the perception demo end to end: the simulated camera in one process, the
+// segmenter and logger in another; every printed frame has the scene's three objects.
+TEST(CliTest, PerceptionDemoFindsTheThreeObjects) {
+  std::string out = Dir() + "/perception.txt";
+  std::string cmd = "cd " SSG_SOURCE_DIR " && timeout -s KILL 60 " SSG_BIN
+                    " run deployments/perception_demo.yaml --domain " + std::to_string(Domain()) + " > " + out + " 2>&1";
+  int rc = std::system(cmd.c_str());
+  std::string text = Slurp(out);
+  ASSERT_TRUE(WIFEXITED(rc)) << text;
+  EXPECT_EQ(WEXITSTATUS(rc), 0) << text;
+  EXPECT_NE(text.find("10 frame(s), 3 to 3 objects per frame"), std::string::npos) << text;
+  // The box of data/scenes/three_objects.yaml: at (0.75, -0.20), yaw 0.3 rad = 17.2 deg.
+  EXPECT_NE(text.find("at x 0.75"), std::string::npos) << text;
+  EXPECT_NE(text.find("finished (ends_run) and the others were stopped"), std::string::npos) << text;
+}
+
 TEST(CliTest, EchoOfAnAbsentTopicTimesOutWithAMessage) {
   Result r = Ssg("echo " + Topic("nobody") + " --domain " + std::to_string(Domain()) + " --timeout 1");
   EXPECT_EQ(r.code, 1);

@@ -106,6 +106,7 @@ int Run(const std::string& file, const std::string& process, const std::string& 
     }
     c.restart = p.restart;
     c.max_restarts = p.max_restarts;
+    c.ends_run = p.ends_run;
     children.push_back(std::move(c));
   }
   if (children.empty()) {

@@ -253,7 +253,7 @@ class Parser {
   ProcessSpec Process(const YAML::Node& n) {
     ProcessSpec p;
     p.where = At(n);
-    if (!Map(n, "a process", {"name", "host", "restart", "max_restarts", "clock", "run_for_s", "components"})) {
+    if (!Map(n, "a process", {"name", "host", "restart", "max_restarts", "clock", "run_for_s", "ends_run", "components"})) {
       return p;
     }
     if (!n["name"]) Problem(n, "process has no 'name'");
@@ -273,6 +273,9 @@ class Parser {
     }
     if (n["run_for_s"]) {
       if (auto v = Number(n["run_for_s"], "run_for_s (0 = until stopped)", 0, 1e7)) p.run_for_s = *v;
+    }
+    if (n["ends_run"]) {
+      if (auto b = Bool(n["ends_run"], "ends_run")) p.ends_run = *b;
     }
     const auto& comps = n["components"];
     if (!comps) {

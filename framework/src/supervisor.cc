@@ -493,9 +493,13 @@ class Supervisor {
 
     if (!failure_recorded_ && !interrupted_) {
       result_.exit_code = 0;
-      result_.reason = procs_.size() == 1 ? "the process exited with code 0"
-                                          : "all " + std::to_string(procs_.size()) +
-                                                " processes exited with code 0";
+      if (!ended_by_.empty()) {
+        result_.reason = "process '" + ended_by_ + "' finished (ends_run) and the others were stopped";
+      } else {
+        result_.reason = procs_.size() == 1 ? "the process exited with code 0"
+                                            : "all " + std::to_string(procs_.size()) +
+                                                  " processes exited with code 0";
+      }
     }
     return result_;
   }
@@ -670,7 +674,14 @@ class Supervisor {
       p->restart_at = now + ToDuration(spec.restart_delay_s);
       return;
     }
-    if (!failed) return;  // done for good; the others keep running
+    if (!failed) {
+      // Done for good; the others keep running unless this one ends the run.
+      if (spec.ends_run && ended_by_.empty()) {
+        ended_by_ = spec.name;
+        BeginStop(now);
+      }
+      return;
+    }
     std::string reason = "process '" + spec.name + "' ";
     if (p->term_signal != 0) {
       reason +=
@@ -805,6 +816,7 @@ class Supervisor {
   std::string line_;  // reused for every emitted line
 
   bool stopping_ = false;
+  std::string ended_by_;  // the ends_run child that finished, if any
   bool stop_kill_sent_ = false;
   Clock::time_point stop_kill_at_;
   bool failure_recorded_ = false;

@@ -218,6 +218,23 @@ TEST(Supervise, SuccessOfOneLeavesTheOthersRunning) {
   EXPECT_EQ(io.out.Text(), "[slow] done\n");
 }
 
+// Tests that the clean end of an ends_run child (a demo's final consumer) stops the
+// others, and that the run then counts as a success.
+TEST(Supervise, EndsRunChildStopsTheOthers) {
+  Captured io;
+  ChildSpec consumer = Sh("consumer", "sleep 0.2; echo got all");
+  consumer.ends_run = true;
+  const auto start = Clock::now();
+  const SupervisorResult r = Supervise(
+      {consumer, Sh("producer", "trap 'echo stopping; exit 0' TERM; sleep 30 & wait")},
+      io.Options(3.0));
+  EXPECT_EQ(r.exit_code, 0) << r.reason;
+  EXPECT_EQ(r.exit_codes.at("producer"), 0);
+  EXPECT_NE(r.reason.find("process 'consumer' finished (ends_run)"), std::string::npos) << r.reason;
+  EXPECT_LT(SecondsSince(start), 2.0);
+  EXPECT_NE(io.out.Text().find("[producer] stopping"), std::string::npos) << io.out.Text();
+}
+
 TEST(Supervise, OnFailureRestartsExactlyMaxRestartsTimes) {
   TempDir dir;
   const std::string runs = dir.File("runs");

@@ -1,3 +1,4 @@
 add_subdirectory(sequence_source)
 add_subdirectory(sequence_checker)
 add_subdirectory(relay)
+add_subdirectory(object_logger)

@@ -61,6 +61,7 @@ struct ProcessSpec {
   int max_restarts = 3;
   Clock::Source clock = Clock::Source::kWall;
   double run_for_s = 0.0;
+  bool ends_run = false;  ///< its clean end stops the other processes
   std::vector<ComponentSpec> components;
   SourceLocation where;
 };

@@ -18,6 +18,9 @@ struct ChildSpec {
   RestartPolicy restart = RestartPolicy::kNever;
   int max_restarts = 3;                      ///< for kOnFailure / kAlways
   double restart_delay_s = 0.5;              ///< pause before a restart
+  /// When this child ends for good with 0, the others are stopped (SIGTERM) and the
+  /// run ends with 0 if they stop cleanly: the final consumer of a demo or a test.
+  bool ends_run = false;
 };
 
 struct SupervisorOptions {
