@@ -66,32 +66,32 @@ void Component::AddPort(std::unique_ptr<PortBase> port) {
   ports_.push_back(std::move(port));
 }
 
-void Component::DeclareDouble(const std::string& name, double def, std::optional<double> min,
-                              std::optional<double> max, const std::string& unit,
-                              const std::string& description) {
+namespace {
+ParamSpec NumberSpec(const std::string& name, ParamType type, ParamValue def,
+                     std::optional<double> min, std::optional<double> max,
+                     const std::string& unit, const std::string& description) {
   ParamSpec s;
   s.name = name;
-  s.type = ParamType::kDouble;
-  s.default_value = def;
+  s.type = type;
+  s.default_value = std::move(def);
   s.min = min;
   s.max = max;
   s.unit = unit;
   s.description = description;
-  params_.Declare(std::move(s));
+  return s;
+}
+}  // namespace
+
+void Component::DeclareDouble(const std::string& name, double def, std::optional<double> min,
+                              std::optional<double> max, const std::string& unit,
+                              const std::string& description) {
+  params_.Declare(NumberSpec(name, ParamType::kDouble, def, min, max, unit, description));
 }
 
 void Component::DeclareInt(const std::string& name, int64_t def, std::optional<double> min,
                            std::optional<double> max, const std::string& unit,
                            const std::string& description) {
-  ParamSpec s;
-  s.name = name;
-  s.type = ParamType::kInt;
-  s.default_value = def;
-  s.min = min;
-  s.max = max;
-  s.unit = unit;
-  s.description = description;
-  params_.Declare(std::move(s));
+  params_.Declare(NumberSpec(name, ParamType::kInt, def, min, max, unit, description));
 }
 
 void Component::DeclareBool(const std::string& name, bool def, const std::string& description) {
