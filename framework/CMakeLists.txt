@@ -46,6 +46,17 @@ target_link_libraries(ssg PRIVATE ssg::framework ssg::msgs CLI11::CLI11
 target_compile_options(ssg PRIVATE -Wall -Wextra)
 install(TARGETS ssg RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+# Test support for plugin tests (header only), in tree and for out-of-tree plugins.
+add_library(ssg_test_support INTERFACE)
+add_library(ssg::test_support ALIAS ssg_test_support)
+target_include_directories(ssg_test_support INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/testing/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(ssg_test_support INTERFACE ssg::framework)
+set_target_properties(ssg_test_support PROPERTIES EXPORT_NAME test_support)
+install(TARGETS ssg_test_support EXPORT ssgTargets)
+install(DIRECTORY testing/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
 if(SSG_BUILD_TESTS)
   add_subdirectory(test)
 endif()

@@ -11,7 +11,7 @@ set_target_properties(ssg_test_no_entry PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${te
 
 function(ssg_framework_test name)
   add_executable(${name} ${name}.cc)
-  target_link_libraries(${name} PRIVATE ssg::framework GTest::gtest_main ${ARGN})
+  target_link_libraries(${name} PRIVATE ssg::framework ssg::test_support GTest::gtest_main ${ARGN})
   target_compile_definitions(${name} PRIVATE
     SSG_PLUGIN_DIR="${SSG_PLUGIN_BUILD_DIR}"
     SSG_FAULTY_PLUGIN="$<TARGET_FILE:ssg_plugin_test_faulty>"

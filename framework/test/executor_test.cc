@@ -1,6 +1,8 @@
 #include "ssg/framework/executor.h"
 
 #include <gtest/gtest.h>
+
+#include "ssg/test_support/plugin_test.h"
 #include <unistd.h>
 
 #include <thread>
@@ -10,8 +12,7 @@
 namespace ssg {
 namespace {
 
-// A private domain per test process, so parallel tests never see each other's samples.
-uint32_t TestDomain() { return 1 + static_cast<uint32_t>(getpid()) % 200; }
+using test_support::TestDomain;
 
 PluginLoader& Loader() {
   static PluginLoader* loader = [] {
@@ -35,10 +36,7 @@ Executor::Options Opts(double run_for_s = 10.0) {
   return o;
 }
 
-std::string UniqueTopic(const std::string& base) {
-  return "test/" + std::to_string(getpid()) + "/" +
-         testing::UnitTest::GetInstance()->current_test_info()->name() + "/" + base;
-}
+using test_support::UniqueTopic;
 
 // Tests that samples pass from a source through a relay to a checker in one process,
 // every one in order: the checker stops the process with 0 only if all 50 arrived.

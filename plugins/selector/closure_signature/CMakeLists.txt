@@ -5,7 +5,7 @@ ssg_add_plugin(selector_closure_signature
 if(SSG_BUILD_TESTS)
   add_executable(selector_closure_signature_test test/closure_signature_selector_test.cc)
   target_link_libraries(selector_closure_signature_test PRIVATE
-    ssg::framework ssg::msgs GTest::gtest_main)
+    ssg::framework ssg::msgs ssg::test_support GTest::gtest_main)
   target_compile_definitions(selector_closure_signature_test PRIVATE
     SSG_SELECTOR_PLUGIN="$<TARGET_FILE:ssg_plugin_selector_closure_signature>")
   add_dependencies(selector_closure_signature_test ssg_plugin_selector_closure_signature)

@@ -11,18 +11,14 @@
 #include <vector>
 
 #include "ssg/framework/executor.h"
+#include "ssg/test_support/plugin_test.h"
 #include "ssg/framework/plugin_loader.h"
 #include "ssg/msgs/types.h"
 
 namespace ssg::selector::testing {
 
-// A private domain per test process, so parallel tests never see each other's samples.
-inline uint32_t TestDomain() { return 1 + static_cast<uint32_t>(getpid()) % 200; }
-
-inline std::string UniqueTopic(const std::string& base) {
-  return "test/" + std::to_string(getpid()) + "/" +
-         ::testing::UnitTest::GetInstance()->current_test_info()->name() + "/" + base;
-}
+using ::ssg::test_support::TestDomain;
+using ::ssg::test_support::UniqueTopic;
 
 inline ssg_msgs_OrientedBox Box(uint32_t id, double w, double l, double h) {
   ssg_msgs_OrientedBox b{};

@@ -1,5 +1,5 @@
 add_executable(tabletop_plugin_test tabletop_plugin_test.cc)
-target_link_libraries(tabletop_plugin_test PRIVATE ssg::framework ssg::msgs ssg::perception GTest::gtest_main)
+target_link_libraries(tabletop_plugin_test PRIVATE ssg::framework ssg::msgs ssg::perception ssg::test_support GTest::gtest_main)
 target_compile_definitions(tabletop_plugin_test PRIVATE
   SSG_TABLETOP_PLUGIN="$<TARGET_FILE:ssg_plugin_tabletop>"
   SSG_SIM_DEPTH_PLUGIN="$<TARGET_FILE:ssg_plugin_sim_depth>"

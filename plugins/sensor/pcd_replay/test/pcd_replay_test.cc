@@ -1,4 +1,6 @@
 #include <gtest/gtest.h>
+
+#include "ssg/test_support/plugin_test.h"
 #include <unistd.h>
 
 #include <filesystem>
@@ -12,12 +14,9 @@
 namespace ssg {
 namespace {
 
-uint32_t TestDomain() { return 1 + static_cast<uint32_t>(getpid()) % 200; }
+using test_support::TestDomain;
 
-std::string UniqueTopic(const std::string& base) {
-  return "test/" + std::to_string(getpid()) + "/" +
-         testing::UnitTest::GetInstance()->current_test_info()->name() + "/" + base;
-}
+using test_support::UniqueTopic;
 
 std::unique_ptr<Component> MakeReplay() {
   static PluginLoader* loader = [] {

@@ -1,4 +1,6 @@
 #include <gtest/gtest.h>
+
+#include "ssg/test_support/plugin_test.h"
 #include <unistd.h>
 
 #include "ssg/framework/executor.h"
@@ -9,12 +11,9 @@
 namespace ssg {
 namespace {
 
-uint32_t TestDomain() { return 1 + static_cast<uint32_t>(getpid()) % 200; }
+using test_support::TestDomain;
 
-std::string UniqueTopic(const std::string& base) {
-  return "test/" + std::to_string(getpid()) + "/" +
-         testing::UnitTest::GetInstance()->current_test_info()->name() + "/" + base;
-}
+using test_support::UniqueTopic;
 
 PluginLoader& Loader() {
   static PluginLoader* loader = [] {
