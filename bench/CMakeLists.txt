@@ -8,3 +8,4 @@ target_link_libraries(ssg_pubsub_bench PRIVATE ssg::framework ssg::msgs benchmar
 target_compile_options(ssg_pubsub_bench PRIVATE -Wall -Wextra)
 add_subdirectory(perception)
 add_subdirectory(hand)
+add_subdirectory(arm)

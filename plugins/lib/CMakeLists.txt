@@ -1,3 +1,4 @@
 # Shared libraries of the plugins: math and models with no transport in them.
 add_subdirectory(hand)
 add_subdirectory(perception)
+add_subdirectory(arm)

@@ -1,0 +1,23 @@
+#pragma once
+
+#include <vector>
+
+#include "ssg/arm/robot_model.h"
+
+namespace ssg::arm {
+
+/// The gripper's collision shapes in its frame {H} (origin on the palm face at the scoop
+/// hinge, y along the approach, z normal to the scoop towards the fingers): the wrist box
+/// behind the palm face and the scoop plate in front of it. This is the one place the
+/// planner's gripper geometry comes from; the numbers are those of
+/// ssg::hand::HandGeometry when the hand library is built, else Table 3.1's.
+std::vector<Shape> GripperShapes();
+
+/// [m] depth of the wrist behind the palm face, along -y of {H}: the URDF's
+/// ssg_hand_joint must place {H} this far past the adapter (checked by a test).
+double GripperWristDepth();
+/// [m] x in {H} of the hand's centre plane (the fingers' mid-plane, docs/hand.md): the
+/// wrist and the scoop are centred on it, and so is the flange axis.
+double GripperMidPlaneX();
+
+}  // namespace ssg::arm

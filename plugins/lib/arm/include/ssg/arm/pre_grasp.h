@@ -1,0 +1,65 @@
+#pragma once
+
+#include <Eigen/Geometry>
+#include <functional>
+#include <string>
+
+#include "ssg/arm/inverse_kinematics.h"
+#include "ssg/arm/robot_model.h"
+
+namespace ssg::arm {
+
+/// An object's oriented bounding box in {base}: x along the shorter side w, y along the
+/// longer side l on the table, z normal to the table (ssg::msgs::OrientedBox).
+struct ObjectBox {
+  Eigen::Isometry3d X_base_object = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d size_m = Eigen::Vector3d::Zero();  ///< (w, l, h) along box x, y, z
+};
+
+/// Throws ArmError unless every value is finite, the sides are in (0, 2] m and the
+/// rotation is orthonormal.
+void ValidateObjectBox(const ObjectBox& box, const std::string& what);
+
+/// The object axis the scoop slides along (section 3.3.2): x for C1, y for C2 and C3.
+enum class ApproachAxis { kObjectX, kObjectY };
+/// "C1" -> kObjectX; "C2", "C3" -> kObjectY; anything else throws ArmError.
+ApproachAxis ApproachAxisForConfig(const std::string& config);
+
+/// The thesis's direction (from the object's -x or -y side) or the opposite one.
+enum class ApproachSide { kPrimary, kOpposite };
+const char* ToString(ApproachSide side);  ///< "primary", "opposite"
+
+/// The rotation from the thesis's tool frame {T} (z along the approach, out of the
+/// flange; y normal to the scoop, away from the fingers) to {H}: R_TH = R_x(π/2).
+Eigen::Matrix3d R_ToolHand();
+
+/// X_base_H of the pre-grasp, section 3.3.2: in the object frame, C1 puts {T} at
+/// [-(x_box/2 + 0.1), 0, 0.05] with R = R_z(-π/2) R_x(-π/2) (eqs. 3.3.1, 3.3.2), C2/C3 at
+/// [0, -(y_box/2 + 0.1), 0.05] with R = R_x(-π/2) (eqs. 3.3.3, 3.3.4); {H} = {T} R_TH.
+/// kOpposite mirrors the offset along the same axis and turns the hand by π about the
+/// object's z, so that it still faces the object.
+Eigen::Isometry3d PreGraspPose(ApproachAxis axis, const ObjectBox& box, ApproachSide side);
+
+enum class PreGraspFailure { kNone, kUnreachable, kInCollision, kNoIk };
+/// "", "unreachable", "in_collision", "no_ik".
+const char* ToString(PreGraspFailure failure);
+
+struct PreGraspResult {
+  bool success = false;
+  /// When both sides failed: kInCollision if IK found only colliding solutions for some
+  /// side, else kNoIk if a side was within reach, else kUnreachable.
+  PreGraspFailure failure = PreGraspFailure::kNone;
+  ApproachSide side = ApproachSide::kPrimary;  ///< the side used
+  Eigen::Isometry3d X_base_hand = Eigen::Isometry3d::Identity();
+  JointVector q = JointVector::Zero();
+  IkResult ik;
+  std::string detail;  ///< what was tried, for logs and the task status
+};
+
+/// Solves the pre-grasp of section 3.3.2 with the thesis's fallback: the primary side,
+/// then the opposite one. `collision_free` judges each IK solution (null: all accepted).
+PreGraspResult SolvePreGrasp(const RobotModel& model, ApproachAxis axis, const ObjectBox& box,
+                             const std::function<bool(const JointVector&)>& collision_free,
+                             const IkOptions& options = {});
+
+}  // namespace ssg::arm

@@ -1,0 +1,143 @@
+#include "ssg/arm/pre_grasp.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "ssg/arm/arm_error.h"
+
+namespace ssg::arm {
+namespace {
+
+Eigen::Matrix3d Rx(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()).matrix(); }
+Eigen::Matrix3d Rz(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).matrix(); }
+
+// The hand has to get its wrist centre (joint 6) within this distance of the shoulder
+// (joint 2): |j2 j4| + |j4 j6| of the model.
+double Reach(const RobotModel& m) {
+  return m.joints()[2].X_parent_joint.translation().norm() +
+         m.joints()[3].X_parent_joint.translation().norm() +
+         m.joints()[4].X_parent_joint.translation().norm() +
+         m.joints()[5].X_parent_joint.translation().norm();
+}
+
+bool WithinReach(const RobotModel& m, const Eigen::Isometry3d& X_base_hand) {
+  // Joint 6's origin lies on joint 7's axis, so its place in body 7 does not depend on q7.
+  const Eigen::Vector3d p7_j6 = m.joints()[6].X_parent_joint.inverse().translation();
+  const Eigen::Vector3d wrist = X_base_hand * m.X_7_hand().inverse() * p7_j6;
+  const Eigen::Vector3d shoulder =
+      m.joints()[0].X_parent_joint.translation() + m.joints()[1].X_parent_joint.translation();
+  return (wrist - shoulder).norm() <= Reach(m);
+}
+
+}  // namespace
+
+void ValidateObjectBox(const ObjectBox& box, const std::string& what) {
+  if (!box.X_base_object.matrix().allFinite() || !box.size_m.allFinite())
+    throw ArmError(what + ": the object box has a non-finite value");
+  for (int i = 0; i < 3; ++i)
+    if (box.size_m[i] <= 0 || box.size_m[i] > 2.0) {
+      std::ostringstream os;
+      os << what << ": box side "
+         << "wlh"[i] << " = " << box.size_m[i] << " m is outside (0, 2] m";
+      throw ArmError(os.str());
+    }
+  const Eigen::Matrix3d R = box.X_base_object.linear();
+  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0)
+    throw ArmError(what + ": the object box's rotation is not a proper rotation");
+}
+
+ApproachAxis ApproachAxisForConfig(const std::string& config) {
+  if (config == "C1") return ApproachAxis::kObjectX;
+  if (config == "C2" || config == "C3") return ApproachAxis::kObjectY;
+  throw ArmError("unknown finger configuration '" + config + "': expected C1, C2 or C3");
+}
+
+const char* ToString(ApproachSide side) {
+  return side == ApproachSide::kPrimary ? "primary" : "opposite";
+}
+
+const char* ToString(PreGraspFailure f) {
+  switch (f) {
+    case PreGraspFailure::kNone:
+      return "";
+    case PreGraspFailure::kUnreachable:
+      return "unreachable";
+    case PreGraspFailure::kInCollision:
+      return "in_collision";
+    case PreGraspFailure::kNoIk:
+      return "no_ik";
+  }
+  return "";
+}
+
+Eigen::Matrix3d R_ToolHand() { return Rx(M_PI / 2); }
+
+Eigen::Isometry3d PreGraspPose(ApproachAxis axis, const ObjectBox& box, ApproachSide side) {
+  // Section 3.3.2: offsets (3.3.1)/(3.3.3) and rotations (3.3.2)/(3.3.4), object frame.
+  Eigen::Vector3d offset;
+  Eigen::Matrix3d R_object_tool;
+  if (axis == ApproachAxis::kObjectX) {
+    offset = Eigen::Vector3d(-(box.size_m.x() / 2 + 0.1), 0.0, 0.05);
+    R_object_tool = Rz(-M_PI / 2) * Rx(-M_PI / 2);
+  } else {
+    offset = Eigen::Vector3d(0.0, -(box.size_m.y() / 2 + 0.1), 0.05);
+    R_object_tool = Rx(-M_PI / 2);
+  }
+  if (side == ApproachSide::kOpposite) {
+    offset.head<2>() *= -1;
+    R_object_tool = Rz(M_PI) * R_object_tool;
+  }
+  Eigen::Isometry3d X_object_hand = Eigen::Isometry3d::Identity();
+  X_object_hand.linear() = R_object_tool * R_ToolHand();
+  X_object_hand.translation() = offset;
+  return box.X_base_object * X_object_hand;
+}
+
+PreGraspResult SolvePreGrasp(const RobotModel& model, ApproachAxis axis, const ObjectBox& box,
+                             const std::function<bool(const JointVector&)>& collision_free,
+                             const IkOptions& options) {
+  ValidateObjectBox(box, "pre-grasp");
+  const InverseKinematics ik(model, model.X_7_hand());
+  PreGraspResult out;
+  bool any_reachable = false;
+  bool any_colliding = false;
+  std::ostringstream detail;
+  for (ApproachSide side : {ApproachSide::kPrimary, ApproachSide::kOpposite}) {
+    const Eigen::Isometry3d X = PreGraspPose(axis, box, side);
+    detail << ToString(side) << ": ";
+    if (!WithinReach(model, X)) {
+      detail << "wrist beyond the arm's reach; ";
+      continue;
+    }
+    any_reachable = true;
+    IkOptions o = options;
+    o.accept = collision_free;
+    const IkResult r = ik.Solve(X, {options.preferred}, o);
+    if (r.success) {
+      out.success = true;
+      out.side = side;
+      out.X_base_hand = X;
+      out.q = r.q;
+      out.ik = r;
+      detail << "IK converged (" << r.iterations << " iterations, " << r.seeds_tried
+             << " seeds, residual " << r.position_error_m << " m)";
+      out.detail = detail.str();
+      return out;
+    }
+    if (r.converged_but_refused > 0) {
+      any_colliding = true;
+      detail << r.converged_but_refused << " IK solution(s), all in collision; ";
+    } else {
+      detail << "IK did not converge from " << r.seeds_tried << " seeds (best residual "
+             << r.position_error_m << " m, " << r.orientation_error_rad << " rad); ";
+    }
+    out.ik = r;
+  }
+  out.failure = any_colliding   ? PreGraspFailure::kInCollision
+                : any_reachable ? PreGraspFailure::kNoIk
+                                : PreGraspFailure::kUnreachable;
+  out.detail = detail.str();
+  return out;
+}
+
+}  // namespace ssg::arm

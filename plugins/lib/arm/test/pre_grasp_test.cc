@@ -1,0 +1,135 @@
+#include "ssg/arm/pre_grasp.h"
+
+#include <gtest/gtest.h>
+
+#include "ssg/arm/arm_error.h"
+#include "ssg/arm/collision_world.h"
+#include "ssg/arm/scene.h"
+
+namespace ssg::arm {
+namespace {
+
+// Checks the three properties of section 3.3.2's pre-grasp: the scoop flat (its normal,
+// {H} z, vertical and up, i.e. the fingers up), the approach ({H} y) horizontal and
+// pointing at the object's centre, 0.1 m from its side and 0.05 m above its centre.
+void ExpectScoopFlatFacingFingersUp(const Eigen::Isometry3d& X_H, const ObjectBox& box,
+                                    double half_extent_along_approach) {
+  const Eigen::Vector3d x = X_H.linear().col(0), y = X_H.linear().col(1), z = X_H.linear().col(2);
+  EXPECT_NEAR(z.z(), 1.0, 1e-12) << "fingers up, scoop flat";
+  EXPECT_NEAR(y.z(), 0.0, 1e-12) << "approach horizontal";
+  EXPECT_NEAR(x.z(), 0.0, 1e-12);
+  const Eigen::Vector3d to_object = box.X_base_object.translation() - X_H.translation();
+  EXPECT_NEAR(to_object.z(), -0.05, 1e-12);
+  Eigen::Vector3d horizontal = to_object;
+  horizontal.z() = 0;
+  EXPECT_NEAR(horizontal.normalized().dot(y), 1.0, 1e-12) << "facing the object";
+  EXPECT_NEAR(horizontal.norm(), half_extent_along_approach + 0.1, 1e-12);
+  EXPECT_NEAR(horizontal.normalized().dot(x), 0.0, 1e-12) << "centred on the object";
+}
+
+TEST(PreGraspTest, C1AlignsTheScoopWithObjectX) {
+  const ObjectBox box = ObjectOnTable(0.6, 0.1, 0.4, 0.05, 0.12, 0.04);
+  for (ApproachSide side : {ApproachSide::kPrimary, ApproachSide::kOpposite}) {
+    const Eigen::Isometry3d X = PreGraspPose(ApproachAxis::kObjectX, box, side);
+    ExpectScoopFlatFacingFingersUp(X, box, 0.025);
+    const Eigen::Vector3d x_obj = box.X_base_object.linear().col(0);
+    EXPECT_NEAR(X.linear().col(1).dot(x_obj), side == ApproachSide::kPrimary ? 1.0 : -1.0, 1e-12);
+  }
+}
+
+TEST(PreGraspTest, C2AndC3AlignTheScoopWithObjectY) {
+  const ObjectBox box = ObjectOnTable(0.55, -0.2, -0.7, 0.06, 0.14, 0.12);
+  for (ApproachSide side : {ApproachSide::kPrimary, ApproachSide::kOpposite}) {
+    const Eigen::Isometry3d X = PreGraspPose(ApproachAxisForConfig("C3"), box, side);
+    ExpectScoopFlatFacingFingersUp(X, box, 0.07);
+    const Eigen::Vector3d y_obj = box.X_base_object.linear().col(1);
+    EXPECT_NEAR(X.linear().col(1).dot(y_obj), side == ApproachSide::kPrimary ? 1.0 : -1.0, 1e-12);
+  }
+}
+
+// Tests the literal thesis rotation for C2: R_x(-π/2) maps {T} to the object frame, and
+// {H} = {T} R_x(π/2) is then the object frame's rotation itself.
+TEST(PreGraspTest, ThesisRotationComposesWithToolToHand) {
+  const ObjectBox box = ObjectOnTable(0.6, 0, 0, 0.05, 0.1, 0.05);
+  const Eigen::Isometry3d X = PreGraspPose(ApproachAxis::kObjectY, box, ApproachSide::kPrimary);
+  EXPECT_TRUE(X.linear().isApprox(Eigen::Matrix3d::Identity(), 1e-12));
+  EXPECT_TRUE(X.translation().isApprox(Eigen::Vector3d(0.6, -0.15, 0.055), 1e-12));
+}
+
+TEST(PreGraspTest, UnknownConfigIsRefused) { EXPECT_THROW(ApproachAxisForConfig("C4"), ArmError); }
+
+TEST(PreGraspTest, SolvesReachableObjectOnPrimarySide) {
+  const RobotModel m = RobotModel::FromUrdfFile(SSG_ARM_TEST_URDF);
+  CollisionWorld world(m);
+  const ObjectBox box = ObjectOnTable(0.75, 0.0, 0.0, 0.05, 0.12, 0.05);
+  world.SetEnvironment(MakeScene({}, {box}, 0));
+  const PreGraspResult r = SolvePreGrasp(m, ApproachAxis::kObjectX, box, [&](const JointVector& q) {
+    return world.IsCollisionFree(q);
+  });
+  ASSERT_TRUE(r.success) << r.detail;
+  EXPECT_EQ(r.side, ApproachSide::kPrimary);
+  EXPECT_LT(r.ik.position_error_m, 1e-5);
+  EXPECT_TRUE(world.IsCollisionFree(r.q));
+  EXPECT_LT((m.CalcHandPose(r.q).translation() - r.X_base_hand.translation()).norm(), 1e-5);
+}
+
+// Tests the thesis's fallback when the primary side is out of reach: C1 on an object
+// turned by π would approach from beyond it, facing the robot, with the wrist 1.1 m out.
+TEST(PreGraspTest, FallsBackToOppositeSideWhenOutOfReach) {
+  const RobotModel m = RobotModel::FromUrdfFile(SSG_ARM_TEST_URDF);
+  const ObjectBox box = ObjectOnTable(0.75, 0.0, M_PI, 0.05, 0.12, 0.05);
+  const PreGraspResult r = SolvePreGrasp(m, ApproachAxis::kObjectX, box, nullptr);
+  ASSERT_TRUE(r.success) << r.detail;
+  EXPECT_EQ(r.side, ApproachSide::kOpposite) << r.detail;
+  EXPECT_NE(r.detail.find("primary: wrist beyond the arm's reach"), std::string::npos) << r.detail;
+}
+
+// Tests the thesis's fallback: with an obstacle where the primary pre-grasp would put
+// the hand, the opposite side is used.
+TEST(PreGraspTest, FallsBackToOppositeSideWhenInCollision) {
+  const RobotModel m = RobotModel::FromUrdfFile(SSG_ARM_TEST_URDF);
+  CollisionWorld world(m);
+  const ObjectBox box = ObjectOnTable(0.6, 0.0, 0.0, 0.05, 0.12, 0.05);
+  const Eigen::Isometry3d primary =
+      PreGraspPose(ApproachAxis::kObjectY, box, ApproachSide::kPrimary);
+  const ObjectBox blocker =
+      ObjectOnTable(primary.translation().x(), primary.translation().y(), 0, 0.04, 0.04, 0.2);
+  world.SetEnvironment(MakeScene({}, {box, blocker}, 0));
+  const PreGraspResult r = SolvePreGrasp(m, ApproachAxis::kObjectY, box, [&](const JointVector& q) {
+    return world.IsCollisionFree(q);
+  });
+  ASSERT_TRUE(r.success) << r.detail;
+  EXPECT_EQ(r.side, ApproachSide::kOpposite) << r.detail;
+}
+
+TEST(PreGraspTest, TypedFailures) {
+  const RobotModel m = RobotModel::FromUrdfFile(SSG_ARM_TEST_URDF);
+  IkOptions fast;
+  fast.random_seeds = 4;
+  const ObjectBox far = ObjectOnTable(1.8, 0.0, 0.0, 0.05, 0.12, 0.05);
+  EXPECT_EQ(SolvePreGrasp(m, ApproachAxis::kObjectX, far, nullptr, fast).failure,
+            PreGraspFailure::kUnreachable);
+  const ObjectBox near = ObjectOnTable(0.75, 0.0, 0.0, 0.05, 0.12, 0.05);
+  const PreGraspResult blocked = SolvePreGrasp(
+      m, ApproachAxis::kObjectX, near, [](const JointVector&) { return false; }, fast);
+  EXPECT_EQ(blocked.failure, PreGraspFailure::kInCollision) << blocked.detail;
+  EXPECT_STREQ(ToString(blocked.failure), "in_collision");
+  // Within reach of the shoulder but so close that the elbow would have to bend past
+  // its 120° limit to keep the scoop flat on the near side, and facing the robot on the
+  // far side: the wrist centre is in reach, no joint vector is.
+  const ObjectBox below = ObjectOnTable(0.5, 0.0, 0.0, 0.05, 0.12, 0.05);
+  const PreGraspResult r = SolvePreGrasp(m, ApproachAxis::kObjectX, below, nullptr, fast);
+  EXPECT_EQ(r.failure, PreGraspFailure::kNoIk) << r.detail;
+}
+
+TEST(PreGraspTest, RefusesBadBox) {
+  const RobotModel m = RobotModel::FromUrdfFile(SSG_ARM_TEST_URDF);
+  ObjectBox b = ObjectOnTable(0.6, 0, 0, 0.05, 0.1, 0.05);
+  b.size_m.x() = NAN;
+  EXPECT_THROW(SolvePreGrasp(m, ApproachAxis::kObjectX, b, nullptr), ArmError);
+  b.size_m.x() = -0.1;
+  EXPECT_THROW(SolvePreGrasp(m, ApproachAxis::kObjectX, b, nullptr), ArmError);
+}
+
+}  // namespace
+}  // namespace ssg::arm

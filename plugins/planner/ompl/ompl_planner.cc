@@ -1,0 +1,219 @@
+#include "ompl_planner.h"
+
+#include <cmath>
+
+#include "ssg/arm/arm_error.h"
+#include "ssg/framework/registry.h"
+
+namespace ssg::planner {
+namespace {
+
+arm::ObjectBox ToBox(const ssg_msgs_OrientedBox& b) {
+  arm::ObjectBox box;
+  const auto& q = b.pose.orientation;
+  const Eigen::Quaterniond quat(q.w, q.x, q.y, q.z);
+  if (!(std::abs(quat.norm() - 1.0) < 1e-3))
+    throw arm::ArmError("object " + std::to_string(b.id) + " has a non-unit orientation");
+  box.X_base_object.linear() = quat.normalized().toRotationMatrix();
+  box.X_base_object.translation() =
+      Eigen::Vector3d(b.pose.position_m.x, b.pose.position_m.y, b.pose.position_m.z);
+  box.size_m = Eigen::Vector3d(b.w_m, b.l_m, b.h_m);
+  arm::ValidateObjectBox(box, "object " + std::to_string(b.id));
+  return box;
+}
+
+}  // namespace
+
+OmplPlanner::OmplPlanner() {
+  trajectory_ = &DeclareOutput<ssg_msgs_JointTrajectory>("trajectory", Qos::Reliable(4));
+  status_ = &DeclareOutput<ssg_msgs_TaskStatus>("status", Qos::Reliable(16));
+  DeclareInput<ssg_msgs_DetectedObjects>(
+      "objects", Qos::Reliable(4),
+      [this](const ssg_msgs_DetectedObjects& m, const SampleInfo&) { OnObjects(m); });
+  DeclareInput<ssg_msgs_GraspConfiguration>(
+      "configuration", Qos::Reliable(4),
+      [this](const ssg_msgs_GraspConfiguration& m, const SampleInfo&) { OnConfiguration(m); });
+  DeclareInput<ssg_msgs_JointState>(
+      "joint_states", Qos::Sensor(),
+      [this](const ssg_msgs_JointState& m, const SampleInfo&) { OnJointState(m); });
+  DeclareInput<ssg_msgs_TaskStatus>(
+      "task_status", Qos::Reliable(16),
+      [this](const ssg_msgs_TaskStatus& m, const SampleInfo&) { OnTaskStatus(m); });
+
+  DeclareString("planner", "RRTConnect", arm::PlannerNames(), "OMPL planner (thesis: RRTConnect)");
+  DeclareDouble("range_rad", 0.0, 0.0, 10.0, "rad",
+                "longest tree edge in joint space; 0 = OMPL's default (20% of the extent)");
+  DeclareDouble("timeout_s", 1.0, 1e-3, 60.0, "s", "planning time limit per request");
+  DeclareDouble("resolution_rad", 0.01, 1e-4, 0.2, "rad",
+                "longest joint-space step between collision checks along a motion");
+  DeclareString(
+      "simplify", "shortcut", {"none", "shortcut", "ompl_default"},
+      "path simplification: vertex reduction + shortcuts, OMPL's full simplifyMax, or none");
+  DeclareBool("try_direct", true, "return the straight joint-space motion when it is free");
+  DeclareDouble(
+      "velocity_scale", 0.5, 0.01, 1.0, "",
+      "share of the joint velocity limits (98-180 deg/s, appendix A.2) the trajectory uses");
+  DeclareDouble("acceleration_radps2", 2.0, 0.01, 20.0, "rad/s^2", "joint acceleration limit");
+  DeclareDouble("sample_period_s", 0.02, 1e-3, 1.0, "s", "time between trajectory points");
+  DeclareDouble("table_height_m", -0.02, -1.0, 1.0, "m", "table top in the base frame");
+  DeclareDouble("target_margin_m", 0.005, 0.0, 0.05, "m", "growth of the target's box");
+  DeclareDouble("obstacle_margin_m", 0.02, 0.0, 0.2, "m", "growth of the other objects' boxes");
+  DeclareInt("seed", 1, 0, 1 << 30, "", "OMPL random seed (process-wide, set once)");
+  DeclareString("urdf_file", "", {}, "robot model; empty = the installed iiwa7_ssg.urdf");
+  DeclareString("frame_id", "base", {}, "frame of the trajectory header");
+}
+
+OmplPlanner::~OmplPlanner() = default;
+
+void OmplPlanner::OnConfigure() {
+  const auto& p = parameters();
+  const std::string urdf = p.GetString("urdf_file");
+  model_ = std::make_unique<arm::RobotModel>(urdf.empty() ? arm::RobotModel::LoadDefault()
+                                                          : arm::RobotModel::FromUrdfFile(urdf));
+  world_ = std::make_unique<arm::CollisionWorld>(*model_);
+  arm::MotionPlanner::SeedRandomness(static_cast<uint32_t>(p.GetInt("seed")));
+  planner_ = std::make_unique<arm::MotionPlanner>(world_.get());
+  planner_options_.planner = p.GetString("planner");
+  planner_options_.range_rad = p.GetDouble("range_rad");
+  planner_options_.timeout_s = p.GetDouble("timeout_s");
+  planner_options_.resolution_rad = p.GetDouble("resolution_rad");
+  planner_options_.simplify = p.GetString("simplify");
+  planner_options_.try_direct = p.GetBool("try_direct");
+  velocity_limits_ = model_->velocity_limits() * p.GetDouble("velocity_scale");
+  acceleration_limits_ = arm::JointVector::Constant(p.GetDouble("acceleration_radps2"));
+  sample_period_s_ = p.GetDouble("sample_period_s");
+  scene_.table_height_m = p.GetDouble("table_height_m");
+  scene_.target_margin_m = p.GetDouble("target_margin_m");
+  scene_.obstacle_margin_m = p.GetDouble("obstacle_margin_m");
+  frame_id_ = p.GetString("frame_id");
+  joint_names_.clear();
+  for (const auto& j : model_->joints()) joint_names_.push_back(j.name);
+  current_ = arm::HomePosition();
+}
+
+void OmplPlanner::OnObjects(const ssg_msgs_DetectedObjects& msg) {
+  std::vector<arm::ObjectBox> boxes;
+  std::vector<uint32_t> ids;
+  try {
+    for (uint32_t i = 0; i < msg.objects._length; ++i) {
+      boxes.push_back(ToBox(msg.objects._buffer[i]));
+      ids.push_back(msg.objects._buffer[i].id);
+    }
+  } catch (const arm::ArmError& e) {
+    Warn("ignoring a detection: {}", e.what());
+    return;
+  }
+  objects_ = std::move(boxes);
+  object_ids_ = std::move(ids);
+}
+
+void OmplPlanner::OnJointState(const ssg_msgs_JointState& msg) {
+  if (msg.position_rad._length != arm::kNumJoints) return;
+  arm::JointVector q;
+  for (int i = 0; i < arm::kNumJoints; ++i) q[i] = msg.position_rad._buffer[i];
+  if (!q.allFinite()) return;
+  current_ = q;
+  have_current_ = true;
+}
+
+void OmplPlanner::OnConfiguration(const ssg_msgs_GraspConfiguration& msg) {
+  int target = -1;
+  for (size_t i = 0; i < object_ids_.size(); ++i)
+    if (object_ids_[i] == msg.object_id) target = static_cast<int>(i);
+  const std::string config = msg.name ? msg.name : "";
+  if (target < 0) {
+    Fail("bad_request", "configuration for object " + std::to_string(msg.object_id) +
+                            ", which is not in the last detection (" +
+                            std::to_string(object_ids_.size()) + " objects)");
+    return;
+  }
+  try {
+    const arm::GraspPlan plan =
+        arm::PlanToPreGrasp(config, objects_, target, arm::HomePosition(), scene_, planner_options_,
+                            {}, world_.get(), planner_.get());
+    last_target_ = target;
+    last_config_ = config;
+    Report(plan, "home -> pre-grasp (" + config + ")");
+  } catch (const arm::ArmError& e) {
+    Fail("bad_request", e.what());
+  }
+}
+
+void OmplPlanner::OnTaskStatus(const ssg_msgs_TaskStatus& msg) {
+  if (msg.state != ssg_msgs_TASK_RETURNING) return;
+  if (last_target_ < 0) {
+    Fail("bad_request", "asked to return to q_final before any pre-grasp was planned");
+    return;
+  }
+  try {
+    const arm::GraspPlan plan =
+        arm::PlanCarryToFinal(last_config_, objects_, last_target_, current_, scene_,
+                              planner_options_, world_.get(), planner_.get());
+    Report(plan, std::string("current -> final") +
+                     (have_current_ ? "" : " (no joint state received: from q_home)"));
+  } catch (const arm::ArmError& e) {
+    Fail("bad_request", e.what());
+  }
+}
+
+void OmplPlanner::Report(const arm::GraspPlan& plan, const std::string& what) {
+  if (!plan.success) {
+    Fail(plan.failure, what + ": " + plan.detail);
+    return;
+  }
+  PublishTrajectory(plan.plan.path);
+  const std::string detail = fmt::format(
+      "{}: {} waypoints, {:.3f} rad, planned in {:.2f} ms ({} collision checks){}", what,
+      plan.plan.path.size(), plan.plan.path_length_rad, plan.plan.planning_time_s * 1e3,
+      plan.plan.collision_checks,
+      plan.pre_grasp.success ? fmt::format(", {} side", arm::ToString(plan.pre_grasp.side)) : "");
+  Info("{}", detail);
+  ssg_msgs_TaskStatus s{};
+  s.state = ssg_msgs_TASK_PLANNING;
+  s.attempt = 1;
+  dds::Borrow(s.header.frame_id, frame_id_);
+  dds::Borrow(s.detail, detail);
+  status_->Publish(s);
+}
+
+void OmplPlanner::Fail(const std::string& failure, const std::string& detail) {
+  const std::string text = failure + ": " + detail;
+  Warn("{}", text);
+  ssg_msgs_TaskStatus s{};
+  s.state = ssg_msgs_TASK_FAILED;
+  s.attempt = 1;
+  dds::Borrow(s.header.frame_id, frame_id_);
+  dds::Borrow(s.detail, text);
+  status_->Publish(s);
+}
+
+void OmplPlanner::PublishTrajectory(const std::vector<arm::JointVector>& path) {
+  const auto traj =
+      arm::TimeParameterize(path, velocity_limits_, acceleration_limits_, sample_period_s_);
+  // The message borrows these buffers; they live until Publish returns.
+  std::vector<double> values(traj.size() * 3 * arm::kNumJoints);
+  std::vector<ssg_msgs_JointTrajectoryPoint> points(traj.size());
+  for (size_t k = 0; k < traj.size(); ++k) {
+    double* q = &values[k * 3 * arm::kNumJoints];
+    for (int i = 0; i < arm::kNumJoints; ++i) {
+      q[i] = traj[k].q[i];
+      q[arm::kNumJoints + i] = traj[k].qd[i];
+      q[2 * arm::kNumJoints + i] = traj[k].qdd[i];
+    }
+    points[k].time_from_start_ns = static_cast<int64_t>(std::llround(traj[k].time_s * 1e9));
+    dds::Borrow(points[k].position_rad, q, arm::kNumJoints);
+    dds::Borrow(points[k].velocity_radps, q + arm::kNumJoints, arm::kNumJoints);
+    dds::Borrow(points[k].acceleration_radps2, q + 2 * arm::kNumJoints, arm::kNumJoints);
+  }
+  std::vector<char*> names;
+  for (const auto& n : joint_names_) names.push_back(const_cast<char*>(n.c_str()));
+  ssg_msgs_JointTrajectory msg{};
+  dds::Borrow(msg.header.frame_id, frame_id_);
+  dds::Borrow(msg.joint_names, names);
+  dds::Borrow(msg.points, points);
+  trajectory_->Publish(msg);
+}
+
+}  // namespace ssg::planner
+
+SSG_REGISTER_PLUGINS(registry) { registry.Add<ssg::planner::OmplPlanner>("ssg.planner.ompl"); }

@@ -1,0 +1,72 @@
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ssg/arm/grasp_planning.h"
+#include "ssg/arm/time_parameterization.h"
+#include "ssg/framework/component.h"
+#include "ssg/msgs/types.h"
+
+namespace ssg::planner {
+
+/// The trajectory planner of thesis section 3.3.2: OMPL RRTConnect in joint space with
+/// FCL collision checking (ssg::arm), path simplification and time parameterization.
+///
+/// Inputs:
+/// - `objects` (ssg::msgs::DetectedObjects, base frame): the latest detection; every
+///   object other than the target is an obstacle.
+/// - `configuration` (ssg::msgs::GraspConfiguration): plans q_home -> pre-grasp of
+///   object `object_id` with configuration `name` (C1: along the object's x; C2, C3:
+///   along y), trying the opposite side when the first has no IK solution or collides.
+/// - `joint_states` (ssg::msgs::JointState): the arm's current position (7 values).
+/// - `task_status` (ssg::msgs::TaskStatus): on TASK_RETURNING, plans current -> q_final
+///   carrying the last target on the scoop.
+/// Outputs:
+/// - `trajectory` (ssg::msgs::JointTrajectory): positions, velocities, accelerations.
+/// - `status` (ssg::msgs::TaskStatus): TASK_PLANNING with the result, or TASK_FAILED
+///   with detail "<failure>: <why>", failure one of unreachable, in_collision, no_ik,
+///   planning_failed, bad_request. Planning is bounded by `timeout_s`: a request never
+///   hangs.
+/// Parameters: see README.md.
+class OmplPlanner final : public Component {
+ public:
+  static constexpr PluginKind kKind = PluginKind::kPlanner;
+  static constexpr const char* kDescription =
+      "OMPL RRTConnect + FCL joint-space planner to the pre-grasp of section 3.3.2";
+
+  OmplPlanner();
+  ~OmplPlanner() override;
+  void OnConfigure() override;
+
+ private:
+  void OnObjects(const ssg_msgs_DetectedObjects& msg);
+  void OnConfiguration(const ssg_msgs_GraspConfiguration& msg);
+  void OnJointState(const ssg_msgs_JointState& msg);
+  void OnTaskStatus(const ssg_msgs_TaskStatus& msg);
+  void Report(const arm::GraspPlan& plan, const std::string& what);
+  void Fail(const std::string& failure, const std::string& detail);
+  void PublishTrajectory(const std::vector<arm::JointVector>& path);
+
+  Output<ssg_msgs_JointTrajectory>* trajectory_;
+  Output<ssg_msgs_TaskStatus>* status_;
+  std::unique_ptr<arm::RobotModel> model_;
+  std::unique_ptr<arm::CollisionWorld> world_;
+  std::unique_ptr<arm::MotionPlanner> planner_;
+  arm::PlannerOptions planner_options_;
+  arm::SceneOptions scene_;
+  arm::JointVector acceleration_limits_;
+  arm::JointVector velocity_limits_;
+  double sample_period_s_ = 0.02;
+  std::vector<arm::ObjectBox> objects_;
+  std::vector<uint32_t> object_ids_;
+  std::string frame_id_;
+  arm::JointVector current_;
+  bool have_current_ = false;
+  int last_target_ = -1;
+  std::string last_config_;
+  std::vector<std::string> joint_names_;
+};
+
+}  // namespace ssg::planner

@@ -1,0 +1,162 @@
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include "ssg/arm/pre_grasp.h"
+#include "ssg/arm/scene.h"
+#include "ssg/framework/executor.h"
+#include "ssg/framework/plugin_loader.h"
+#include "ssg/msgs/types.h"
+
+namespace ssg {
+namespace {
+
+uint32_t TestDomain() { return 1 + static_cast<uint32_t>(getpid()) % 200; }
+
+std::string UniqueTopic(const std::string& base) {
+  return "test/" + std::to_string(getpid()) + "/" +
+         testing::UnitTest::GetInstance()->current_test_info()->name() + "/" + base;
+}
+
+std::unique_ptr<Component> MakePlanner() {
+  static PluginLoader* loader = [] {
+    auto* l = new PluginLoader(std::vector<std::string>{});
+    l->Load(SSG_OMPL_PLUGIN);
+    return l;
+  }();
+  return loader->Find("ssg.planner.ompl").factory();
+}
+
+// Publishes one detection with the object, then the configuration for it, once the
+// planner listens.
+class Requester final : public Component {
+ public:
+  Requester(const arm::ObjectBox& box, std::string config) : box_(box), config_(std::move(config)) {
+    objects_ = &DeclareOutput<ssg_msgs_DetectedObjects>("objects", Qos::Reliable(4));
+    configuration_ = &DeclareOutput<ssg_msgs_GraspConfiguration>("configuration", Qos::Reliable(4));
+    DeclarePeriodic("tick", 20.0, [this] { Tick(); });
+  }
+
+ private:
+  void Tick() {
+    if (sent_ || objects_->matched_readers() == 0 || configuration_->matched_readers() == 0) return;
+    ssg_msgs_OrientedBox b{};
+    b.id = 7;
+    const Eigen::Quaterniond q(box_.X_base_object.linear());
+    const Eigen::Vector3d p = box_.X_base_object.translation();
+    b.pose.position_m = {p.x(), p.y(), p.z()};
+    b.pose.orientation = {q.x(), q.y(), q.z(), q.w()};
+    b.w_m = box_.size_m.x();
+    b.l_m = box_.size_m.y();
+    b.h_m = box_.size_m.z();
+    ssg_msgs_DetectedObjects d{};
+    dds::Borrow(d.header.frame_id, frame_);
+    dds::Borrow(d.objects, &b, 1);
+    objects_->Publish(d);
+    objects_->WaitForAcks(2.0);
+    ssg_msgs_GraspConfiguration c{};
+    dds::Borrow(c.header.frame_id, frame_);
+    c.object_id = 7;
+    dds::Borrow(c.name, config_);
+    configuration_->Publish(c);
+    sent_ = true;
+  }
+  arm::ObjectBox box_;
+  std::string config_;
+  std::string frame_ = "base";
+  Output<ssg_msgs_DetectedObjects>* objects_;
+  Output<ssg_msgs_GraspConfiguration>* configuration_;
+  bool sent_ = false;
+};
+
+struct Received {
+  std::vector<std::vector<double>> positions, velocities;
+  std::vector<int64_t> times_ns;
+  std::vector<std::string> joint_names;
+  int state = -1;
+  std::string detail;
+};
+
+class Collector final : public Component {
+ public:
+  explicit Collector(Received* r) {
+    DeclareInput<ssg_msgs_JointTrajectory>(
+        "trajectory", Qos::Reliable(4), [r](const ssg_msgs_JointTrajectory& m, const SampleInfo&) {
+          for (uint32_t i = 0; i < m.joint_names._length; ++i)
+            r->joint_names.push_back(m.joint_names._buffer[i]);
+          for (uint32_t k = 0; k < m.points._length; ++k) {
+            const auto& p = m.points._buffer[k];
+            r->positions.emplace_back(p.position_rad._buffer,
+                                      p.position_rad._buffer + p.position_rad._length);
+            r->velocities.emplace_back(p.velocity_radps._buffer,
+                                       p.velocity_radps._buffer + p.velocity_radps._length);
+            r->times_ns.push_back(p.time_from_start_ns);
+          }
+        });
+    DeclareInput<ssg_msgs_TaskStatus>("status", Qos::Reliable(16),
+                                      [this, r](const ssg_msgs_TaskStatus& m, const SampleInfo&) {
+                                        r->state = m.state;
+                                        r->detail = m.detail;
+                                        RequestShutdown(0, "status received");
+                                      });
+  }
+};
+
+int RunPlanner(const arm::ObjectBox& box, const std::string& config, Received* r) {
+  Executor::Options o;
+  o.domain_id = TestDomain();
+  o.run_for_s = 20;
+  Executor ex(o);
+  auto req = std::make_unique<Requester>(box, config);
+  req->FindPort("objects")->set_topic(UniqueTopic("objects"));
+  req->FindPort("configuration")->set_topic(UniqueTopic("configuration"));
+  auto col = std::make_unique<Collector>(r);
+  col->FindPort("trajectory")->set_topic(UniqueTopic("trajectory"));
+  col->FindPort("status")->set_topic(UniqueTopic("status"));
+  auto planner = MakePlanner();
+  for (const char* port :
+       {"objects", "configuration", "trajectory", "status", "joint_states", "task_status"})
+    planner->FindPort(port)->set_topic(UniqueTopic(port));
+  ex.Add(std::move(col), "collector", "test.collector");
+  ex.Add(std::move(planner), "planner", "ssg.planner.ompl");
+  ex.Add(std::move(req), "requester", "test.requester");
+  return ex.Run();
+}
+
+// Tests home -> pre-grasp through DDS: the trajectory starts at q_home, ends where the
+// hand is at the pre-grasp pose, and stays within half the velocity limits (default
+// velocity_scale 0.5).
+TEST(OmplPlannerPluginTest, PublishesTrajectoryToPreGrasp) {
+  const arm::ObjectBox box = arm::ObjectOnTable(0.75, 0.1, 0.2, 0.05, 0.12, 0.05);
+  Received r;
+  ASSERT_EQ(RunPlanner(box, "C1", &r), 0);
+  ASSERT_EQ(r.state, ssg_msgs_TASK_PLANNING) << r.detail;
+  ASSERT_GE(r.positions.size(), 2u);
+  ASSERT_EQ(r.joint_names.size(), 7u);
+  EXPECT_EQ(r.joint_names[0], "iiwa_joint_1");
+  const arm::RobotModel model = arm::RobotModel::LoadDefault();
+  const arm::JointVector first = Eigen::Map<const arm::JointVector>(r.positions.front().data());
+  const arm::JointVector last = Eigen::Map<const arm::JointVector>(r.positions.back().data());
+  EXPECT_LT((first - arm::HomePosition()).norm(), 1e-12);
+  const arm::ApproachSide side = r.detail.find("opposite") != std::string::npos
+                                     ? arm::ApproachSide::kOpposite
+                                     : arm::ApproachSide::kPrimary;
+  const Eigen::Isometry3d goal = arm::PreGraspPose(arm::ApproachAxis::kObjectX, box, side);
+  EXPECT_LT((model.CalcHandPose(last).translation() - goal.translation()).norm(), 1e-4);
+  const arm::JointVector vmax = model.velocity_limits() * 0.5;
+  for (size_t k = 0; k < r.velocities.size(); ++k)
+    for (int i = 0; i < 7; ++i) EXPECT_LE(std::abs(r.velocities[k][i]), vmax[i] * (1 + 1e-9));
+  for (size_t k = 1; k < r.times_ns.size(); ++k) EXPECT_GT(r.times_ns[k], r.times_ns[k - 1]);
+}
+
+// Tests that an object out of reach is a typed failure on the status, not a hang.
+TEST(OmplPlannerPluginTest, ReportsUnreachableObject) {
+  const arm::ObjectBox box = arm::ObjectOnTable(1.9, 0.0, 0.0, 0.05, 0.12, 0.05);
+  Received r;
+  ASSERT_EQ(RunPlanner(box, "C2", &r), 0);
+  EXPECT_EQ(r.state, ssg_msgs_TASK_FAILED);
+  EXPECT_EQ(r.detail.rfind("unreachable", 0), 0u) << r.detail;
+  EXPECT_TRUE(r.positions.empty());
+}
+
+}  // namespace
+}  // namespace ssg
