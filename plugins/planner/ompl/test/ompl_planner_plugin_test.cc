@@ -6,24 +6,16 @@
 #include "ssg/framework/executor.h"
 #include "ssg/framework/plugin_loader.h"
 #include "ssg/msgs/types.h"
+#include "ssg/test_support/plugin_test.h"
 
 namespace ssg {
 namespace {
 
-uint32_t TestDomain() { return 1 + static_cast<uint32_t>(getpid()) % 200; }
-
-std::string UniqueTopic(const std::string& base) {
-  return "test/" + std::to_string(getpid()) + "/" +
-         testing::UnitTest::GetInstance()->current_test_info()->name() + "/" + base;
-}
+using test_support::TestDomain;
+using test_support::UniqueTopic;
 
 std::unique_ptr<Component> MakePlanner() {
-  static PluginLoader* loader = [] {
-    auto* l = new PluginLoader(std::vector<std::string>{});
-    l->Load(SSG_OMPL_PLUGIN);
-    return l;
-  }();
-  return loader->Find("ssg.planner.ompl").factory();
+  return test_support::MakePlugin(SSG_OMPL_PLUGIN, "ssg.planner.ompl");
 }
 
 // Publishes one detection with the object, then the configuration for it, once the
