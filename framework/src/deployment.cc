@@ -541,6 +541,7 @@ std::vector<ValidationIssue> Validate(const Deployment& d, PluginLoader& loader)
     std::string type;
     Qos qos;
     SourceLocation where;
+    bool optional = false;
   };
   std::map<std::string, std::vector<Endpoint>> writers, readers;
   std::set<std::string> proc_names, comp_names;
@@ -576,7 +577,7 @@ std::vector<ValidationIssue> Validate(const Deployment& d, PluginLoader& loader)
       }
       Configure(cs, *c, issues);
       for (const auto& port : c->ports()) {
-        Endpoint ep{cs.name, port->name(), port->type_name(), port->qos(), cs.where};
+        Endpoint ep{cs.name, port->name(), port->type_name(), port->qos(), cs.where, port->optional()};
         if (auto it = cs.remap_where.find(port->name()); it != cs.remap_where.end()) ep.where = it->second;
         std::string why = dds::CheckTopicName(port->topic());
         if (!why.empty()) issues.push_back({ep.where, why});
@@ -606,6 +607,7 @@ std::vector<ValidationIssue> Validate(const Deployment& d, PluginLoader& loader)
   for (const auto& [t, rs] : readers) {
     const auto& ws = writers[t];
     for (const auto& r : rs) {
+      if (ws.empty() && r.optional) continue;
       if (ws.empty()) {
         // Suggest outputs of the same type: the usual cause is a missing remap.
         std::string same;

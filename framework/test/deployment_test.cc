@@ -22,6 +22,7 @@ PluginLoader& Loader() {
     l->Load(SSG_SOURCE_PLUGIN);
     l->Load(SSG_CHECKER_PLUGIN);
     l->Load(SSG_RELAY_PLUGIN);
+    l->Load(SSG_FAULTY_PLUGIN);
     return l;
   }();
   return *loader;
@@ -163,6 +164,16 @@ TEST(DeploymentTest, InputWithoutProducerSuggestsRemap) {
   EXPECT_TRUE(Contains(v, "t.yaml:6: input checker.in (topic 'in', type ssg::core::Blob) has no producer"))
       << Dump(v);
   EXPECT_TRUE(Contains(v, "source.out (topic 'out')")) << Dump(v);
+}
+
+// Tests that only required inputs need a producer: the faulty plugin's 'in' is
+// required, its 'aux' optional.
+TEST(DeploymentTest, OptionalInputNeedsNoProducer) {
+  auto v = Issues(
+      "processes:\n  - name: a\n    components:\n      - name: f\n"
+      "        plugin: ssg.test.faulty\n");
+  ASSERT_EQ(v.size(), 1u) << Dump(v);
+  EXPECT_NE(v[0].find("input f.in (topic 'in'"), std::string::npos) << v[0];
 }
 
 TEST(DeploymentTest, IncompatibleQosIsReportedByName) {

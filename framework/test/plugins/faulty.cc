@@ -16,6 +16,8 @@ class Faulty final : public ssg::Component {
       ++received_;
       if (where_ == "callback") throw std::runtime_error("injected fault in callback");
     });
+    DeclareOptionalInput<ssg_core_Blob>("aux", ssg::Qos::Reliable(),
+                                        [](const ssg_core_Blob&, const ssg::SampleInfo&) {});
   }
   void OnConfigure() override {
     where_ = parameters().GetString("throw_in");

@@ -1,5 +1,10 @@
 #include "tabletop_segmenter_component.h"
 
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "arm_robot_shapes.h"
 #include "ssg/framework/registry.h"
 
 namespace ssg::segmenter {
@@ -25,13 +30,18 @@ TabletopSegmenterComponent::TabletopSegmenterComponent() {
   DeclareInput<ssg_msgs_PointCloud>(
       "cloud", Qos::Reliable(2),
       [this](const ssg_msgs_PointCloud& m, const SampleInfo&) { OnCloud(m); });
-  DeclareInput<ssg_msgs_PoseStamped>(
+  // Optional: without it the x_base_camera parameter is the camera pose.
+  DeclareOptionalInput<ssg_msgs_PoseStamped>(
       "camera_pose", Qos::Latched(), [this](const ssg_msgs_PoseStamped& m, const SampleInfo&) {
         const auto& p = m.pose;
         X_base_camera_ =
             sp::PoseFromXyzQuat(p.position_m.x, p.position_m.y, p.position_m.z, p.orientation.x,
                                 p.orientation.y, p.orientation.z, p.orientation.w);
       });
+  // Optional: without a joint state the static self-filter shapes are used.
+  DeclareOptionalInput<ssg_msgs_JointState>(
+      "joint_states", Qos::Sensor(),
+      [this](const ssg_msgs_JointState& m, const SampleInfo& info) { OnJointState(m, info); });
   const sp::TabletopSegmenterParams d;
   DeclareParameter(ListParam("x_base_camera", sp::PoseToVector(sp::ThesisCameraPose()), 7, "m",
                              "camera pose in the base frame until camera_pose arrives: x, y, z "
@@ -61,6 +71,10 @@ TabletopSegmenterComponent::TabletopSegmenterComponent() {
   DeclareParameter(ListParam("self_filter_boxes", {}, std::nullopt, "m",
                              "robot boxes in the base frame, 10 numbers each: x, y, z, qx, qy, "
                              "qz, qw, half sides hx, hy, hz"));
+  DeclareDouble("joint_state_timeout_s", 0.2, 0.001, 10.0, "s",
+                "a joint state farther than this from a cloud's stamp is stale: the static "
+                "self-filter shapes are used instead");
+  DeclareString("urdf_file", "", {}, "robot model; empty = the installed iiwa7_ssg.urdf");
 }
 
 void TabletopSegmenterComponent::OnConfigure() {
@@ -105,7 +119,15 @@ void TabletopSegmenterComponent::OnConfigure() {
     b.half_sides_m = {boxes[i + 7], boxes[i + 8], boxes[i + 9]};
     shapes.boxes.push_back(b);
   }
-  segmenter_->set_robot_shapes(shapes);
+  static_shapes_ = std::move(shapes);
+  segmenter_->set_robot_shapes(static_shapes_);
+  const std::string urdf = p.GetString("urdf_file");
+  arm_model_ = std::make_unique<arm::RobotModel>(
+      urdf.empty() ? arm::RobotModel::LoadDefault() : arm::RobotModel::FromUrdfFile(urdf));
+  joint_state_timeout_ns_ = static_cast<int64_t>(p.GetDouble("joint_state_timeout_s") * 1e9);
+  have_q_ = false;
+  shape_source_ = ShapeSource::kUnset;
+  joint_state_problems_.clear();
   X_base_camera_ = sp::PoseFromVector(p.GetDoubleList("x_base_camera"));
   base_frame_id_ = p.GetString("base_frame_id");
 }
@@ -118,7 +140,85 @@ void TabletopSegmenterComponent::WarnOnce(const std::string& status) {
   }
 }
 
+void TabletopSegmenterComponent::OnJointState(const ssg_msgs_JointState& msg,
+                                              const SampleInfo& info) {
+  std::string problem;
+  arm::JointVector q = arm::JointVector::Constant(std::numeric_limits<double>::quiet_NaN());
+  std::array<bool, arm::kNumJoints> named{};
+  if (msg.position_rad._length != arm::kNumJoints) {
+    problem = std::to_string(msg.position_rad._length) + " positions, expected " +
+              std::to_string(arm::kNumJoints);
+  } else if (msg.name._length != 0 && msg.name._length != arm::kNumJoints) {
+    problem = std::to_string(msg.name._length) + " names, expected none or " +
+              std::to_string(arm::kNumJoints);
+  } else {
+    for (int i = 0; i < arm::kNumJoints && problem.empty(); ++i) {
+      // Named positions may come in any order (ROS drivers do not promise the URDF's);
+      // unnamed ones are taken in the model's joint order, as the planner takes them.
+      int j = i;
+      if (msg.name._length != 0) {
+        const std::string name = msg.name._buffer[i] ? msg.name._buffer[i] : "";
+        j = -1;
+        for (int k = 0; k < arm::kNumJoints; ++k)
+          if (arm_model_->joints()[k].name == name) j = k;
+        if (j < 0) {
+          problem = "unknown joint '" + name + "'";
+        } else if (named[j]) {
+          problem = "joint '" + name + "' named twice";
+        } else {
+          named[j] = true;
+        }
+      }
+      if (problem.empty()) q[j] = msg.position_rad._buffer[i];
+    }
+    // Limits are not checked: a measured position a hair past a limit is still where
+    // the arm is, and its geometry is what must be removed.
+    if (problem.empty() && !q.allFinite()) problem = "a position is not finite";
+  }
+  if (!problem.empty()) {
+    ++joint_states_ignored_;
+    // A driver repeats a bad message at its full rate: say each problem once.
+    if (joint_state_problems_.insert(problem).second) Warn("ignoring joint state: {}", problem);
+    return;
+  }
+  q_ = q;
+  q_stamp_ns_ = msg.header.stamp_ns != 0 ? msg.header.stamp_ns : info.receive_clock_ns;
+  have_q_ = true;
+}
+
+void TabletopSegmenterComponent::UpdateRobotShapes(int64_t cloud_stamp_ns) {
+  // The robot must be removed where it was when the frame was exposed, so the joint
+  // state is compared with the cloud's stamp, not with the time it is processed.
+  const bool fresh = have_q_ && std::abs(static_cast<double>(cloud_stamp_ns - q_stamp_ns_)) <=
+                                    static_cast<double>(joint_state_timeout_ns_);
+  const ShapeSource source = fresh     ? ShapeSource::kJointState
+                             : have_q_ ? ShapeSource::kStaticStale
+                                       : ShapeSource::kStaticMissing;
+  if (fresh) {
+    segmenter_->set_robot_shapes(CalcArmRobotShapes(*arm_model_, q_));
+    ++frames_with_joint_state_;
+  } else if (shape_source_ == ShapeSource::kJointState || shape_source_ == ShapeSource::kUnset) {
+    segmenter_->set_robot_shapes(static_shapes_);
+  }
+  if (source != shape_source_) {
+    const size_t n = static_shapes_.capsules.size() + static_shapes_.boxes.size();
+    if (source == ShapeSource::kJointState) {
+      Info("self-filter: following the joint state");
+    } else if (source == ShapeSource::kStaticMissing) {
+      Warn("self-filter: no valid joint state yet, using the {} static shapes", n);
+    } else {
+      Warn(
+          "self-filter: joint state {:.3f} s from the cloud (timeout {:.3f} s), using the {} "
+          "static shapes",
+          1e-9 * static_cast<double>(cloud_stamp_ns - q_stamp_ns_),
+          1e-9 * static_cast<double>(joint_state_timeout_ns_), n);
+    }
+    shape_source_ = source;
+  }
+}
+
 void TabletopSegmenterComponent::OnCloud(const ssg_msgs_PointCloud& msg) {
+  UpdateRobotShapes(msg.header.stamp_ns != 0 ? msg.header.stamp_ns : NowNs());
   const sp::SegmentationResult r = segmenter_->Segment(msg.xyz_m._buffer, msg.xyz_m._length,
                                                        msg.width, msg.height, X_base_camera_);
   const bool malformed =
@@ -152,8 +252,11 @@ void TabletopSegmenterComponent::OnCloud(const ssg_msgs_PointCloud& msg) {
 }
 
 void TabletopSegmenterComponent::OnDeactivate() {
-  Info("segmented {} frames ({} skipped as malformed), {:.2f} ms a frame on average", frames_,
-       skipped_, frames_ ? 1e3 * total_s_ / frames_ : 0.0);
+  Info(
+      "segmented {} frames ({} skipped as malformed), {:.2f} ms a frame on average; {} "
+      "self-filtered at the joint state, {} joint states ignored",
+      frames_, skipped_, frames_ ? 1e3 * total_s_ / frames_ : 0.0, frames_with_joint_state_,
+      joint_states_ignored_);
 }
 
 }  // namespace ssg::segmenter

@@ -2,9 +2,11 @@
 
 #include <Eigen/Geometry>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
+#include "ssg/arm/robot_model.h"
 #include "ssg/framework/component.h"
 #include "ssg/msgs/types.h"
 #include "ssg/perception/tabletop_segmenter.h"
@@ -18,6 +20,11 @@ namespace ssg::segmenter {
 /// Input `cloud` (ssg::msgs::PointCloud): organized cloud in the camera frame.
 /// Input `camera_pose` (ssg::msgs::PoseStamped, latched): X_base_camera; until one
 /// arrives the `x_base_camera` parameter is used.
+/// Input `joint_states` (ssg::msgs::JointState, optional): the arm's 7 joint positions.
+/// While the last valid one is within `joint_state_timeout_s` of a cloud's stamp, the
+/// self-filter removes the arm's links and the gripper at that joint state (ssg::arm's
+/// kinematics and collision geometry); otherwise it falls back to the static
+/// `self_filter_capsules` / `self_filter_boxes`.
 /// Output `objects` (ssg::msgs::DetectedObjects): one box per object, frame
 /// `base_frame_id`, the stamp of the cloud. Bad clouds (wrong size, empty) are logged
 /// and skipped; a frame without a table or objects publishes an empty list.
@@ -34,15 +41,30 @@ class TabletopSegmenterComponent final : public Component {
 
  private:
   void OnCloud(const ssg_msgs_PointCloud& msg);
+  void OnJointState(const ssg_msgs_JointState& msg, const SampleInfo& info);
+  // Hands the segmenter the robot's shapes for a cloud stamped `cloud_stamp_ns`.
+  void UpdateRobotShapes(int64_t cloud_stamp_ns);
   void WarnOnce(const std::string& status);
+
+  // Which shapes the self-filter uses; logged when it changes, not every frame.
+  enum class ShapeSource { kUnset, kJointState, kStaticMissing, kStaticStale };
 
   Output<ssg_msgs_DetectedObjects>* out_;
   std::unique_ptr<perception::TabletopSegmenter> segmenter_;
+  std::unique_ptr<arm::RobotModel> arm_model_;
+  perception::RobotShapes static_shapes_;
+  arm::JointVector q_ = arm::JointVector::Zero();
+  int64_t q_stamp_ns_ = 0;
+  bool have_q_ = false;
+  int64_t joint_state_timeout_ns_ = 0;
+  ShapeSource shape_source_ = ShapeSource::kUnset;
+  std::set<std::string> joint_state_problems_;  // already logged
   Eigen::Isometry3d X_base_camera_ = Eigen::Isometry3d::Identity();
   std::string base_frame_id_;
   std::string last_status_;
   std::vector<ssg_msgs_OrientedBox> boxes_;
   uint64_t frames_ = 0, skipped_ = 0;
+  uint64_t frames_with_joint_state_ = 0, joint_states_ignored_ = 0;
   double total_s_ = 0;
 };
 

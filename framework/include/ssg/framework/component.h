@@ -55,6 +55,9 @@ class PortBase {
   void set_qos(const Qos& qos) { qos_ = qos; }
   void set_entity(dds_entity_t e) { entity_ = e; }
   dds_entity_t entity() const { return entity_; }
+  /// An optional input may have no producer in a deployment (validation accepts it).
+  bool optional() const { return optional_; }
+  void set_optional(bool optional) { optional_ = optional; }
 
  protected:
   PortBase(std::string name, PortDirection dir, const dds_topic_descriptor_t* desc, Qos qos)
@@ -66,6 +69,7 @@ class PortBase {
   Qos qos_;
   std::string topic_;
   dds_entity_t entity_ = 0;
+  bool optional_ = false;
 };
 
 /// Metadata of a received sample.
@@ -200,6 +204,16 @@ class Component {
     auto& ref = *port;
     AddPort(std::move(port));
     return ref;
+  }
+
+  /// An input the component works without (e.g. a joint state that refines a
+  /// result): `ssg validate` does not require a producer for it.
+  template <typename T>
+  Input<T>& DeclareOptionalInput(const std::string& name, Qos qos,
+                                 typename Input<T>::Callback callback) {
+    Input<T>& in = DeclareInput<T>(name, qos, std::move(callback));
+    in.set_optional(true);
+    return in;
   }
 
   /// Declares a parameter (see ParamSpec). Call from the constructor.
