@@ -23,3 +23,10 @@ set_tests_properties(network_loopback_only PROPERTIES TIMEOUT 120 SKIP_RETURN_CO
 add_test(NAME network_two_hosts
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/network/two_hosts_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(network_two_hosts PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+
+# Every shipped deployment validates (plugins, parameters, producers, QoS).
+foreach(file demo_two_process perception_demo two_hosts)
+  add_test(NAME deployment_valid_${file}
+    COMMAND ssg validate ${PROJECT_SOURCE_DIR}/deployments/${file}.yaml
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endforeach()
