@@ -172,7 +172,8 @@ struct Table33Residual {
 
 }  // namespace
 
-IdentificationResult IdentifyGeometryFromTable33(const HandGeometry& start) {
+IdentificationResult IdentifyGeometryFromTable33(const HandGeometry& start,
+                                                 bool identify_placement) {
   start.Validate();
   // Placements within the wrist's width and height, the dovetail at most 5 cm in front
   // of the palm face (the fit runs to that bound: docs/hand.md).
@@ -212,6 +213,11 @@ IdentificationResult IdentifyGeometryFromTable33(const HandGeometry& start) {
     for (int i = 0; i < kIdentifiedParams; ++i) {
       problem.SetParameterLowerBound(p.data(), i, lo[i]);
       problem.SetParameterUpperBound(p.data(), i, hi[i]);
+    }
+    if (!identify_placement) {
+      // Spacing, base y and base z held at the start's (physical) values.
+      for (int i : {1, 2, 3}) p[i] = given[i];
+      problem.SetManifold(p.data(), new ceres::SubsetManifold(kIdentifiedParams, {1, 2, 3}));
     }
     ceres::Solver::Summary summary;
     ceres::Solve(o, &problem, &summary);

@@ -75,13 +75,15 @@ Selection Describe(const HandModel& model, const std::string& name, const Finger
   s.closure_direction = cs.direction;
   s.closure_point_m = cs.application_point_m;
   const char horizontal = s.approach == ApproachAxis::kObjectX ? 'w' : 'l';
+  const bool mostly_across =
+      std::abs(cs.direction.x()) > std::hypot(cs.direction.y(), cs.direction.z());
   // Section 3.3.3: C1 aligns the CS with w, C3 with l, C2 with h. Other settings take
   // whichever of the two needs the smaller tilt.
   if (name == "C1" || name == "C3") {
     s.aligned_with = horizontal;
   } else if (name == "C2") {
     s.aligned_with = 'h';
-  } else if (std::abs(cs.direction.x()) > std::hypot(cs.direction.y(), cs.direction.z())) {
+  } else if (mostly_across) {
     // Mostly across the approach: already along the other side on the table, and a
     // tilt about {H} x would not move it.
     s.aligned_with = s.approach == ApproachAxis::kObjectX ? 'l' : 'w';
@@ -90,8 +92,11 @@ Selection Describe(const HandModel& model, const std::string& name, const Finger
                          ? horizontal
                          : 'h';
   }
+  // A CS mostly along {H} x (a pinch across the approach, as the model's C3) cannot be
+  // turned onto any side by the tilt about {H} x: no tilt, rather than one set by the
+  // noise of its small y-z part.
   const bool across = s.aligned_with != horizontal && s.aligned_with != 'h';
-  s.alpha_rad = across ? 0.0 : TiltTo(cs.direction, s.aligned_with == 'h');
+  s.alpha_rad = across || mostly_across ? 0.0 : TiltTo(cs.direction, s.aligned_with == 'h');
   s.cm_in_hand_m = BoxInHand(model, box, s.approach,
                              ObjectCentreY(model, box, s.approach, cs.application_point_m.y()))
                        .centre_m;

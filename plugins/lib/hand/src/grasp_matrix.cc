@@ -29,7 +29,11 @@ Eigen::Matrix3d ContactFrame(const Eigen::Vector3d& inward_normal) {
 
 Eigen::MatrixXd GraspMatrix(const std::vector<Contact>& contacts, const Eigen::Vector3d& p_m,
                             ContactModel model) {
-  const int cols = model == ContactModel::kHardFinger ? 3 : 6;
+  // The columns of G_i = P_i R̄_i are the contact frame's forces (n̂, t̂, ô) then its
+  // moments (n̂, t̂, ô): a soft finger adds the torsion about n̂ (Fig. 2.1).
+  const int cols = model == ContactModel::kHardFinger   ? 3
+                   : model == ContactModel::kSoftFinger ? 4
+                                                        : 6;
   Eigen::MatrixXd G(6, cols * static_cast<int>(contacts.size()));
   for (size_t i = 0; i < contacts.size(); ++i) {
     const Contact& c = contacts[i];

@@ -1,6 +1,7 @@
 #include "ssg/hand/hand_model.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 
@@ -69,10 +70,21 @@ Eigen::Vector3d HandModel::BendDirection(double theta_rad) {
 }
 
 FingerPose HandModel::Finger(Side side, double theta_rad, double progress) const {
+  const double beta = std::clamp(progress, 0.0, 1.0) * geometry_.flex_max_bend_rad;
+  return FingerWithBends(side, theta_rad,
+                         std::vector<double>(geometry_.rigid_modules - 1, beta));
+}
+
+FingerPose HandModel::FingerWithBends(Side side, double theta_rad,
+                                      const std::vector<double>& bends_rad) const {
   const HandGeometry& g = geometry_;
+  if (static_cast<int>(bends_rad.size()) != g.rigid_modules - 1) {
+    throw HandError("FingerWithBends: " + std::to_string(bends_rad.size()) +
+                    " bends given, the finger has " + std::to_string(g.rigid_modules - 1) +
+                    " flexible modules");
+  }
   const Eigen::Vector3d e(0.0, 1.0, 0.0);
   const Eigen::Vector3d n = BendDirection(theta_rad);
-  const double beta = std::clamp(progress, 0.0, 1.0) * g.flex_max_bend_rad;
   FingerPose pose;
   pose.nodes_m.reserve(2 * g.rigid_modules);
   pose.phalanx_centres_m.reserve(g.rigid_modules);
@@ -86,6 +98,7 @@ FingerPose HandModel::Finger(Side side, double theta_rad, double progress) const
     pose.nodes_m.push_back(p);
     if (k + 1 == g.rigid_modules) break;
     // A flexible module bends with constant curvature (equal tendon tension along it).
+    const double beta = bends_rad[k];
     if (std::abs(beta) < 1e-12) {
       p += g.flex_length_m * t;
     } else {
@@ -128,6 +141,96 @@ ClosureState HandModel::FreeClosure(double c) const {
   return st;
 }
 
+namespace {
+
+// [m] backbone samples on the rigid phalanxes that move (1..n-1) of a pose.
+std::vector<Eigen::Vector3d> MovingSamples(const FingerPose& pose) {
+  std::vector<Eigen::Vector3d> q;
+  for (size_t k = 2; k + 1 < pose.nodes_m.size(); k += 2) {
+    const Eigen::Vector3d& a = pose.nodes_m[k];
+    const Eigen::Vector3d& b = pose.nodes_m[k + 1];
+    for (int s = 0; s <= 6; ++s) q.push_back(a + (b - a) * (s / 6.0));
+  }
+  return q;
+}
+
+}  // namespace
+
+HandModel::Stops HandModel::ClosureStops(const FingerSetting& setting) const {
+  const HandGeometry& g = geometry_;
+  const double half = 0.5 * g.rigid_height_m;
+  const double x0 = g.mid_plane_x_m - 0.5 * g.scoop_width_m;
+  const double x1 = g.mid_plane_x_m + 0.5 * g.scoop_width_m;
+  // A phalanx is on the scoop plate (top face z = 0, y in [0, L]) when its backbone is
+  // half a module from the plate, its top or its front edge.
+  auto on_scoop = [&](const std::vector<Eigen::Vector3d>& q) {
+    for (const auto& p : q) {
+      if (p.x() < x0 - half || p.x() > x1 + half) continue;
+      const double dy = std::max({0.0, p.y() - g.scoop_length_m, -p.y()});
+      const double dz = std::max(0.0, p.z());
+      if (dy * dy + dz * dz < half * half) return true;
+    }
+    return false;
+  };
+  auto touch = [&](const FingerPose& a, const FingerPose& b) {
+    const auto qa = SampleBackbone(a, 0.006), qb = SampleBackbone(b, 0.006);
+    for (const auto& p : qa) {
+      for (const auto& r : qb) {
+        if ((p - r).squaredNorm() < g.rigid_height_m * g.rigid_height_m) return true;
+      }
+    }
+    return false;
+  };
+  // Both fingers start together at the same rate (one motor, the differential); each
+  // stops where it meets the scoop, both where they meet each other. Coarse steps, then
+  // bisection of the first event (0.1 % of the closure).
+  auto left_at = [&](double p) { return Finger(Side::kLeft, setting.theta_left_rad, p); };
+  auto right_at = [&](double p) { return Finger(Side::kRight, setting.theta_right_rad, p); };
+  constexpr int kSteps = 48;
+  constexpr int kBisections = 10;
+  Stops st;
+  bool left_on = true, right_on = true;
+  double pl = 0.0, pr = 0.0;
+  for (int k = 1; k <= kSteps && (left_on || right_on); ++k) {
+    const double p = static_cast<double>(k) / kSteps;
+    const double p_prev = static_cast<double>(k - 1) / kSteps;
+    // What happens first within (p_prev, p]: find by bisection on the common progress.
+    auto event = [&](double q) {
+      const FingerPose fl = left_at(left_on ? q : pl), fr = right_at(right_on ? q : pr);
+      const bool l = left_on && on_scoop(MovingSamples(fl));
+      const bool r = right_on && on_scoop(MovingSamples(fr));
+      const bool f = touch(fl, fr);
+      return std::array<bool, 3>{l, r, f};
+    };
+    const auto e = event(p);
+    if (!e[0] && !e[1] && !e[2]) {
+      if (left_on) pl = p;
+      if (right_on) pr = p;
+      continue;
+    }
+    double lo = p_prev, hi = p;
+    for (int i = 0; i < kBisections; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      const auto m = event(mid);
+      (m[0] || m[1] || m[2] ? hi : lo) = mid;
+    }
+    const auto at = event(hi);
+    if (left_on) pl = lo;
+    if (right_on) pr = lo;
+    if (at[2]) {
+      left_on = right_on = false;
+      break;
+    }
+    if (at[0]) left_on = false;
+    if (at[1]) right_on = false;
+    // The other finger goes on: run this step again with the stopped one held.
+    --k;
+  }
+  st.left = pl;
+  st.right = pr;
+  return st;
+}
+
 Eigen::Vector3d HandModel::Reference(ReferencePoint p, const FingerSetting& s,
                                      const ClosureState& st) const {
   switch (p) {
@@ -160,8 +263,11 @@ ClosureTracks HandModel::TrackClosure(const FingerSetting& setting,
     tracks.names.push_back(ReferencePointName(points[k]));
     tracks.points_m[k].reserve(samples);
   }
+  const Stops stops = ClosureStops(setting);
   for (int j = 0; j < samples; ++j) {
-    const ClosureState st = FreeClosure(static_cast<double>(j) / (samples - 1));
+    ClosureState st = FreeClosure(static_cast<double>(j) / (samples - 1));
+    st.left = std::min(st.left, stops.left);
+    st.right = std::min(st.right, stops.right);
     // One forward-kinematics pass per finger per sample, shared by its reference points.
     const FingerPose left = Finger(Side::kLeft, setting.theta_left_rad, st.left);
     const FingerPose right = Finger(Side::kRight, setting.theta_right_rad, st.right);

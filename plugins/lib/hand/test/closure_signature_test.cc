@@ -1,4 +1,5 @@
 #include "ssg/hand/closure_signature.h"
+#include "ssg/hand/grasp_analysis.h"
 
 #include <gtest/gtest.h>
 
@@ -142,13 +143,14 @@ TEST(ClosureSignatureTest, ApplicationPointIsTheMeanOfAllTrackedPoints) {
   EXPECT_LT((cs.application_point_m - Eigen::Vector3d(0.05, 0.15, 0.15)).norm(), 1e-12);
 }
 
-// Table 3.3 against the model with the identified geometry. The targets of the issue
-// (15° and 15 mm) are NOT met by this kinematic model (docs/hand.md); these bounds are
-// the measured residuals with a small margin, so a regression shows.
-TEST(ClosureSignatureTest, Table33WithinTheIdentifiedResidual) {
+// Table 3.3 against the model with the default geometry (finger bases on the palm face,
+// docs/hand.md). The targets of the issue (15° and 15 mm) are NOT met: these bounds are
+// the measured errors with a small margin, so a regression shows. C2's o_h z is the base
+// height by construction (its two tracks are antisymmetric about it).
+TEST(ClosureSignatureTest, Table33WithinTheMeasuredError) {
   const HandModel model;
-  const double max_deg[] = {21.0, 48.0, 32.0};
-  const double max_mm[] = {25.0, 30.0, 48.0};
+  const double max_deg[] = {30.5, 65.0, 90.1};
+  const double max_mm[] = {45.0, 33.0, 38.0};
   int i = 0;
   for (const auto& row : ThesisTable33()) {
     const auto c = *FindConfiguration(row.name);
@@ -156,19 +158,32 @@ TEST(ClosureSignatureTest, Table33WithinTheIdentifiedResidual) {
     EXPECT_LT(AxisAngle(cs.direction, row.v_cs) * 180 / M_PI, max_deg[i]) << row.name;
     EXPECT_LT((cs.application_point_m - row.o_h_m).norm() * 1000, max_mm[i]) << row.name;
     EXPECT_NEAR(cs.direction.norm(), 1.0, 1e-12);
+    if (row.name == "C2") {
+      EXPECT_NEAR(cs.application_point_m.z(), row.o_h_m.z(), 1e-3);
+    }
+    if (row.name == "C3") {
+      // The fingers stop on each other: a pinch along x, 90° from the thesis's -y.
+      EXPECT_GT(std::abs(cs.direction.x()), 0.99);
+    }
     ++i;
   }
 }
 
-TEST(ClosureSignatureTest, DerivedThresholdsMatchTheThesisHeight) {
+TEST(ClosureSignatureTest, DerivedThresholdsOfTheDefaultGeometry) {
   const Thresholds t = DeriveThresholds(HandModel{});
-  EXPECT_NEAR(t.h_thold_m, 0.097, 0.005);
-  // l_thold is 10.0 cm against 11.6 (text), 11.25 (its Table 3.3), 12.6 (experiments).
-  EXPECT_NEAR(t.l_thold_m, 0.100, 0.002);
+  // h_thold 8.1 cm against 9.7; l_thold 8.8 cm against 11.6 (text), 11.25 (its Table
+  // 3.3), 12.6 (experiments): the bases on the palm face keep o_h nearer the palm.
+  EXPECT_NEAR(t.h_thold_m, 0.0808, 0.002);
+  EXPECT_NEAR(t.l_thold_m, 0.0879, 0.002);
 }
 
-TEST(ClosureSignatureTest, IdentificationDoesNotWorsenTheDefaults) {
-  const HandModel model;
+// Tests the tension between Table 3.3 and the physical placement: left free, the
+// identification moves the finger bases 5 cm out of the palm (its bound) and above the
+// wrist (11.0 cm > 10.5 cm) and gets the o_h closer to Table 3.3 than the default
+// geometry (no geometry fixes C3's direction: its fingers stop on each other); with the
+// placement held, it lowers the bend until the C1 fingers no longer reach the Table 3.2
+// sphere.
+TEST(ClosureSignatureTest, Table33IdentificationPullsTheBasesOutOfThePalm) {
   HandGeometry start;
   start.mid_plane_x_m = 0.0;
   start.finger_spacing_m = 0.06;
@@ -176,11 +191,30 @@ TEST(ClosureSignatureTest, IdentificationDoesNotWorsenTheDefaults) {
   start.finger_base_z_m = 0.09;
   start.flex_max_bend_rad = M_PI / 4;
   start.scoop_max_lift_rad = 0.3;
-  const IdentificationResult res = IdentifyGeometryFromTable33(start);
-  // The defaults are this result rounded; the fit must land on them again.
-  EXPECT_NEAR(res.geometry.finger_base_z_m, model.geometry().finger_base_z_m, 0.002);
-  EXPECT_NEAR(res.geometry.mid_plane_x_m, model.geometry().mid_plane_x_m, 0.002);
-  EXPECT_LT(res.max_angle_error_rad * 180 / M_PI, 48.0);
+  const IdentificationResult free = IdentifyGeometryFromTable33(start);
+  EXPECT_NEAR(free.geometry.finger_base_y_m, 0.05, 1e-6);
+  EXPECT_GT(free.geometry.finger_base_z_m, start.wrist_height_m);
+  EXPECT_LT(free.max_point_error_m * 1000, 28.0);
+  const HandModel model;
+  double default_deg = 0.0, default_mm = 0.0;
+  for (const auto& row : ThesisTable33()) {
+    const auto c = *FindConfiguration(row.name);
+    const ClosureSignature cs = ComputeClosureSignature(model, c.setting, c.reference_points);
+    default_deg = std::max(default_deg, AxisAngle(cs.direction, row.v_cs) * 180 / M_PI);
+    default_mm = std::max(default_mm, (cs.application_point_m - row.o_h_m).norm() * 1000);
+  }
+  EXPECT_GT(default_deg, 89.0);
+  EXPECT_LT(free.max_point_error_m * 1000, default_mm - 10.0);
+
+  HandGeometry placed = model.geometry();
+  placed.flex_max_bend_rad = M_PI / 4;
+  placed.scoop_max_lift_rad = 0.3;
+  const IdentificationResult held = IdentifyGeometryFromTable33(placed, false);
+  EXPECT_EQ(held.geometry.finger_base_y_m, model.geometry().finger_base_y_m);
+  EXPECT_EQ(held.geometry.finger_spacing_m, model.geometry().finger_spacing_m);
+  EXPECT_LT(held.geometry.flex_max_bend_rad, 0.6);
+  const auto rows = ReproduceTable32(HandModel{held.geometry});
+  EXPECT_FALSE(rows[0].feasible);  // C1 on the sphere: a finger misses
 }
 
 }  // namespace

@@ -55,7 +55,13 @@ TEST(ConfigSelectorTest, ThesisRuleApproachAndAlignmentFollowSection333) {
   EXPECT_EQ(c3.aligned_with, 'l');
   // α is the tilt that brings v_CS onto the side: after it the projection is aligned.
   for (const Selection& s : {c1, c3}) {
-    const double a = std::atan2(s.closure_direction.z(), s.closure_direction.y());
+    const Eigen::Vector3d& v = s.closure_direction;
+    if (std::abs(v.x()) > std::hypot(v.y(), v.z())) {
+      // The model's C3 is a pinch along {H} x (docs/hand.md): no tilt can align it.
+      EXPECT_EQ(s.alpha_rad, 0.0);
+      continue;
+    }
+    const double a = std::atan2(v.z(), v.y());
     EXPECT_NEAR(std::sin(a - s.alpha_rad), 0.0, 1e-12);
   }
   // Q_DC is the distance of eq. 3.2.5.
@@ -107,9 +113,13 @@ TEST(ConfigSelectorTest, ClosureSignatureSelectorDiscardsInfeasibleSettings) {
       EXPECT_EQ(e.selection.approach, ApproachAxis::kObjectY) << e.selection.config;
     }
   }
+  // A 3 cm box lies below the finger bases (9.7 cm): a side setting can only reach it
+  // with a finger that bends downwards (bend direction (sin θ, 0, -cos θ), cos θ > 0).
   for (const auto& e : sel.EvaluateAll({0.05, 0.15, 0.03})) {
-    if (e.feasible) {
-      EXPECT_EQ(e.selection.approach, ApproachAxis::kObjectX) << e.selection.config;
+    if (e.feasible && e.selection.approach == ApproachAxis::kObjectY) {
+      EXPECT_GT(std::max(std::cos(e.selection.setting.theta_left_rad),
+                         std::cos(e.selection.setting.theta_right_rad)), 0.2)
+          << e.selection.config;
     }
   }
   const Selection flat = sel.Select({0.05, 0.15, 0.03});

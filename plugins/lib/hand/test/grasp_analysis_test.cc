@@ -39,25 +39,99 @@ TEST(GraspAnalysisTest, FingerStopsOnTheSurface) {
   EXPECT_NEAR(min_d, 0.0075, 0.0015);
 }
 
-// Tests the part of Table 3.2 this model reproduces: for the sphere C1 = (0, 0) ranks
-// first and the GII falls as the fingers turn, as in the thesis. (The cylinder and the
-// cuboid rankings are not reproduced: docs/hand.md.)
-TEST(GraspAnalysisTest, Table32SphereRankingPutsC1First) {
+// Tests Table 3.2 with the default contact model (wrapped fingers, scoop and palm, hard
+// finger, G in mm): the best-ranked setting of each object is the thesis's choice.
+// Sphere: C1 first and the GII falls as the fingers turn, as in the thesis. Cylinder:
+// C2 first by a clear margin, because only there both fingers wrap it with two
+// phalanxes each. Cuboid: C3 first, but the four settings are within 1.1 % (its GII is
+// set by the 8 scoop and palm contacts; docs/hand.md): a tie, not a reproduction of the
+// thesis's 12 % lead, which the bounds below keep visible.
+TEST(GraspAnalysisTest, Table32BestSettingIsTheThesisChoiceForEachObject) {
   const auto rows = ReproduceTable32(HandModel{});
   ASSERT_EQ(rows.size(), 12u);
-  for (int i = 0; i < 4; ++i) {
-    EXPECT_EQ(rows[i].object, "sphere");
-    EXPECT_TRUE(rows[i].feasible);
-    if (i > 0) {
-      EXPECT_LT(rows[i].gii, rows[i - 1].gii) << rows[i].setting_text;
-    }
-  }
-  EXPECT_EQ(rows[0].setting_text, "0, 0");
   for (const auto& r : rows) {
+    EXPECT_TRUE(r.feasible) << r.object << " " << r.setting_text;
     EXPECT_GE(r.gii, 0.0);
     EXPECT_LE(r.gii, 1.0);
   }
-  EXPECT_EQ(rows[11].setting_text, "3π/4, -π/4");
+  for (int i = 1; i < 4; ++i) {
+    EXPECT_LT(rows[i].gii, rows[i - 1].gii) << rows[i].setting_text;
+  }
+  EXPECT_EQ(rows[0].setting_text, "0, 0");
+  // Within 15 % of the thesis's 0.0304: the millimetre reading of SynGrasp's G.
+  EXPECT_NEAR(rows[0].gii, 0.0304, 0.15 * 0.0304);
+
+  EXPECT_EQ(rows[7].setting_text, "3π/4, -π/4");
+  for (int i = 4; i < 7; ++i) EXPECT_GT(rows[7].gii, 1.2 * rows[i].gii) << rows[i].setting_text;
+  EXPECT_EQ(rows[7].left_contacts, 2);
+  EXPECT_EQ(rows[7].right_contacts, 2);
+
+  EXPECT_EQ(rows[8].setting_text, "π/2, -π/2");
+  for (int i = 9; i < 12; ++i) {
+    EXPECT_GT(rows[8].gii, rows[i].gii) << rows[i].setting_text;
+    EXPECT_LT(rows[8].gii, 1.011 * rows[i].gii) << rows[i].setting_text;
+  }
+}
+
+// Tests that the first version's single contact per finger, or G in metres, does not
+// give the thesis's cylinder and cuboid ranking: the wrapping contacts and the unit are
+// what the result rests on (docs/hand.md).
+TEST(GraspAnalysisTest, Table32WithoutWrappingOrInMetresDiffers) {
+  ContactOptions metres;
+  metres.length_unit_m = 1.0;
+  const auto m = ReproduceTable32(HandModel{}, metres);
+  EXPECT_LT(m[7].gii, m[5].gii);   // cylinder: (7π/12, -5π/12) beats C2 in metres
+  EXPECT_LT(m[8].gii, m[10].gii);  // cuboid: (2π/3, -π/6) beats C3 in metres
+  ContactOptions one;
+  one.wrap_fingers = false;
+  const auto o = ReproduceTable32(HandModel{}, one);
+  // One contact per finger: C2's lead over (7π/12, -5π/12) shrinks from 25 % to < 1 %.
+  EXPECT_LT(o[7].gii, 1.01 * o[5].gii);
+}
+
+// Tests the wrapping finger: in free space it bends every module to the closed bend;
+// around the upright cylinder in C2 it touches with two phalanxes, stops on the object
+// (no phalanx more than 1 mm inside) and bends the blocked modules less.
+TEST(GraspAnalysisTest, WrappedFingerTouchesWithEveryPhalanxThatReachesTheObject) {
+  const HandModel model;
+  const HandGeometry& g = model.geometry();
+  const Shape far = Shape::Sphere({1.0, 1.0, 1.0}, 0.01);
+  const FingerWrap free = WrapFingerOn(model, Side::kLeft, 0.0, far);
+  EXPECT_FALSE(free.touched);
+  for (double b : free.bends_rad) EXPECT_NEAR(b, g.flex_max_bend_rad, 1e-12);
+
+  const Shape cylinder = Shape::Cylinder({g.mid_plane_x_m, 0.035, 0.08}, 0.02, 0.16);
+  const FingerWrap w = WrapFingerOn(model, Side::kRight, -M_PI / 4, cylinder);
+  ASSERT_EQ(w.contacts.size(), 2u);
+  EXPECT_LT(w.phalanges[0], w.phalanges[1]);
+  const FingerPose pose = model.FingerWithBends(Side::kRight, -M_PI / 4, w.bends_rad);
+  for (const auto& q : model.SampleBackbone(pose, 0.001)) {
+    EXPECT_GT(cylinder.SignedDistance(q), 0.5 * g.rigid_height_m - 0.001);
+  }
+  for (const auto& c : w.contacts) EXPECT_NEAR(cylinder.SignedDistance(c.position_m), 0.0, 1e-9);
+  EXPECT_LT(w.bends_rad.front(), g.flex_max_bend_rad - 0.05);
+}
+
+// Tests the support contacts: the cuboid (150 mm long) stands against the palm and on
+// the whole scoop: 4 corners on the scoop, 4 on the palm.
+TEST(GraspAnalysisTest, SupportContactsAreThePatchCorners) {
+  const HandModel model;
+  const double x = model.geometry().mid_plane_x_m;
+  const Shape cuboid = Shape::Box({x, 0.075, 0.065}, {0.030, 0.150, 0.130});
+  const GraspOnObject g = CloseOnObject(model, {M_PI / 2, -M_PI / 2}, cuboid);
+  EXPECT_EQ(g.support_contacts, 8);
+  // The scoop's four first, then the palm's.
+  const size_t first = g.contacts.size() - 8;
+  for (size_t i = first; i < first + 4; ++i) {
+    EXPECT_NEAR(g.contacts[i].position_m.z(), 0.0, 1e-12);
+    EXPECT_LE(g.contacts[i].position_m.y(), model.geometry().scoop_length_m + 1e-12);
+    EXPECT_NEAR(g.contacts[i].frame.col(0).z(), 1.0, 1e-12);
+  }
+  for (size_t i = first + 4; i < first + 8; ++i) {
+    EXPECT_NEAR(g.contacts[i].position_m.y(), 0.0, 1e-12);
+    EXPECT_LE(g.contacts[i].position_m.z(), model.geometry().wrist_height_m + 1e-12);
+    EXPECT_NEAR(g.contacts[i].frame.col(0).y(), 1.0, 1e-12);
+  }
 }
 
 TEST(GraspAnalysisTest, OpenFingerInsideAnObjectIsReported) {

@@ -27,6 +27,20 @@ TEST(GraspMatrixTest, HardFingerColumnsMapForceToForceAndMoment) {
 
 // Tests GII on six contacts at ±r on the axes: G Gᵀ = blockdiag(6 I, 4 r² I), so
 // GII = 2 r / √6; and that the contact frames do not change it.
+// Tests that a soft finger adds the torsion about the normal (Fig. 2.1c): the fourth
+// column of G_i is [0; n̂].
+TEST(GraspMatrixTest, SoftFingerAddsTheTorsionAboutTheNormal) {
+  Contact c;
+  c.position_m = {0.01, 0.02, 0.03};
+  c.frame = ContactFrame(Eigen::Vector3d(0, 0, 1));
+  const Eigen::MatrixXd G = GraspMatrix({c}, Eigen::Vector3d::Zero(), ContactModel::kSoftFinger);
+  ASSERT_EQ(G.cols(), 4);
+  EXPECT_LT(G.col(3).head<3>().norm(), 1e-15);
+  EXPECT_LT((G.col(3).tail<3>() - Eigen::Vector3d(0, 0, 1)).norm(), 1e-15);
+  const Eigen::MatrixXd H = GraspMatrix({c}, Eigen::Vector3d::Zero(), ContactModel::kHardFinger);
+  EXPECT_LT((G.leftCols(3) - H).norm(), 1e-15);
+}
+
 TEST(GraspMatrixTest, OctahedronGiiIsAnalytic) {
   const double r = 0.035;
   std::vector<Contact> contacts;

@@ -38,6 +38,32 @@ TEST(HandModelTest, BendingPreservesModuleLengthsAndFollowsTheDovetailAngle) {
   EXPECT_NEAR(HandModel::BendDirection(0.0).z(), -1.0, 1e-15);
 }
 
+// Tests that equal per-module bends are the free closing motion, and that the number of
+// bends is checked.
+TEST(HandModelTest, FingerWithEqualBendsIsTheFreeClosure) {
+  const HandModel model;
+  const double b = 0.4 * model.geometry().flex_max_bend_rad;
+  const FingerPose a = model.Finger(Side::kRight, -M_PI / 4, 0.4);
+  const FingerPose c = model.FingerWithBends(Side::kRight, -M_PI / 4, {b, b, b});
+  ASSERT_EQ(a.nodes_m.size(), c.nodes_m.size());
+  for (size_t k = 0; k < a.nodes_m.size(); ++k) {
+    EXPECT_LT((a.nodes_m[k] - c.nodes_m[k]).norm(), 1e-15);
+  }
+  EXPECT_THROW(model.FingerWithBends(Side::kLeft, 0.0, {0.1, 0.1}), HandError);
+}
+
+// Tests the placement of docs/hand.md: bases on the palm face, inside the wrist.
+TEST(HandModelTest, FingerBasesAreOnThePalmFaceInsideTheWrist) {
+  const HandModel model;
+  const HandGeometry& g = model.geometry();
+  for (Side s : {Side::kLeft, Side::kRight}) {
+    const Eigen::Vector3d b = model.FingerBase(s);
+    EXPECT_EQ(b.y(), 0.0);
+    EXPECT_LT(b.z() + 0.5 * g.rigid_height_m, g.wrist_height_m);
+    EXPECT_LT(std::abs(b.x() - g.mid_plane_x_m) + 0.5 * g.finger_width_m, 0.5 * g.wrist_width_m);
+  }
+}
+
 TEST(HandModelTest, ClosureWindsTheScoopOnlyAfterTheFingers) {
   const HandModel model;
   const ClosureState mid = model.FreeClosure(0.25);
@@ -57,7 +83,43 @@ TEST(HandModelTest, TrackClosureStartsOpenAndEndsClosed) {
   ASSERT_EQ(tracks.points_m[0].size(), 11u);
   EXPECT_NEAR((tracks.points_m[0].front() - model.Finger(Side::kLeft, 0, 0).tip_m).norm(), 0,
               1e-12);
-  EXPECT_NEAR((tracks.points_m[0].back() - model.Finger(Side::kLeft, 0, 1).tip_m).norm(), 0, 1e-12);
+  // Closed: the C1 fingers stop on the scoop (ClosureStops), not at full bend.
+  const HandModel::Stops stops = model.ClosureStops(c1.setting);
+  EXPECT_NEAR(
+      (tracks.points_m[0].back() - model.Finger(Side::kLeft, 0, stops.left).tip_m).norm(), 0,
+      1e-12);
+}
+
+// Tests the collisions of the closing motion: in C1 the fingers come down onto the scoop
+// plate and stop there; in C3 they bend towards each other and stop where they meet; in
+// C2 (bends at ±45° in parallel planes, opposite ways) they pass each other and close
+// fully.
+TEST(HandModelTest, FingersStopOnTheScoopAndOnEachOther) {
+  const HandModel model;
+  const HandGeometry& g = model.geometry();
+  const HandModel::Stops c1 = model.ClosureStops({0.0, 0.0});
+  EXPECT_LT(c1.left, 1.0);
+  EXPECT_NEAR(c1.left, c1.right, 1e-12);
+  // The backbone is half a module from the plate (its top face or its front edge).
+  double min_d = 1.0;
+  for (const auto& n : model.SampleBackbone(model.Finger(Side::kLeft, 0.0, c1.left), 0.001)) {
+    const double dy = std::max({0.0, n.y() - g.scoop_length_m, -n.y()});
+    min_d = std::min(min_d, std::hypot(dy, std::max(0.0, n.z())));
+  }
+  EXPECT_NEAR(min_d, 0.5 * g.rigid_height_m, 0.001);
+
+  const HandModel::Stops c3 = model.ClosureStops({M_PI / 2, -M_PI / 2});
+  EXPECT_LT(c3.left, 1.0);
+  const FingerPose l = model.Finger(Side::kLeft, M_PI / 2, c3.left);
+  const FingerPose r = model.Finger(Side::kRight, -M_PI / 2, c3.right);
+  double gap = 1.0;
+  for (const auto& p : model.SampleBackbone(l, 0.001))
+    for (const auto& q : model.SampleBackbone(r, 0.001)) gap = std::min(gap, (p - q).norm());
+  EXPECT_NEAR(gap, g.rigid_height_m, 0.004);
+
+  const HandModel::Stops c2 = model.ClosureStops({3 * M_PI / 4, -M_PI / 4});
+  EXPECT_EQ(c2.left, 1.0);
+  EXPECT_EQ(c2.right, 1.0);
 }
 
 TEST(HandModelTest, InvalidGeometryIsRefusedWithTheFieldName) {

@@ -77,12 +77,24 @@ int Run(int argc, char** argv) {
     start.flex_max_bend_rad = M_PI / 4;
     start.scoop_max_lift_rad = 0.3;
     const IdentificationResult res = IdentifyGeometryFromTable33(start);
+    // The same with the physical placement of HandGeometry held (spacing, base y, z):
+    // what Table 3.3 asks of the rest (docs/hand.md).
+    HandGeometry placed = model.geometry();
+    placed.mid_plane_x_m = 0.0;
+    placed.flex_max_bend_rad = M_PI / 4;
+    placed.scoop_max_lift_rad = 0.3;
+    const IdentificationResult held = IdentifyGeometryFromTable33(placed, false);
     if (json) {
       std::cout << Json{{"start", GeometryJson(start)},
                         {"identified", GeometryJson(res.geometry)},
                         {"max_angle_error_deg", res.max_angle_error_rad * 180 / M_PI},
                         {"max_o_h_error_m", res.max_point_error_m},
-                        {"final_cost", res.final_cost}}
+                        {"final_cost", res.final_cost},
+                        {"placement_held",
+                         {{"identified", GeometryJson(held.geometry)},
+                          {"max_angle_error_deg", held.max_angle_error_rad * 180 / M_PI},
+                          {"max_o_h_error_m", held.max_point_error_m},
+                          {"final_cost", held.final_cost}}}}
                        .dump(2)
                 << "\n";
     } else {
@@ -90,7 +102,12 @@ int Run(int argc, char** argv) {
                 << GeometryJson(res.geometry).dump(2) << "\n"
                 << "max direction error " << res.max_angle_error_rad * 180 / M_PI
                 << " deg, max o_h error " << res.max_point_error_m * 1000 << " mm, cost "
-                << res.final_cost << "\n";
+                << res.final_cost << "\n"
+                << "with the placement of HandGeometry held (spacing, base y, base z):\n"
+                << GeometryJson(held.geometry).dump(2) << "\n"
+                << "max direction error " << held.max_angle_error_rad * 180 / M_PI
+                << " deg, max o_h error " << held.max_point_error_m * 1000 << " mm, cost "
+                << held.final_cost << "\n";
     }
     return 0;
   }

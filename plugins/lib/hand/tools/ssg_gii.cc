@@ -1,6 +1,7 @@
 // ssg gii: Table 3.2 (thesis section 3.1) reproduced with the hand model closing on the
 // sphere, the cylinder and the cuboid, beside the thesis's values.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -13,16 +14,67 @@ namespace {
 
 int Run(int argc, char** argv) {
   CLI::App app{
-      "Grasp Isotropy Index of the 12 settings of Table 3.2 (hard-finger contacts, "
-      "GII = sigma_min(G)/sigma_max(G), G in m about the object centre)"};
-  bool json = false;
+      "Grasp Isotropy Index of the 12 settings of Table 3.2 (GII = sigma_min(G)/sigma_max(G) "
+      "about the object centre; by default hard-finger contacts on every phalanx of the "
+      "wrapped fingers, on the scoop and on the palm, G in mm as in SynGrasp)"};
+  bool json = false, one_contact = false, no_scoop = false, no_palm = false, sweep = false;
+  std::string contact = "hard";
+  double unit_m = 1e-3;
   app.add_flag("--json", json, "JSON on stdout");
+  app.add_flag("--one-contact", one_contact,
+               "one contact per finger where it first meets the object (the first version)");
+  app.add_flag("--no-scoop", no_scoop, "no support contacts on the scoop");
+  app.add_flag("--no-palm", no_palm, "no contacts on the palm");
+  app.add_option("--contact", contact, "contact model: hard, soft, complete");
+  app.add_option("--unit-m", unit_m, "length unit of G [m]: 0.001 (mm, SynGrasp) or 1 (m)");
+  app.add_flag("--spacing-sweep", sweep,
+               "the best setting per object for finger spacings 56-90 mm (the rest of the "
+               "geometry as in HandGeometry)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
-  const std::vector<GiiRow> rows = ReproduceTable32(HandModel{});
+  ContactOptions opt;
+  opt.wrap_fingers = !one_contact;
+  opt.scoop_contacts = !no_scoop;
+  opt.palm_contacts = !no_palm;
+  if (contact == "hard") {
+    opt.contact_model = ContactModel::kHardFinger;
+  } else if (contact == "soft") {
+    opt.contact_model = ContactModel::kSoftFinger;
+  } else if (contact == "complete") {
+    opt.contact_model = ContactModel::kComplete;
+  } else {
+    throw UsageError("--contact must be hard, soft or complete, not '" + contact + "'");
+  }
+  if (!std::isfinite(unit_m) || unit_m <= 0.0 || unit_m > 1.0) {
+    throw UsageError("--unit-m must be in (0, 1] m");
+  }
+  opt.length_unit_m = unit_m;
+  if (sweep) {
+    // Which settings rank first as the one free placement parameter varies: the thesis's
+    // winners are C1 (row 0), C2 (row 7) and C3 (row 8).
+    std::printf("spacing[mm]  sphere          cylinder        cuboid          thesis's three\n");
+    for (int mm = 56; mm <= 90; mm += 2) {
+      HandGeometry g;
+      g.finger_spacing_m = mm * 1e-3;
+      const std::vector<GiiRow> rows = ReproduceTable32(HandModel{g}, opt);
+      std::printf("%11d ", mm);
+      int hits = 0;
+      for (int ob = 0; ob < 3; ++ob) {
+        int best = 4 * ob;
+        for (int i = 4 * ob; i < 4 * ob + 4; ++i) {
+          if (rows[i].gii > rows[best].gii) best = i;
+        }
+        hits += best == (ob == 0 ? 0 : ob == 1 ? 7 : 8);
+        std::printf(" %-15s", rows[best].setting_text.c_str());
+      }
+      std::printf(" %s\n", hits == 3 ? "yes" : "no");
+    }
+    return 0;
+  }
+  const std::vector<GiiRow> rows = ReproduceTable32(HandModel{}, opt);
   // Best-ranked setting per object, ours and the thesis's.
   std::map<std::string, const GiiRow*> ours, thesis;
   for (const auto& r : rows) {
@@ -41,7 +93,11 @@ int Run(int argc, char** argv) {
                    {"theta_right_rad", r.setting.theta_right_rad},
                    {"gii", r.gii},
                    {"thesis_gii", r.thesis_gii},
-                   {"both_fingers_touch", r.feasible}});
+                   {"both_fingers_touch", r.feasible},
+                   {"contacts",
+                    {{"left", r.left_contacts},
+                     {"right", r.right_contacts},
+                     {"support", r.support_contacts}}}});
     }
     Json best;
     for (const auto& [obj, r] : ours) {
@@ -50,10 +106,12 @@ int Run(int argc, char** argv) {
     std::cout << Json{{"rows", j}, {"best", best}}.dump(2) << "\n";
     return 0;
   }
-  std::printf("%-9s %-16s %9s %9s  %s\n", "object", "thetaL, thetaR", "GII ours", "thesis", "");
+  std::printf("%-9s %-16s %9s %9s  %s\n", "object", "thetaL, thetaR", "GII ours", "thesis",
+              "contacts L/R/support");
   for (const auto& r : rows) {
-    std::printf("%-9s %-16s %9.4f %9.4f  %s\n", r.object.c_str(), r.setting_text.c_str(), r.gii,
-                r.thesis_gii, r.feasible ? "" : "(a finger misses or starts inside the object)");
+    std::printf("%-9s %-16s %9.5f %9.4f  %d/%d/%d %s\n", r.object.c_str(), r.setting_text.c_str(),
+                r.gii, r.thesis_gii, r.left_contacts, r.right_contacts, r.support_contacts,
+                r.feasible ? "" : "(a finger misses or starts inside the object)");
   }
   for (const auto& [obj, r] : ours) {
     std::printf("best for %-9s ours %-14s thesis %s\n", obj.c_str(), r->setting_text.c_str(),

@@ -58,11 +58,12 @@ TEST(ThesisSelectorPluginTest, PublishesTheThesisConfigurationsAndSkipsBadObject
 TEST(ThesisSelectorPluginTest, DerivedThresholdsComeFromTheHandModel) {
   auto c = Make();
   c->mutable_parameters().Set("thresholds", std::string("derived"));
-  // h = 0.098 m is above the thesis's 9.7 cm but below the model's derived 9.9 cm.
+  // h = 0.09 m is below the thesis's 9.7 cm (C1) but above the model's derived 8.1 cm
+  // (docs/hand.md), so the derived thresholds send it to a side configuration.
   const auto got =
-      testing::RunSelector(std::move(c), "ssg.selector.thesis", {{Box(7, 0.05, 0.2, 0.098)}}, 1);
+      testing::RunSelector(std::move(c), "ssg.selector.thesis", {{Box(7, 0.05, 0.2, 0.09)}}, 1);
   ASSERT_EQ(got.size(), 1u);
-  EXPECT_EQ(got[0].name, "C1");
+  EXPECT_NE(got[0].name, "C1");
 }
 
 }  // namespace

@@ -129,6 +129,10 @@ struct IdentificationResult {
   double max_point_error_m = 0.0;    ///< over C1-C3
   double final_cost = 0.0;
 };
-IdentificationResult IdentifyGeometryFromTable33(const HandGeometry& start);
+/// With `identify_placement` false the finger spacing and base y, z stay at the start's
+/// values (the physical placement, docs/hand.md) and only the mid-plane x (an offset of
+/// the thesis's {H}), the bend at closure and the scoop lift are identified.
+IdentificationResult IdentifyGeometryFromTable33(const HandGeometry& start,
+                                                 bool identify_placement = true);
 
 }  // namespace ssg::hand

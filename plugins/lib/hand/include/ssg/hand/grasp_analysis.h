@@ -44,19 +44,59 @@ struct FingerContact {
 struct GraspOnObject {
   FingerContact left;
   FingerContact right;
-  std::vector<Contact> contacts;  ///< finger contacts, then the scoop support
+  std::vector<Contact> contacts;  ///< left finger's, right finger's, then scoop and palm
+  int left_contacts = 0;          ///< contacts of the left finger (phalanxes)
+  int right_contacts = 0;
+  int support_contacts = 0;       ///< scoop and palm
   /// Both fingers reach the object from an open pose that does not intersect it.
   bool feasible = false;
-  double gii = 0.0;  ///< hard-finger GII about the object centre
+  double gii = 0.0;  ///< GII about the object centre (ContactOptions)
 };
 
-/// Bends one finger at dovetail angle theta until it meets `object`.
+/// Bends one finger at dovetail angle theta, all flexible modules equally (the free
+/// closing motion), until it first meets `object`. Fast: the selectors use it to check
+/// that a finger reaches the object.
 FingerContact CloseFingerOn(const HandModel& model, Side side, double theta_rad,
                             const Shape& object);
 
+/// One finger wrapped on an object: the quasi-static rest pose under the stall tension.
+struct FingerWrap {
+  bool collides_when_open = false;
+  bool touched = false;
+  std::vector<double> bends_rad;  ///< per flexible module, base to tip
+  std::vector<Contact> contacts;  ///< one per rigid phalanx pressing on the object
+  std::vector<int> phalanges;     ///< index (0 = proximal) of each contact's phalanx
+};
+
+/// The finger at dovetail angle theta closed on `object` by the tendon: each flexible
+/// module is an elastic hinge of equal stiffness driven by the same tendon tension, so
+/// in free space all bend to flex_max_bend_rad (the free closing motion); against the
+/// object the rest pose minimises the elastic energy Σ (β_j - β_max)² subject to no
+/// rigid phalanx entering the object or the scoop/table plane (penalty, Ceres). The
+/// modules past a blocked phalanx keep bending, so the finger wraps and touches with
+/// every phalanx that reaches the object (thesis section 3: soft fingers adapt).
+FingerWrap WrapFingerOn(const HandModel& model, Side side, double theta_rad,
+                        const Shape& object);
+
+/// What the grasp matrix of Table 3.2 is built from.
+struct ContactOptions {
+  /// Contacts on every phalanx the wrapped finger presses (WrapFingerOn); false: one
+  /// contact per finger where it first meets the object (CloseFingerOn).
+  bool wrap_fingers = true;
+  /// The object's footprint on the scoop and its face against the palm as contacts
+  /// (the vertices of each contact patch, as SynGrasp would place point contacts).
+  bool scoop_contacts = true;
+  bool palm_contacts = true;
+  ContactModel contact_model = ContactModel::kHardFinger;
+  /// [m] length unit of the grasp matrix's moment rows. The GII is not unit-invariant
+  /// (σ_min/σ_max mixes N and N·unit); the thesis computed it in SynGrasp, whose hand
+  /// models are in millimetres, and its magnitudes are those of millimetres (docs/hand.md).
+  double length_unit_m = 1e-3;
+};
+
 /// Closes the model on `object` with `setting`.
 GraspOnObject CloseOnObject(const HandModel& model, const FingerSetting& setting,
-                            const Shape& object);
+                            const Shape& object, const ContactOptions& options = {});
 
 /// One row of Table 3.2: the thesis's value and ours.
 struct GiiRow {
@@ -66,11 +106,15 @@ struct GiiRow {
   double gii = 0.0;
   double thesis_gii = 0.0;
   bool feasible = false;
+  int left_contacts = 0;
+  int right_contacts = 0;
+  int support_contacts = 0;
 };
 
 /// The 12 settings of Table 3.2 on the sphere (r 35 mm), the upright cylinder (h 160,
 /// r 20 mm) and the upright cuboid (30 × 150 × 130 mm), centred between the fingers,
 /// centred on the scoop where they fit on it and against the palm otherwise.
-std::vector<GiiRow> ReproduceTable32(const HandModel& model);
+std::vector<GiiRow> ReproduceTable32(const HandModel& model,
+                                     const ContactOptions& options = {});
 
 }  // namespace ssg::hand

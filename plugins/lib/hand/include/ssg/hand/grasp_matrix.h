@@ -15,6 +15,7 @@ struct Contact {
 /// What each contact transmits.
 enum class ContactModel {
   kHardFinger,  ///< force only (3 components per contact): SynGrasp's default
+  kSoftFinger,  ///< force and the torsion about the normal (4 per contact), Fig. 2.1c
   kComplete,    ///< force and torque (6 per contact): G_i^T of eq. 3.1.3 as printed
 };
 

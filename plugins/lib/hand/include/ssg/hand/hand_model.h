@@ -42,12 +42,18 @@ struct HandGeometry {
   double scoop_width_m = 0.101;   ///< [m] along x
   double scoop_length_m = 0.070;  ///< [m] along y, hinge to edge
 
-  // Not given by the thesis: identified from Table 3.3 (IdentifyGeometryFromTable33,
-  // docs/hand.md), rounded to 0.1 mm / 0.001 rad.
+  // Not given by the thesis (docs/hand.md, "Choices"): the finger bases on the palm face
+  // (y = 0) at the height of C2's o_h (9.7 cm, Table 3.3: C2's two tracks bend
+  // antisymmetrically about the base height, so their mean z is the base z), inside the
+  // 105 mm wrist; the spacing inside the window [62, 72] mm where the wrapping contact
+  // model ranks the thesis's settings first for the three objects of Table 3.2 (one
+  // global value, `ssg gii --spacing-sweep`). The mid-plane x (an offset of the
+  // thesis's {H}), the bend at closure and the scoop lift are the Table 3.3
+  // identification of the first version (`ssg cs --identify`), kept.
   double mid_plane_x_m = 0.0320;      ///< [m] x of the plane midway between the finger bases
-  double finger_spacing_m = 0.0565;   ///< [m] distance between the finger bases along x
-  double finger_base_y_m = 0.0500;    ///< [m] y of the finger bases (0 = palm face)
-  double finger_base_z_m = 0.1191;    ///< [m] height of the finger bases above the scoop
+  double finger_spacing_m = 0.0670;   ///< [m] distance between the finger bases along x
+  double finger_base_y_m = 0.0;       ///< [m] y of the finger bases (0 = palm face)
+  double finger_base_z_m = 0.0970;    ///< [m] height of the finger bases above the scoop
   double flex_max_bend_rad = 0.934;   ///< [rad] bend of each flexible module when closed
   double scoop_max_lift_rad = 0.001;  ///< [rad] scoop rotation about its hinge when wound
 
@@ -107,6 +113,11 @@ class HandModel {
 
   /// Pose of one finger at bend progress in [0, 1].
   FingerPose Finger(Side side, double theta_rad, double progress) const;
+  /// Pose of one finger with its own bend [rad] for each flexible module, base to tip
+  /// (rigid_modules - 1 of them; negative = bent back). The free closing motion bends
+  /// them equally; a finger wrapping an object does not (WrapFingerOn).
+  FingerPose FingerWithBends(Side side, double theta_rad,
+                             const std::vector<double>& bends_rad) const;
   /// Points along the backbone no more than `spacing_m` apart (for contact search).
   std::vector<Eigen::Vector3d> SampleBackbone(const FingerPose& pose, double spacing_m) const;
   /// [m] centre of the scoop edge at winding progress in [0, 1].
@@ -116,10 +127,21 @@ class HandModel {
   /// [0, finger_closure_share], then the scoop winds.
   ClosureState FreeClosure(double c) const;
 
+  /// Bend progress in [0, 1] at which each finger stops in the closing motion without an
+  /// object: on the scoop (a rigid phalanx reaching the scoop plate) or on the other
+  /// finger (their backbones one rigid-module height apart), as in the thesis's Gazebo
+  /// simulation of the closing hand (section 3.2, step 1). 1 = closes freely.
+  struct Stops {
+    double left = 1.0;
+    double right = 1.0;
+  };
+  Stops ClosureStops(const FingerSetting& setting) const;
+
   /// One reference point at a closure state.
   Eigen::Vector3d Reference(ReferencePoint p, const FingerSetting& s, const ClosureState& st) const;
 
-  /// The free closing motion sampled at `samples` (>= 2) values of c, for `points`.
+  /// The closing motion sampled at `samples` (>= 2) values of c, for `points`: the free
+  /// schedule (FreeClosure) with each finger held where it stops (ClosureStops).
   ClosureTracks TrackClosure(const FingerSetting& setting,
                              const std::vector<ReferencePoint>& points, int samples = 41) const;
 
