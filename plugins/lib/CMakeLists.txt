@@ -2,3 +2,5 @@
 add_subdirectory(hand)
 add_subdirectory(perception)
 add_subdirectory(arm)
+add_subdirectory(control)
+add_subdirectory(gripper)

@@ -1,0 +1,2 @@
+# Gripper plugins (PluginKind::kGripper): thin components around ssg::gripper.
+add_subdirectory(ssg)

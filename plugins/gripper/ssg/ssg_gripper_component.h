@@ -1,0 +1,46 @@
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "ssg/framework/component.h"
+#include "ssg/gripper/gripper_state_machine.h"
+#include "ssg/gripper/motor_backend.h"
+#include "ssg/msgs/types.h"
+
+namespace ssg::gripper {
+
+/// `ssg.gripper.ssg`: the Soft ScoopGripper's hand control (thesis section 3.3.4,
+/// Fig. 3.20) as a component, over a MotorBackend chosen by parameter.
+///
+/// Input `command` (ssg::msgs::GripperCommand, the thesis's /cmd-gripper): OPEN, CLOSE,
+/// HOLD; an unknown enumerator is logged and ignored.
+/// Output `status` (ssg::msgs::GripperMotorStatus, /motor-status) at `status_rate_hz`:
+/// the state and both motors' positions and loads.
+/// Parameters: see README.md. Backends: `ideal` (IdealServoBackend); `mujoco` (the
+/// simulator's tendon actuators, through its motor topics) and `dynamixel` (the
+/// Arbotix-M bus) are the two to come, as further MotorBackend implementations
+/// selected in MakeBackend().
+class SsgGripperComponent final : public Component {
+ public:
+  static constexpr PluginKind kKind = PluginKind::kGripper;
+  static constexpr const char* kDescription =
+      "Soft ScoopGripper hand control: the Fig. 3.20 state machine over a motor backend";
+
+  SsgGripperComponent();
+  void OnConfigure() override;
+
+ private:
+  std::unique_ptr<MotorBackend> MakeBackend() const;
+  void OnCommand(const ssg_msgs_GripperCommand& msg);
+  void PublishStatus();
+
+  Output<ssg_msgs_GripperMotorStatus>* status_ = nullptr;
+  std::unique_ptr<MotorBackend> backend_;
+  std::unique_ptr<GripperStateMachine> fsm_;
+  GripperState last_state_ = GripperState::kFullExtended;
+  double control_dt_s_ = 0.01;
+  std::string frame_id_;  // the status has no frame; an empty, not a null, string
+};
+
+}  // namespace ssg::gripper

@@ -1,0 +1,80 @@
+#pragma once
+
+#include <string>
+
+#include "ssg/gripper/motor_backend.h"
+
+namespace ssg::gripper {
+
+/// The states of thesis Fig. 3.20 (plus kFault, for a backend that fails).
+enum class GripperState { kFullExtended, kFlexing, kContact, kReadyToBeExtended, kFault };
+/// "FULL_EXTENDED", "FLEXING", "CONTACT", "READY_TO_BE_EXTENDED", "FAULT".
+const char* ToString(GripperState state);
+
+enum class GripperCommand { kOpen, kClose, kHold };
+const char* ToString(GripperCommand command);
+
+/// The hand control of thesis section 3.3.4, Fig. 3.20, as run on the Arbotix-M:
+/// - kFullExtended + close -> kFlexing: the finger motor winds towards the closing
+///   position with `flexing_torque_limit_nm`.
+/// - kFlexing: finger load above `contact_torque_nm` (1.4 N*m in the thesis, chosen
+///   above the load of a free closing) for `contact_debounce_s` -> kContact. A free
+///   closing reaches the closing position below the threshold and stays in kFlexing
+///   (the thesis winds the scoop only after a contact); fingers_closed_empty() then says
+///   so, for the task to decide.
+/// - kContact: the finger torque limit ramps up at `torque_ramp_nm_per_s` to
+///   `max_torque_nm`; once the closing position is reached or the load reaches the
+///   maximum torque, the scoop motor winds to `scoop_wound_rad` -> kReadyToBeExtended.
+/// - kReadyToBeExtended: waits (the scoop keeps winding to its goal).
+/// - open, from any state: both motors rewind to 0 -> kFullExtended (at once, as on
+///   the Arbotix-M; fully_open() says when the rewinding is over).
+/// - hold: both motors stop where they are; the state does not change.
+/// - close outside kFullExtended is ignored (Command returns false): the fingers are
+///   already closing or closed, and the thesis only closes from Full Extended.
+class GripperStateMachine {
+ public:
+  struct Params {
+    double finger_closed_rad = 4.0;        ///< [rad] finger motor's closing position
+    double scoop_wound_rad = 2.5;          ///< [rad] scoop motor's wound position
+    double contact_torque_nm = 1.4;        ///< [N*m] Flexing -> Contact (thesis section 4)
+    double contact_debounce_s = 0.03;      ///< [s]
+    double flexing_torque_limit_nm = 2.0;  ///< [N*m] finger torque limit while flexing (> contact)
+    double max_torque_nm = 2.6;  ///< [N*m] finger torque limit at the end of Contact (MX-28: 3.1)
+    double torque_ramp_nm_per_s = 2.0;     ///< [N*m/s] increase of the limit in Contact
+    double scoop_torque_limit_nm = 2.5;    ///< [N*m]
+    double open_torque_limit_nm = 2.0;     ///< [N*m] while rewinding
+    double position_tolerance_rad = 0.05;  ///< [rad] "position reached"
+    double torque_tolerance_nm = 0.05;     ///< [N*m] "maximum torque reached"
+  };
+
+  /// Throws std::invalid_argument if the thresholds are not ordered
+  /// (contact < flexing limit <= max torque <= 3.1) or positions are not > 0.
+  GripperStateMachine(const Params& params, MotorBackend& backend);
+
+  /// Applies a command; returns false (and changes nothing) if it does not apply in
+  /// the current state.
+  bool Command(GripperCommand command);
+  /// One control period: advances the backend by `dt_s`, then the state machine.
+  void Step(double dt_s);
+
+  GripperState state() const { return state_; }
+  /// Closing position reached in kFlexing without a contact (nothing in the hand).
+  bool fingers_closed_empty() const { return fingers_closed_empty_; }
+  /// Both motors back at 0 (within tolerance).
+  bool fully_open() const;
+  /// [N*m] the finger torque limit currently set.
+  double finger_torque_limit_nm() const { return finger_limit_nm_; }
+  const Params& params() const { return params_; }
+
+ private:
+  void Enter(GripperState state);
+
+  Params params_;
+  MotorBackend& backend_;
+  GripperState state_ = GripperState::kFullExtended;
+  double contact_pending_s_ = 0.0;
+  double finger_limit_nm_ = 0.0;
+  bool fingers_closed_empty_ = false;
+};
+
+}  // namespace ssg::gripper
