@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
@@ -83,6 +84,20 @@ inline std::string Fmt(const Eigen::Vector3d& v, int precision = 4) {
   std::snprintf(buf, sizeof(buf), "[%.*f; %.*f; %.*f]", precision, v.x(), precision, v.y(),
                 precision, v.z());
   return buf;
+}
+
+/// The body of main(): runs `run`, maps a UsageError to exit code 2 and any other
+/// error to 1, each with "<command>: <message>" on stderr.
+inline int RunMain(const char* command, int (*run)(int, char**), int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const UsageError& e) {
+    std::cerr << command << ": " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << command << ": " << e.what() << "\n";
+    return 1;
+  }
 }
 
 }  // namespace ssg::hand::cli

@@ -126,10 +126,5 @@ int Run(int argc, char** argv) {
 }  // namespace ssg::hand::cli
 
 int main(int argc, char** argv) {
-  try {
-    return ssg::hand::cli::Run(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "ssg gii: " << e.what() << "\n";
-    return 1;
-  }
+  return ssg::hand::cli::RunMain("ssg gii", &ssg::hand::cli::Run, argc, argv);
 }

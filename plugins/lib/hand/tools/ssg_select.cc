@@ -79,13 +79,5 @@ int Run(int argc, char** argv) {
 }  // namespace ssg::hand::cli
 
 int main(int argc, char** argv) {
-  try {
-    return ssg::hand::cli::Run(argc, argv);
-  } catch (const ssg::hand::cli::UsageError& e) {
-    std::cerr << "ssg select: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "ssg select: " << e.what() << "\n";
-    return 1;
-  }
+  return ssg::hand::cli::RunMain("ssg select", &ssg::hand::cli::Run, argc, argv);
 }
