@@ -65,6 +65,15 @@ if(SSG_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
+# Command-line tools are dominated by compile time (CLI11, nlohmann::json and Eigen
+# templates, 30-50 s a file at -O3 on the 2-core CI machine) and do little work
+# themselves: the heavy code is in the libraries, which keep -O3. -O1 cuts about a third.
+foreach(tool ssg ssg-cs ssg-gii ssg-select ssg-scene ssg-segment ssg-plan ssg-ik ssg-fk)
+  if(TARGET ${tool})
+    target_compile_options(${tool} PRIVATE -O1)
+  endif()
+endforeach()
+
 # Installable SDK: find_package(ssg) + ssg_add_plugin() for out-of-tree plugins.
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/ssgConfig.cmake.in

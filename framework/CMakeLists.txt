@@ -32,6 +32,9 @@ target_link_libraries(ssg_framework
 target_compile_features(ssg_framework PUBLIC cxx_std_17)
 target_compile_definitions(ssg_framework PRIVATE SSG_PLUGIN_INSTALL_RELDIR="${SSG_PLUGIN_INSTALL_DIR}")
 target_compile_options(ssg_framework PRIVATE -Wall -Wextra)
+# The deployment parser runs once per process start; its std::regex and yaml-cpp
+# templates cost ~40 s of compile time at -O3.
+set_source_files_properties(src/deployment.cc PROPERTIES COMPILE_OPTIONS -O1)
 set_target_properties(ssg_framework PROPERTIES EXPORT_NAME framework OUTPUT_NAME ssg_framework)
 
 install(TARGETS ssg_framework EXPORT ssgTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
