@@ -13,6 +13,7 @@
 #include <string>
 
 #include "arm_robot_shapes.h"
+#include "detections_collector.h"
 #include "ssg/arm/gripper_geometry.h"
 #include "ssg/arm/inverse_kinematics.h"
 #include "ssg/arm/robot_model.h"
@@ -125,10 +126,8 @@ Eigen::Vector3d GripperCentre() {
   return (Model().CalcHandPose(GripperNearTableQ()) * wrist.X_body_shape).translation();
 }
 
-struct Box {
-  double x, y, z, h;
-  uint32_t points;
-};
+using tabletop_test::Box;
+using tabletop_test::Collector;
 
 // What SceneSource sends as a joint state before a cloud.
 struct JointStateSample {
@@ -175,25 +174,6 @@ class SceneSource final : public Component {
   Output<ssg_msgs_JointState>* joints_;
   JointStateSample sample_;
   std::vector<char*> names_;
-};
-
-class Collector final : public Component {
- public:
-  explicit Collector(size_t stop_after) {
-    DeclareInput<ssg_msgs_DetectedObjects>(
-        "objects", Qos::Reliable(10),
-        [this, stop_after](const ssg_msgs_DetectedObjects& m, const SampleInfo&) {
-          std::vector<Box> boxes;
-          for (uint32_t i = 0; i < m.objects._length; ++i) {
-            const auto& b = m.objects._buffer[i];
-            boxes.push_back({b.pose.position_m.x, b.pose.position_m.y, b.pose.position_m.z, b.h_m,
-                             b.point_count});
-          }
-          messages.push_back(boxes);
-          if (messages.size() >= stop_after) RequestShutdown(0, "collected");
-        });
-  }
-  std::vector<std::vector<Box>> messages;
 };
 
 // Runs source -> segmenter -> collector until 4 detections arrived; returns the last.

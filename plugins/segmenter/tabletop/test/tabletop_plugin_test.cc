@@ -8,6 +8,7 @@
 #include "ssg/framework/executor.h"
 #include "ssg/framework/plugin_loader.h"
 #include "ssg/msgs/types.h"
+#include "detections_collector.h"
 
 namespace ssg {
 namespace {
@@ -26,32 +27,8 @@ std::unique_ptr<Component> Make(const std::string& id) {
   return loader->Find(id).factory();
 }
 
-struct Box {
-  double x, y, z, w, l, h;
-  uint32_t points;
-};
-
-// Keeps every DetectedObjects message; stops after `stop_after` of them.
-class Collector final : public Component {
- public:
-  explicit Collector(size_t stop_after) {
-    DeclareInput<ssg_msgs_DetectedObjects>(
-        "objects", Qos::Reliable(10),
-        [this, stop_after](const ssg_msgs_DetectedObjects& m, const SampleInfo&) {
-          std::vector<Box> boxes;
-          for (uint32_t i = 0; i < m.objects._length; ++i) {
-            const auto& b = m.objects._buffer[i];
-            boxes.push_back({b.pose.position_m.x, b.pose.position_m.y, b.pose.position_m.z, b.w_m,
-                             b.l_m, b.h_m, b.point_count});
-          }
-          frame_id = m.header.frame_id;
-          messages.push_back(boxes);
-          if (messages.size() >= stop_after) RequestShutdown(0, "collected");
-        });
-  }
-  std::vector<std::vector<Box>> messages;
-  std::string frame_id;
-};
+using tabletop_test::Box;
+using tabletop_test::Collector;
 
 // Tests the pipeline camera -> segmenter: the three objects of the scene arrive as
 // boxes in the base frame with their catalog heights.
