@@ -24,52 +24,28 @@ struct Field {
   throw FormatError(path + ": " + what);
 }
 
+// Reads one field of type T; memcpy because binary records need not be aligned.
+template <typename T>
+double Read(const char* p) {
+  T v;
+  std::memcpy(&v, p, sizeof(T));
+  return static_cast<double>(v);
+}
+
 double ReadValue(const char* p, const Field& f) {
   switch (f.type) {
     case 'F':
-      if (f.size == 4) {
-        float v;
-        std::memcpy(&v, p, 4);
-        return v;
-      } else {
-        double v;
-        std::memcpy(&v, p, 8);
-        return v;
-      }
+      return f.size == 4 ? Read<float>(p) : Read<double>(p);
     case 'I':
-      if (f.size == 1) return static_cast<int8_t>(*p);
-      if (f.size == 2) {
-        int16_t v;
-        std::memcpy(&v, p, 2);
-        return v;
-      }
-      if (f.size == 4) {
-        int32_t v;
-        std::memcpy(&v, p, 4);
-        return v;
-      }
-      {
-        int64_t v;
-        std::memcpy(&v, p, 8);
-        return static_cast<double>(v);
-      }
+      if (f.size == 1) return Read<int8_t>(p);
+      if (f.size == 2) return Read<int16_t>(p);
+      if (f.size == 4) return Read<int32_t>(p);
+      return Read<int64_t>(p);
     default:
-      if (f.size == 1) return static_cast<uint8_t>(*p);
-      if (f.size == 2) {
-        uint16_t v;
-        std::memcpy(&v, p, 2);
-        return v;
-      }
-      if (f.size == 4) {
-        uint32_t v;
-        std::memcpy(&v, p, 4);
-        return v;
-      }
-      {
-        uint64_t v;
-        std::memcpy(&v, p, 8);
-        return static_cast<double>(v);
-      }
+      if (f.size == 1) return Read<uint8_t>(p);
+      if (f.size == 2) return Read<uint16_t>(p);
+      if (f.size == 4) return Read<uint32_t>(p);
+      return Read<uint64_t>(p);
   }
 }
 

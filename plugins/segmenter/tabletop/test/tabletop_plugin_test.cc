@@ -27,6 +27,15 @@ std::unique_ptr<Component> Make(const std::string& id) {
   return loader->Find(id).factory();
 }
 
+// The segmenter plugin on this test's own topics.
+std::unique_ptr<Component> MakeSegmenter() {
+  auto seg = Make("ssg.segmenter.tabletop");
+  seg->FindPort("cloud")->set_topic(UniqueTopic("cloud"));
+  seg->FindPort("camera_pose")->set_topic(UniqueTopic("pose"));
+  seg->FindPort("objects")->set_topic(UniqueTopic("objects"));
+  return seg;
+}
+
 using tabletop_test::Box;
 using tabletop_test::Collector;
 
@@ -40,10 +49,7 @@ TEST(TabletopPluginTest, SegmentsTheSimulatedSceneIntoBoxesInTheBaseFrame) {
   auto col = std::make_unique<Collector>(2);
   col->FindPort("objects")->set_topic(UniqueTopic("objects"));
   Collector* c = col.get();
-  auto seg = Make("ssg.segmenter.tabletop");
-  seg->FindPort("cloud")->set_topic(UniqueTopic("cloud"));
-  seg->FindPort("camera_pose")->set_topic(UniqueTopic("pose"));
-  seg->FindPort("objects")->set_topic(UniqueTopic("objects"));
+  auto seg = MakeSegmenter();
   auto cam = Make("ssg.sensor.sim_depth");
   cam->mutable_parameters().Set("objects_file", std::string(SSG_THESIS_OBJECTS));
   cam->mutable_parameters().Set("scene_file", std::string(SSG_SCENES_DIR) + "/three_objects.yaml");
@@ -120,10 +126,7 @@ TEST(TabletopPluginTest, BadCloudsAreLoggedAndSkipped) {
   auto col = std::make_unique<Collector>(1);
   col->FindPort("objects")->set_topic(UniqueTopic("objects"));
   Collector* c = col.get();
-  auto seg = Make("ssg.segmenter.tabletop");
-  seg->FindPort("cloud")->set_topic(UniqueTopic("cloud"));
-  seg->FindPort("camera_pose")->set_topic(UniqueTopic("pose"));
-  seg->FindPort("objects")->set_topic(UniqueTopic("objects"));
+  auto seg = MakeSegmenter();
   auto bad = std::make_unique<BadSource>();
   bad->FindPort("cloud")->set_topic(UniqueTopic("cloud"));
   ex.Add(std::move(col), "collector", "test.collector");
@@ -140,11 +143,8 @@ TEST(TabletopPluginTest, BadSelfFilterListIsRefusedAtConfigure) {
   o.domain_id = TestDomain();
   o.run_for_s = 2;
   Executor ex(o);
-  auto seg = Make("ssg.segmenter.tabletop");
+  auto seg = MakeSegmenter();
   seg->mutable_parameters().Set("self_filter_capsules", std::vector<double>{1, 2, 3});
-  seg->FindPort("cloud")->set_topic(UniqueTopic("cloud"));
-  seg->FindPort("camera_pose")->set_topic(UniqueTopic("pose"));
-  seg->FindPort("objects")->set_topic(UniqueTopic("objects"));
   ex.Add(std::move(seg), "segmenter", "ssg.segmenter.tabletop");
   EXPECT_EQ(ex.Run(), 1);
   EXPECT_NE(ex.stats()[0].failure.find("multiple of 7"), std::string::npos)
