@@ -1,0 +1,220 @@
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ssg/arm/robot_model.h"
+#include "ssg/arm/time_parameterization.h"
+
+namespace ssg::task {
+
+/// Where the procedure of thesis chapter 1 (steps 1-5) is. The thesis's future work
+/// (section 5.2) asks for this finite state machine; every stage has a timeout, so
+/// nothing waits forever.
+enum class Stage {
+  kIdle,            ///< not started
+  kDetecting,       ///< waiting for a detection taken after the arm stopped
+  kSelecting,       ///< target chosen, waiting for its configuration
+  kSettingFingers,  ///< dovetail angles being set (directly, or by the operator)
+  kPlanning,        ///< waiting for the plan to the pre-grasp
+  kApproaching,     ///< following it
+  kScooping,        ///< descend, slide, close (the controller and the gripper)
+  kClosing,         ///< slide over, waiting for the gripper to finish closing
+  kLifting,         ///< straight up at lift_speed_mps
+  kReturning,       ///< planning and following the path to the final pose
+  kVerifying,       ///< waiting for a detection from the final pose
+  kRecovering,      ///< after a failure: hand open, arm home, then detect again
+  kSucceeded,
+  kFailed,
+};
+/// "idle", "detecting", ...
+const char* ToString(Stage stage);
+
+/// Why an attempt failed: the typed reason on the task status.
+enum class Failure {
+  kNone,
+  kNoObject,          ///< no object on the table within the detection timeout
+  kNoConfiguration,   ///< the selector gave no configuration for the target
+  kUnreachable,       ///< pre-grasp out of the arm's reach (both sides)
+  kInCollision,       ///< pre-grasp reachable only in collision
+  kNoIk,              ///< within reach, but inverse kinematics found no solution
+  kPlanningFailed,    ///< no collision-free path in the planner's time
+  kTableNotFound,     ///< the descent never touched the table
+  kObjectNotFound,    ///< the slide never touched the object
+  kControllerAbort,   ///< the controller's safety stopped the arm (force, watchdog, limit)
+  kNothingGrasped,    ///< the fingers closed on nothing
+  kObjectLost,        ///< the object is not in the hand after the lift
+  kTimeout,           ///< a stage did not finish in its time
+  kOperatorTimeout,   ///< the operator did not confirm the finger setting
+};
+/// "none", "no_object", "no_configuration", "unreachable", "in_collision", "no_ik",
+/// "planning_failed", "table_not_found", "object_not_found", "controller_abort",
+/// "nothing_grasped", "object_lost", "timeout", "operator_timeout".
+const char* ToString(Failure failure);
+/// The planner's failure words (`ssg.planner.ompl` status detail "<failure>: <why>") and
+/// the controller's ("table_not_found", "object_not_found") to a Failure; anything
+/// else is kPlanningFailed / kControllerAbort as `fallback` says.
+Failure ParseFailure(const std::string& word, Failure fallback);
+
+/// An object's box from the segmenter, in {base}.
+struct DetectedBox {
+  uint32_t id = 0;
+  Eigen::Isometry3d X_base_box = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d size_m = Eigen::Vector3d::Zero();  ///< w, l, h
+};
+
+struct Params {
+  int max_attempts = 3;  ///< attempts per object, the first included
+  /// Target choice: the box whose centre is nearest to (target_x_m, target_y_m) in the
+  /// table plane; NaN: the box nearest to the robot base.
+  double target_x_m = std::numeric_limits<double>::quiet_NaN();
+  double target_y_m = std::numeric_limits<double>::quiet_NaN();
+  /// [s] a detection counts if stamped this long after the arm stopped.
+  double detection_settle_s = 0.1;
+  double detection_timeout_s = 5.0;      ///< [s]
+  double configuration_timeout_s = 2.0;  ///< [s]
+  /// On hardware the operator turns the dovetails and confirms; in simulation the
+  /// angles are set directly and the task waits `finger_settle_s`.
+  bool operator_sets_fingers = false;
+  double finger_settle_s = 0.05;          ///< [s]
+  double operator_timeout_s = 300.0;      ///< [s]
+  double planning_timeout_s = 10.0;       ///< [s]
+  double motion_timeout_margin_s = 5.0;   ///< [s] beyond a trajectory's duration
+  double scoop_timeout_s = 40.0;          ///< [s] descend + slide + post-contact slide
+  double closing_timeout_s = 6.0;         ///< [s] gripper to READY_TO_BE_EXTENDED
+  double lift_height_m = 0.10;            ///< [m] straight up after the grasp
+  double lift_speed_mps = 0.10;           ///< [m/s] issue 7: "about 10 cm/s"
+  double verify_timeout_s = 5.0;          ///< [s]
+  /// [N*m] finger motor load that says something is held.
+  double held_torque_nm = 1.0;
+  /// A box within this distance (table plane) of the target's place with its bottom
+  /// within `on_table_tolerance_m` of the table is the object still on the table.
+  double left_behind_radius_m = 0.05;
+  double on_table_tolerance_m = 0.03;
+  double table_top_z_m = -0.02;  ///< [m] table top in {base}
+  /// Joint limits of the moves the task computes itself (lift, home).
+  double velocity_scale = 0.3;
+  double acceleration_radps2 = 1.0;
+  double sample_period_s = 0.02;
+  arm::JointVector q_home_rad =
+      (arm::JointVector() << 0, 0, 0, -1.69, 0, 1.46, 0.76).finished();
+};
+
+/// The gripper's state as the task sees it (ssg::gripper::GripperState).
+enum class GripperPhase { kFullExtended, kFlexing, kContact, kReadyToBeExtended, kFault };
+
+/// What the controller reports (the plugin maps its status message to these).
+enum class ControllerEvent {
+  kTrajectoryDone,  ///< the last joint trajectory was followed to its end
+  kGraspDone,       ///< descend, slide and post-contact slide finished
+  kGraspFailed,     ///< with `detail` "table_not_found" / "object_not_found"
+  kAborted,         ///< the safety monitor stopped the arm, `detail` says why
+};
+
+/// What the task asks of the rest of the system. The plugin turns each into a message.
+struct Action {
+  enum class Kind {
+    kStatus,             ///< publish the task status (stage, attempt, detail)
+    kSetFingers,         ///< theta_left_rad, theta_right_rad
+    kRequestPlan,        ///< send the target's configuration to the planner
+    kFollowPlan,         ///< send the planner's last trajectory to the controller
+    kFollowTrajectory,   ///< send `trajectory` (computed by the task) to the controller
+    kStartGrasp,         ///< send the configuration to the controller: descend, slide
+    kCloseGripper,
+    kOpenGripper,
+    kRequestReturnPlan,  ///< ask the planner for the path to the final pose
+  };
+  Kind kind = Kind::kStatus;
+  Stage stage = Stage::kIdle;  ///< kStatus: the stage entered
+  int attempt = 0;             ///< kStatus: 1-based attempt
+  std::string detail;          ///< kStatus: progress, or "<failure>: <why>"
+  double theta_left_rad = 0.0;
+  double theta_right_rad = 0.0;
+  std::vector<arm::TrajectoryPoint> trajectory;
+};
+
+/// The result of a run, for `ssg grasp` and the experiments.
+struct Outcome {
+  bool finished = false;
+  bool success = false;
+  Failure failure = Failure::kNone;  ///< of the last attempt
+  std::string detail;
+  int attempts = 0;
+  std::string config;  ///< configuration of the last attempt
+  /// [s] summed over attempts: perception (detecting, verifying), selection
+  /// (selecting, setting the fingers), planning, execution (everything that moves).
+  double perception_s = 0, selection_s = 0, planning_s = 0, execution_s = 0;
+};
+
+/// The scoop grasp of one object as an explicit state machine, with no transport in
+/// it: events in (On*), actions out (Step). Time is the framework clock in seconds,
+/// passed to every call; Step() also runs the timeouts. Used by the plugin
+/// ssg.task.scoop_grasp and tested alone.
+class ScoopGraspTask {
+ public:
+  /// Throws std::invalid_argument naming a parameter that is out of range.
+  ScoopGraspTask(const Params& params, const arm::RobotModel& model);
+
+  /// Starts (or restarts) the procedure at `now_s`.
+  void Start(double now_s);
+
+  void OnJointState(double now_s, const arm::JointVector& q_rad);
+  void OnDetection(double now_s, double stamp_s, const std::vector<DetectedBox>& boxes);
+  /// A configuration from the selector for object `object_id` of the detection stamped
+  /// `stamp_s`.
+  void OnConfiguration(double now_s, double stamp_s, uint32_t object_id, const std::string& name,
+                       double theta_left_rad, double theta_right_rad);
+  /// The planner answered: a trajectory of `duration_s`, or a failure word.
+  void OnPlan(double now_s, bool ok, double duration_s, const std::string& failure_word,
+              const std::string& detail);
+  void OnController(double now_s, ControllerEvent event, const std::string& detail);
+  void OnGripper(double now_s, GripperPhase phase, double finger_load_nm);
+  void OnOperatorConfirm(double now_s);
+
+  /// Runs the timeouts and returns the actions due since the last call, in order.
+  std::vector<Action> Step(double now_s);
+
+  Stage stage() const { return stage_; }
+  int attempt() const { return attempt_; }
+  const Outcome& outcome() const { return outcome_; }
+  /// The target of the current attempt (valid from kSelecting on).
+  const std::optional<DetectedBox>& target() const { return target_; }
+  const Params& params() const { return params_; }
+
+ private:
+  void Enter(double now_s, Stage stage, const std::string& detail);
+  void Fail(double now_s, Failure failure, const std::string& detail);
+  void Emit(Action::Kind kind);
+  void EmitStatus(const std::string& detail);
+  /// Joint trajectory from the current q moving {H} straight up by `height_m`.
+  std::vector<arm::TrajectoryPoint> LiftTrajectory(double height_m, double speed_mps) const;
+  std::vector<arm::TrajectoryPoint> JointMove(const arm::JointVector& goal) const;
+  void Account(double now_s);
+  double StageTimeout() const;
+
+  Params params_;
+  const arm::RobotModel& model_;
+  Stage stage_ = Stage::kIdle;
+  double stage_start_s_ = 0.0;
+  double stage_timeout_s_ = 0.0;
+  double accounted_s_ = 0.0;
+  int attempt_ = 0;
+  std::optional<arm::JointVector> q_;
+  std::optional<DetectedBox> target_;
+  double target_stamp_s_ = 0.0;
+  std::string config_name_;
+  GripperPhase gripper_ = GripperPhase::kFullExtended;
+  double finger_load_nm_ = 0.0;
+  bool gripper_seen_ = false;
+  Failure last_failure_ = Failure::kNone;
+  std::string last_failure_detail_;
+  int recover_step_ = 0;
+  Outcome outcome_;
+  std::vector<Action> pending_;
+};
+
+}  // namespace ssg::task

@@ -1,0 +1,502 @@
+#include "ssg/task/scoop_grasp_task.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "ssg/arm/inverse_kinematics.h"
+
+namespace ssg::task {
+
+const char* ToString(Stage stage) {
+  switch (stage) {
+    case Stage::kIdle: return "idle";
+    case Stage::kDetecting: return "detecting";
+    case Stage::kSelecting: return "selecting";
+    case Stage::kSettingFingers: return "setting_fingers";
+    case Stage::kPlanning: return "planning";
+    case Stage::kApproaching: return "approaching";
+    case Stage::kScooping: return "scooping";
+    case Stage::kClosing: return "closing";
+    case Stage::kLifting: return "lifting";
+    case Stage::kReturning: return "returning";
+    case Stage::kVerifying: return "verifying";
+    case Stage::kRecovering: return "recovering";
+    case Stage::kSucceeded: return "succeeded";
+    case Stage::kFailed: return "failed";
+  }
+  return "?";
+}
+
+const char* ToString(Failure failure) {
+  switch (failure) {
+    case Failure::kNone: return "none";
+    case Failure::kNoObject: return "no_object";
+    case Failure::kNoConfiguration: return "no_configuration";
+    case Failure::kUnreachable: return "unreachable";
+    case Failure::kInCollision: return "in_collision";
+    case Failure::kNoIk: return "no_ik";
+    case Failure::kPlanningFailed: return "planning_failed";
+    case Failure::kTableNotFound: return "table_not_found";
+    case Failure::kObjectNotFound: return "object_not_found";
+    case Failure::kControllerAbort: return "controller_abort";
+    case Failure::kNothingGrasped: return "nothing_grasped";
+    case Failure::kObjectLost: return "object_lost";
+    case Failure::kTimeout: return "timeout";
+    case Failure::kOperatorTimeout: return "operator_timeout";
+  }
+  return "?";
+}
+
+Failure ParseFailure(const std::string& word, Failure fallback) {
+  for (Failure f : {Failure::kNoObject, Failure::kNoConfiguration, Failure::kUnreachable,
+                    Failure::kInCollision, Failure::kNoIk, Failure::kPlanningFailed,
+                    Failure::kTableNotFound, Failure::kObjectNotFound, Failure::kControllerAbort,
+                    Failure::kNothingGrasped, Failure::kObjectLost, Failure::kTimeout,
+                    Failure::kOperatorTimeout}) {
+    if (word == ToString(f)) return f;
+  }
+  return fallback;
+}
+
+namespace {
+
+void RequirePositive(double v, const char* name) {
+  if (!(std::isfinite(v) && v > 0)) {
+    throw std::invalid_argument(std::string("task parameter ") + name + " = " + std::to_string(v) +
+                                ": must be a finite number > 0");
+  }
+}
+
+bool Moving(Stage s) {
+  return s == Stage::kApproaching || s == Stage::kScooping || s == Stage::kClosing ||
+         s == Stage::kLifting || s == Stage::kReturning || s == Stage::kRecovering;
+}
+
+}  // namespace
+
+ScoopGraspTask::ScoopGraspTask(const Params& p, const arm::RobotModel& model)
+    : params_(p), model_(model) {
+  if (p.max_attempts < 1 || p.max_attempts > 100) {
+    throw std::invalid_argument("task parameter max_attempts = " + std::to_string(p.max_attempts) +
+                                ": must be in 1..100");
+  }
+  RequirePositive(p.detection_timeout_s, "detection_timeout_s");
+  RequirePositive(p.configuration_timeout_s, "configuration_timeout_s");
+  RequirePositive(p.operator_timeout_s, "operator_timeout_s");
+  RequirePositive(p.planning_timeout_s, "planning_timeout_s");
+  RequirePositive(p.motion_timeout_margin_s, "motion_timeout_margin_s");
+  RequirePositive(p.scoop_timeout_s, "scoop_timeout_s");
+  RequirePositive(p.closing_timeout_s, "closing_timeout_s");
+  RequirePositive(p.lift_height_m, "lift_height_m");
+  RequirePositive(p.lift_speed_mps, "lift_speed_mps");
+  RequirePositive(p.verify_timeout_s, "verify_timeout_s");
+  RequirePositive(p.velocity_scale, "velocity_scale");
+  RequirePositive(p.acceleration_radps2, "acceleration_radps2");
+  RequirePositive(p.sample_period_s, "sample_period_s");
+  if (!(p.detection_settle_s >= 0) || !(p.finger_settle_s >= 0)) {
+    throw std::invalid_argument("task parameters detection_settle_s and finger_settle_s must be >= 0");
+  }
+  model_.ValidateJoints(p.q_home_rad, "task parameter q_home_rad");
+}
+
+void ScoopGraspTask::Start(double now_s) {
+  outcome_ = Outcome{};
+  attempt_ = 1;
+  outcome_.attempts = 1;
+  target_.reset();
+  last_failure_ = Failure::kNone;
+  accounted_s_ = now_s;
+  stage_ = Stage::kIdle;
+  Enter(now_s, Stage::kDetecting, "looking for objects");
+}
+
+void ScoopGraspTask::Account(double now_s) {
+  double dt = std::max(0.0, now_s - accounted_s_);
+  accounted_s_ = now_s;
+  switch (stage_) {
+    case Stage::kDetecting:
+    case Stage::kVerifying: outcome_.perception_s += dt; break;
+    case Stage::kSelecting:
+    case Stage::kSettingFingers: outcome_.selection_s += dt; break;
+    case Stage::kPlanning: outcome_.planning_s += dt; break;
+    default:
+      if (Moving(stage_)) outcome_.execution_s += dt;
+      break;
+  }
+}
+
+void ScoopGraspTask::Enter(double now_s, Stage stage, const std::string& detail) {
+  Account(now_s);
+  stage_ = stage;
+  stage_start_s_ = now_s;
+  switch (stage) {
+    case Stage::kDetecting: stage_timeout_s_ = params_.detection_timeout_s; break;
+    case Stage::kSelecting: stage_timeout_s_ = params_.configuration_timeout_s; break;
+    case Stage::kSettingFingers:
+      stage_timeout_s_ =
+          params_.operator_sets_fingers ? params_.operator_timeout_s : params_.finger_settle_s;
+      break;
+    case Stage::kPlanning: stage_timeout_s_ = params_.planning_timeout_s; break;
+    case Stage::kScooping: stage_timeout_s_ = params_.scoop_timeout_s; break;
+    case Stage::kClosing: stage_timeout_s_ = params_.closing_timeout_s; break;
+    case Stage::kVerifying: stage_timeout_s_ = params_.verify_timeout_s; break;
+    case Stage::kReturning: stage_timeout_s_ = params_.planning_timeout_s; break;
+    default: stage_timeout_s_ = 0.0; break;  // motions set theirs, terminal stages have none
+  }
+  EmitStatus(detail);
+}
+
+void ScoopGraspTask::EmitStatus(const std::string& detail) {
+  Action a;
+  a.kind = Action::Kind::kStatus;
+  a.stage = stage_;
+  a.attempt = attempt_;
+  a.detail = detail;
+  pending_.push_back(std::move(a));
+  outcome_.detail = detail;
+}
+
+void ScoopGraspTask::Emit(Action::Kind kind) {
+  Action a;
+  a.kind = kind;
+  pending_.push_back(std::move(a));
+}
+
+void ScoopGraspTask::Fail(double now_s, Failure failure, const std::string& detail) {
+  last_failure_ = failure;
+  last_failure_detail_ = std::string(ToString(failure)) + ": " + detail;
+  outcome_.failure = failure;
+  // Open the hand and go home (lifting first if the hand is low), then look again or
+  // give up: the arm never stays at the table after a failure.
+  recover_step_ = 0;
+  Enter(now_s, Stage::kRecovering,
+        "attempt " + std::to_string(attempt_) + " failed: " + last_failure_detail_);
+  Emit(Action::Kind::kOpenGripper);
+}
+
+void ScoopGraspTask::OnJointState(double /*now_s*/, const arm::JointVector& q) {
+  if (q.allFinite()) q_ = q;
+}
+
+void ScoopGraspTask::OnDetection(double now_s, double stamp_s,
+                                 const std::vector<DetectedBox>& boxes) {
+  if (stage_ != Stage::kDetecting && stage_ != Stage::kVerifying) return;
+  if (stamp_s < stage_start_s_ + params_.detection_settle_s) return;  // taken while moving
+  if (stage_ == Stage::kDetecting) {
+    if (boxes.empty()) return;  // the timeout says no_object
+    const bool hint = std::isfinite(params_.target_x_m) && std::isfinite(params_.target_y_m);
+    const Eigen::Vector2d goal = hint ? Eigen::Vector2d(params_.target_x_m, params_.target_y_m)
+                                      : Eigen::Vector2d::Zero();
+    const DetectedBox* best = nullptr;
+    double best_d = 0;
+    for (const auto& b : boxes) {
+      double d = (b.X_base_box.translation().head<2>() - goal).norm();
+      if (best == nullptr || d < best_d) {
+        best = &b;
+        best_d = d;
+      }
+    }
+    target_ = *best;
+    target_stamp_s_ = stamp_s;
+    const Eigen::Vector3d c = best->X_base_box.translation();
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "%zu object(s); target %u at (%.3f, %.3f) m, %.0f x %.0f x %.0f mm",
+                  boxes.size(), best->id, c.x(), c.y(), best->size_m.x() * 1e3,
+                  best->size_m.y() * 1e3, best->size_m.z() * 1e3);
+    Enter(now_s, Stage::kSelecting, buf);
+    return;
+  }
+  // Verifying: the object must not be where it was, on the table...
+  const Eigen::Vector2d place = target_->X_base_box.translation().head<2>();
+  for (const auto& b : boxes) {
+    const Eigen::Vector3d c = b.X_base_box.translation();
+    const double bottom = c.z() - 0.5 * b.size_m.z();
+    if ((c.head<2>() - place).norm() < params_.left_behind_radius_m &&
+        std::abs(bottom - params_.table_top_z_m) < params_.on_table_tolerance_m) {
+      Fail(now_s, Failure::kObjectLost, "the object is still on the table");
+      return;
+    }
+  }
+  // ...and the fingers must be loaded by it.
+  const bool closed = gripper_ == GripperPhase::kContact ||
+                      gripper_ == GripperPhase::kReadyToBeExtended;
+  if (!closed || finger_load_nm_ < params_.held_torque_nm) {
+    char buf[120];
+    std::snprintf(buf, sizeof buf, "finger load %.2f N*m below %.2f N*m: nothing held",
+                  finger_load_nm_, params_.held_torque_nm);
+    Fail(now_s, Failure::kObjectLost, buf);
+    return;
+  }
+  outcome_.success = true;
+  outcome_.finished = true;
+  outcome_.failure = Failure::kNone;
+  Enter(now_s, Stage::kSucceeded, "object lifted and held (" + config_name_ + ")");
+}
+
+void ScoopGraspTask::OnConfiguration(double now_s, double stamp_s, uint32_t object_id,
+                                     const std::string& name, double theta_left_rad,
+                                     double theta_right_rad) {
+  if (stage_ != Stage::kSelecting || !target_) return;
+  if (object_id != target_->id || std::abs(stamp_s - target_stamp_s_) > 1e-6) return;
+  config_name_ = name;
+  outcome_.config = name;
+  Action a;
+  a.kind = Action::Kind::kSetFingers;
+  a.theta_left_rad = theta_left_rad;
+  a.theta_right_rad = theta_right_rad;
+  pending_.push_back(std::move(a));
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%s: set the dovetails to %.1f, %.1f deg%s", name.c_str(),
+                theta_left_rad * 180 / M_PI, theta_right_rad * 180 / M_PI,
+                params_.operator_sets_fingers ? " and confirm" : "");
+  Enter(now_s, Stage::kSettingFingers, buf);
+}
+
+void ScoopGraspTask::OnOperatorConfirm(double now_s) {
+  if (stage_ != Stage::kSettingFingers || !params_.operator_sets_fingers) return;
+  Enter(now_s, Stage::kPlanning, "planning to the pre-grasp (" + config_name_ + ")");
+  Emit(Action::Kind::kRequestPlan);
+}
+
+void ScoopGraspTask::OnPlan(double now_s, bool ok, double duration_s,
+                            const std::string& failure_word, const std::string& detail) {
+  if (stage_ == Stage::kPlanning) {
+    if (!ok) {
+      Fail(now_s, ParseFailure(failure_word, Failure::kPlanningFailed), detail);
+      return;
+    }
+    Enter(now_s, Stage::kApproaching, "to the pre-grasp: " + detail);
+    stage_timeout_s_ = duration_s + params_.motion_timeout_margin_s;
+    Emit(Action::Kind::kFollowPlan);
+  } else if (stage_ == Stage::kReturning && recover_step_ == 0) {
+    if (!ok) {
+      Fail(now_s, ParseFailure(failure_word, Failure::kPlanningFailed),
+           "no path to the final pose: " + detail);
+      return;
+    }
+    recover_step_ = 1;  // following
+    stage_start_s_ = now_s;
+    stage_timeout_s_ = duration_s + params_.motion_timeout_margin_s;
+    Emit(Action::Kind::kFollowPlan);
+  }
+}
+
+void ScoopGraspTask::OnController(double now_s, ControllerEvent event, const std::string& detail) {
+  if (event == ControllerEvent::kAborted && Moving(stage_) && stage_ != Stage::kRecovering) {
+    Fail(now_s, Failure::kControllerAbort, detail);
+    return;
+  }
+  switch (stage_) {
+    case Stage::kApproaching:
+      if (event == ControllerEvent::kTrajectoryDone) {
+        Enter(now_s, Stage::kScooping, "descend, slide and close (" + config_name_ + ")");
+        Emit(Action::Kind::kStartGrasp);
+      }
+      break;
+    case Stage::kScooping:
+      if (event == ControllerEvent::kGraspDone) {
+        Enter(now_s, Stage::kClosing, "slide over, waiting for the fingers");
+      } else if (event == ControllerEvent::kGraspFailed) {
+        Fail(now_s, ParseFailure(detail, Failure::kControllerAbort), detail);
+      }
+      break;
+    case Stage::kLifting:
+      if (event == ControllerEvent::kTrajectoryDone) {
+        recover_step_ = 0;
+        Enter(now_s, Stage::kReturning, "planning to the final pose");
+        Emit(Action::Kind::kRequestReturnPlan);
+      }
+      break;
+    case Stage::kReturning:
+      if (event == ControllerEvent::kTrajectoryDone && recover_step_ == 1) {
+        Enter(now_s, Stage::kVerifying, "checking the object left the table");
+      }
+      break;
+    case Stage::kRecovering:
+      if (event == ControllerEvent::kTrajectoryDone || event == ControllerEvent::kAborted) {
+        stage_timeout_s_ = 0.0;  // the next recovery step (Step) sets its own
+        ++recover_step_;
+      }
+      break;
+    default: break;
+  }
+}
+
+void ScoopGraspTask::OnGripper(double /*now_s*/, GripperPhase phase, double finger_load_nm) {
+  gripper_ = phase;
+  finger_load_nm_ = finger_load_nm;
+  gripper_seen_ = true;
+}
+
+std::vector<arm::TrajectoryPoint> ScoopGraspTask::JointMove(const arm::JointVector& goal) const {
+  if (!q_ || (goal - *q_).cwiseAbs().maxCoeff() < 1e-3) return {};
+  return arm::TimeParameterize({*q_, goal}, model_.velocity_limits() * params_.velocity_scale,
+                               arm::JointVector::Constant(params_.acceleration_radps2),
+                               params_.sample_period_s);
+}
+
+std::vector<arm::TrajectoryPoint> ScoopGraspTask::LiftTrajectory(double height_m,
+                                                                 double speed_mps) const {
+  std::vector<arm::TrajectoryPoint> out;
+  if (!q_) return out;
+  // A straight vertical line of {H} with a trapezoidal speed profile: 0.3 s ramps, as an
+  // acceleration step reads as false contact on the wrist sensor (MuJoCo facts note).
+  const double ramp_s = std::min(0.3, height_m / speed_mps);
+  const double accel = speed_mps / ramp_s;
+  const double cruise_s = std::max(0.0, height_m / speed_mps - ramp_s);
+  const double total_s = 2 * ramp_s + cruise_s;
+  auto s_of_t = [&](double t) {
+    if (t <= 0) return 0.0;
+    if (t < ramp_s) return 0.5 * accel * t * t;
+    if (t < ramp_s + cruise_s) return 0.5 * accel * ramp_s * ramp_s + speed_mps * (t - ramp_s);
+    if (t < total_s) {
+      double u = total_s - t;
+      return height_m - 0.5 * accel * u * u;
+    }
+    return height_m;
+  };
+  const Eigen::Isometry3d X0 = model_.CalcHandPose(*q_);
+  arm::InverseKinematics ik(model_, model_.X_7_hand());
+  arm::IkOptions opt;
+  opt.refine_iterations = 0;
+  opt.posture_gain = 0.0;
+  arm::JointVector q = *q_;
+  const int n = std::max(2, static_cast<int>(std::ceil(total_s / params_.sample_period_s)) + 1);
+  for (int i = 0; i < n; ++i) {
+    const double t = std::min(total_s, i * params_.sample_period_s);
+    Eigen::Isometry3d X = X0;
+    X.translation().z() += s_of_t(t);
+    arm::IkResult r = ik.SolveFrom(X, q, opt);
+    if (!r.success) return {};  // the caller reports it
+    q = r.q;
+    arm::TrajectoryPoint p;
+    p.time_s = t;
+    p.q = q;
+    out.push_back(p);
+  }
+  for (size_t i = 0; i < out.size(); ++i) {
+    if (i == 0 || i + 1 == out.size()) continue;
+    out[i].qd = (out[i + 1].q - out[i - 1].q) / (out[i + 1].time_s - out[i - 1].time_s);
+  }
+  return out;
+}
+
+std::vector<Action> ScoopGraspTask::Step(double now_s) {
+  const double elapsed = now_s - stage_start_s_;
+  const bool timed_out = stage_timeout_s_ > 0 && elapsed > stage_timeout_s_;
+  char buf[160];
+  switch (stage_) {
+    case Stage::kDetecting:
+      if (timed_out) {
+        std::snprintf(buf, sizeof buf, "no object on the table in %.1f s",
+                      params_.detection_timeout_s);
+        Fail(now_s, Failure::kNoObject, buf);
+      }
+      break;
+    case Stage::kSelecting:
+      if (timed_out) Fail(now_s, Failure::kNoConfiguration, "no configuration for the target");
+      break;
+    case Stage::kSettingFingers:
+      if (timed_out) {
+        if (params_.operator_sets_fingers) {
+          Fail(now_s, Failure::kOperatorTimeout, "the operator did not confirm the finger setting");
+        } else {
+          Enter(now_s, Stage::kPlanning, "planning to the pre-grasp (" + config_name_ + ")");
+          Emit(Action::Kind::kRequestPlan);
+        }
+      }
+      break;
+    case Stage::kPlanning:
+      if (timed_out) Fail(now_s, Failure::kPlanningFailed, "no answer from the planner");
+      break;
+    case Stage::kClosing:
+      if (gripper_ == GripperPhase::kReadyToBeExtended ||
+          (timed_out && gripper_ == GripperPhase::kContact)) {
+        auto lift = LiftTrajectory(params_.lift_height_m, params_.lift_speed_mps);
+        if (lift.empty()) {
+          Fail(now_s, Failure::kTimeout, "no straight lift from here (inverse kinematics)");
+          break;
+        }
+        Enter(now_s, Stage::kLifting, "lifting");
+        stage_timeout_s_ = lift.back().time_s + params_.motion_timeout_margin_s;
+        Action a;
+        a.kind = Action::Kind::kFollowTrajectory;
+        a.trajectory = std::move(lift);
+        pending_.push_back(std::move(a));
+      } else if (gripper_ == GripperPhase::kFault) {
+        Fail(now_s, Failure::kControllerAbort, "gripper fault");
+      } else if (timed_out) {
+        Fail(now_s, Failure::kNothingGrasped,
+             gripper_seen_ ? "the fingers closed without a contact" : "no gripper status");
+      }
+      break;
+    case Stage::kRecovering: {
+      // Step 0: lift if the hand is low; step 1: joint move home; step 2: done.
+      if (stage_timeout_s_ > 0 && timed_out) {
+        Account(now_s);
+        stage_ = Stage::kFailed;
+        outcome_.finished = true;
+        outcome_.detail = last_failure_detail_ + " (recovery motion timed out)";
+        EmitStatus(outcome_.detail);
+        break;
+      }
+      if (stage_timeout_s_ > 0) break;  // a recovery motion is running
+      std::vector<arm::TrajectoryPoint> move;
+      if (recover_step_ == 0) {
+        if (q_ && model_.CalcHandPose(*q_).translation().z() < params_.table_top_z_m + 0.08) {
+          move = LiftTrajectory(0.08, params_.lift_speed_mps);
+        }
+        if (move.empty()) recover_step_ = 1;
+      }
+      if (recover_step_ == 1) {
+        move = JointMove(params_.q_home_rad);
+        if (move.empty()) recover_step_ = 2;
+      }
+      if (recover_step_ >= 2) {
+        if (attempt_ < params_.max_attempts) {
+          ++attempt_;
+          outcome_.attempts = attempt_;
+          target_.reset();
+          Enter(now_s, Stage::kDetecting,
+                "attempt " + std::to_string(attempt_) + ": looking for objects");
+        } else {
+          Account(now_s);
+          stage_ = Stage::kFailed;
+          outcome_.finished = true;
+          outcome_.detail = last_failure_detail_;
+          EmitStatus(outcome_.detail);
+        }
+        break;
+      }
+      stage_start_s_ = now_s;
+      stage_timeout_s_ = move.back().time_s + params_.motion_timeout_margin_s;
+      Action a;
+      a.kind = Action::Kind::kFollowTrajectory;
+      a.trajectory = std::move(move);
+      pending_.push_back(std::move(a));
+      break;
+    }
+    case Stage::kApproaching:
+    case Stage::kScooping:
+    case Stage::kLifting:
+    case Stage::kReturning:
+      if (timed_out) {
+        std::snprintf(buf, sizeof buf, "%s took longer than %.1f s", ToString(stage_),
+                      stage_timeout_s_);
+        Fail(now_s, Failure::kTimeout, buf);
+      }
+      break;
+    case Stage::kVerifying:
+      if (timed_out) Fail(now_s, Failure::kTimeout, "no detection to verify the grasp");
+      break;
+    default: break;
+  }
+  std::vector<Action> out;
+  out.swap(pending_);
+  return out;
+}
+
+}  // namespace ssg::task

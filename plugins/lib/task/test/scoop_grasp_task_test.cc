@@ -1,0 +1,369 @@
+#include "ssg/task/scoop_grasp_task.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "ssg/arm/inverse_kinematics.h"
+
+namespace ssg::task {
+namespace {
+
+using Kind = Action::Kind;
+
+const arm::RobotModel& Model() {
+  static const arm::RobotModel model = arm::RobotModel::LoadDefault();
+  return model;
+}
+
+DetectedBox Box(uint32_t id, double x, double y, double h = 0.06) {
+  DetectedBox b;
+  b.id = id;
+  b.X_base_box.translation() = Eigen::Vector3d(x, y, -0.02 + h / 2);
+  b.size_m = Eigen::Vector3d(0.06, 0.06, h);
+  return b;
+}
+
+bool Has(const std::vector<Action>& actions, Kind kind) {
+  return std::any_of(actions.begin(), actions.end(), [&](const Action& a) { return a.kind == kind; });
+}
+
+const Action* Find(const std::vector<Action>& actions, Kind kind) {
+  for (const auto& a : actions) {
+    if (a.kind == kind) return &a;
+  }
+  return nullptr;
+}
+
+/// Drives a task through its events with a clock that the test advances.
+struct Harness {
+  explicit Harness(Params p = {}) : task(p, Model()) {
+    task.OnJointState(0.0, p.q_home_rad);
+    task.Start(0.0);
+    Collect();
+  }
+  void Collect() {
+    auto a = task.Step(t);
+    actions.insert(actions.end(), a.begin(), a.end());
+  }
+  void Advance(double dt) {
+    t += dt;
+    Collect();
+  }
+  std::vector<Action> Take() {
+    std::vector<Action> out;
+    out.swap(actions);
+    return out;
+  }
+  // Up to the plan request: a detection with one object, its configuration.
+  void ToPlanning(const std::string& config = "C1") {
+    Advance(0.2);
+    task.OnDetection(t, t, {Box(7, 0.6, 0.1)});
+    Collect();
+    ASSERT_EQ(task.stage(), Stage::kSelecting);
+    task.OnConfiguration(t, t, 7, config, 0.0, 0.0);
+    Collect();
+    ASSERT_EQ(task.stage(), Stage::kSettingFingers);
+    Advance(0.1);
+    ASSERT_EQ(task.stage(), Stage::kPlanning);
+  }
+  double t = 0.0;
+  ScoopGraspTask task;
+  std::vector<Action> actions;
+};
+
+TEST(ScoopGraspTask, FullTrialSucceedsThroughEveryStage) {
+  Harness h;
+  h.ToPlanning("C2");
+  auto a = h.Take();
+  ASSERT_TRUE(Has(a, Kind::kSetFingers));
+  EXPECT_TRUE(Has(a, Kind::kRequestPlan));
+
+  h.task.OnPlan(h.t, true, 3.0, "", "2 waypoints");
+  h.Collect();
+  EXPECT_EQ(h.task.stage(), Stage::kApproaching);
+  EXPECT_TRUE(Has(h.Take(), Kind::kFollowPlan));
+  h.Advance(3.0);
+  h.task.OnController(h.t, ControllerEvent::kTrajectoryDone, "");
+  h.Collect();
+  EXPECT_EQ(h.task.stage(), Stage::kScooping);
+  EXPECT_TRUE(Has(h.Take(), Kind::kStartGrasp));
+
+  // The fingers close during the slide; the grasp ends after the post-contact slide.
+  h.Advance(5.0);
+  h.task.OnGripper(h.t, GripperPhase::kReadyToBeExtended, 2.4);
+  h.task.OnController(h.t, ControllerEvent::kGraspDone, "");
+  h.Collect();
+  ASSERT_EQ(h.task.stage(), Stage::kLifting);
+  a = h.Take();
+  const Action* lift = Find(a, Kind::kFollowTrajectory);
+  ASSERT_NE(lift, nullptr);
+  ASSERT_GE(lift->trajectory.size(), 10u);
+  // Straight up by lift_height_m at about lift_speed_mps.
+  const auto X0 = Model().CalcHandPose(lift->trajectory.front().q);
+  const auto X1 = Model().CalcHandPose(lift->trajectory.back().q);
+  EXPECT_NEAR(X1.translation().z() - X0.translation().z(), 0.10, 1e-4);
+  EXPECT_NEAR((X1.translation() - X0.translation()).head<2>().norm(), 0.0, 1e-4);
+  EXPECT_LT((X1.linear() - X0.linear()).norm(), 1e-3);
+  double max_speed = 0;
+  for (size_t i = 1; i < lift->trajectory.size(); ++i) {
+    const auto& p = lift->trajectory[i - 1];
+    const auto& q = lift->trajectory[i];
+    double dz = (Model().CalcHandPose(q.q).translation() - Model().CalcHandPose(p.q).translation()).norm();
+    max_speed = std::max(max_speed, dz / (q.time_s - p.time_s));
+  }
+  EXPECT_NEAR(max_speed, 0.10, 0.005);
+  EXPECT_NEAR(lift->trajectory.back().time_s, 1.3, 0.03);  // 1 s at 10 cm/s + two 0.3 s half-ramps
+
+  h.Advance(1.3);
+  h.task.OnController(h.t, ControllerEvent::kTrajectoryDone, "");
+  h.Collect();
+  EXPECT_EQ(h.task.stage(), Stage::kReturning);
+  EXPECT_TRUE(Has(h.Take(), Kind::kRequestReturnPlan));
+  h.task.OnPlan(h.t, true, 4.0, "", "to q_final");
+  h.Collect();
+  EXPECT_TRUE(Has(h.Take(), Kind::kFollowPlan));
+  h.Advance(4.0);
+  h.task.OnController(h.t, ControllerEvent::kTrajectoryDone, "");
+  h.Collect();
+  ASSERT_EQ(h.task.stage(), Stage::kVerifying);
+  // A detection taken while the arm still moved does not count; the next one shows an
+  // empty table and the fingers are loaded.
+  h.task.OnDetection(h.t, h.t - 0.5, {Box(0, 0.6, 0.1)});
+  h.Advance(0.2);
+  h.task.OnDetection(h.t, h.t, {});
+  h.Collect();
+  EXPECT_EQ(h.task.stage(), Stage::kSucceeded);
+  const Outcome& o = h.task.outcome();
+  EXPECT_TRUE(o.finished);
+  EXPECT_TRUE(o.success);
+  EXPECT_EQ(o.config, "C2");
+  EXPECT_EQ(o.attempts, 1);
+  EXPECT_NEAR(o.perception_s + o.selection_s + o.planning_s + o.execution_s, h.t, 1e-9);
+  EXPECT_NEAR(o.planning_s, 0.0, 1e-9);  // the plan came at once
+  EXPECT_NEAR(o.execution_s, 3.0 + 5.0 + 1.3 + 4.0, 1e-9);
+}
+
+TEST(ScoopGraspTask, UnreachableObjectFailsWithTypedReasonAfterTheRetries) {
+  Params p;
+  p.max_attempts = 2;
+  Harness h(p);
+  for (int attempt = 1; attempt <= 2; ++attempt) {
+    h.ToPlanning();
+    h.task.OnPlan(h.t, false, 0, "unreachable", "1.9 m from the base");
+    h.Collect();
+    EXPECT_TRUE(Has(h.Take(), Kind::kOpenGripper));
+    h.Advance(0.01);  // already home: no motion, straight to the next attempt
+  }
+  EXPECT_EQ(h.task.stage(), Stage::kFailed);
+  EXPECT_EQ(h.task.outcome().failure, Failure::kUnreachable);
+  EXPECT_EQ(h.task.outcome().attempts, 2);
+  EXPECT_FALSE(h.task.outcome().success);
+  EXPECT_NE(h.task.outcome().detail.find("unreachable: 1.9 m"), std::string::npos);
+}
+
+TEST(ScoopGraspTask, NoObjectTimesOut) {
+  Params p;
+  p.max_attempts = 1;
+  Harness h(p);
+  h.Advance(1.0);
+  h.task.OnDetection(h.t, h.t, {});  // empty tables do not end the wait
+  h.Advance(3.0);
+  EXPECT_EQ(h.task.stage(), Stage::kDetecting);
+  h.Advance(1.1);
+  h.Advance(0.0);
+  EXPECT_EQ(h.task.stage(), Stage::kFailed);
+  EXPECT_EQ(h.task.outcome().failure, Failure::kNoObject);
+}
+
+TEST(ScoopGraspTask, ChoosesTheBoxNearestTheHint) {
+  Params p;
+  p.target_x_m = 0.5;
+  p.target_y_m = -0.2;
+  Harness h(p);
+  h.Advance(0.2);
+  h.task.OnDetection(h.t, h.t, {Box(1, 0.6, 0.2), Box(2, 0.52, -0.18), Box(3, 0.4, 0.0)});
+  h.Collect();
+  ASSERT_TRUE(h.task.target().has_value());
+  EXPECT_EQ(h.task.target()->id, 2u);
+  // A configuration for another object, or another detection, is not the target's.
+  h.task.OnConfiguration(h.t, h.t, 1, "C1", 0, 0);
+  h.task.OnConfiguration(h.t, h.t - 1.0, 2, "C1", 0, 0);
+  h.Collect();
+  EXPECT_EQ(h.task.stage(), Stage::kSelecting);
+}
+
+TEST(ScoopGraspTask, ScoopFailureRecoversByLiftingAndGoingHome) {
+  Params p;
+  p.max_attempts = 2;
+  Harness h(p);
+  h.ToPlanning();
+  h.task.OnPlan(h.t, true, 2.0, "", "");
+  h.Collect();
+  h.task.OnController(h.t, ControllerEvent::kTrajectoryDone, "");
+  h.Collect();
+  // The arm is down at the table now.
+  arm::InverseKinematics ik(Model(), Model().X_7_hand());
+  Eigen::Isometry3d X = Model().CalcHandPose(p.q_home_rad);
+  X.translation() = Eigen::Vector3d(0.55, 0.0, 0.0);
+  auto r = ik.Solve(X, {p.q_home_rad});
+  ASSERT_TRUE(r.success);
+  h.task.OnJointState(h.t, r.q);
+  h.Take();
+  h.task.OnController(h.t, ControllerEvent::kGraspFailed, "table_not_found");
+  h.Collect();
+  EXPECT_EQ(h.task.stage(), Stage::kRecovering);
+  EXPECT_EQ(h.task.outcome().failure, Failure::kTableNotFound);
+  auto a = h.Take();
+  EXPECT_TRUE(Has(a, Kind::kOpenGripper));
+  const Action* up = Find(a, Kind::kFollowTrajectory);
+  ASSERT_NE(up, nullptr);
+  EXPECT_NEAR(Model().CalcHandPose(up->trajectory.back().q).translation().z(), 0.08, 1e-4);
+  h.task.OnJointState(h.t, up->trajectory.back().q);
+  h.Advance(up->trajectory.back().time_s);
+  h.task.OnController(h.t, ControllerEvent::kTrajectoryDone, "");
+  h.Collect();
+  const Action* home = Find(h.Take(), Kind::kFollowTrajectory);
+  ASSERT_NE(home, nullptr);
+  EXPECT_LT((home->trajectory.back().q - p.q_home_rad).norm(), 1e-9);
+  h.task.OnJointState(h.t, p.q_home_rad);
+  h.Advance(home->trajectory.back().time_s);
+  h.task.OnController(h.t, ControllerEvent::kTrajectoryDone, "");
+  h.Collect();
+  EXPECT_EQ(h.task.stage(), Stage::kDetecting);
+  EXPECT_EQ(h.task.attempt(), 2);
+}
+
+TEST(ScoopGraspTask, ObjectLeftOnTheTableIsLost) {
+  Params p;
+  p.max_attempts = 1;
+  Harness h(p);
+  h.ToPlanning();
+  h.task.OnPlan(h.t, true, 1.0, "", "");
+  h.task.OnController(h.t, ControllerEvent::kTrajectoryDone, "");
+  h.task.OnGripper(h.t, GripperPhase::kReadyToBeExtended, 2.0);
+  h.task.OnController(h.t, ControllerEvent::kGraspDone, "");
+  h.Collect();
+  ASSERT_EQ(h.task.stage(), Stage::kLifting);
+  h.task.OnController(h.t, ControllerEvent::kTrajectoryDone, "");
+  h.task.OnPlan(h.t, true, 1.0, "", "");
+  h.task.OnController(h.t, ControllerEvent::kTrajectoryDone, "");
+  h.Collect();
+  ASSERT_EQ(h.task.stage(), Stage::kVerifying);
+  h.Advance(0.5);
+  h.task.OnDetection(h.t, h.t, {Box(0, 0.61, 0.09)});
+  h.Collect();
+  EXPECT_EQ(h.task.outcome().failure, Failure::kObjectLost);
+  EXPECT_NE(h.task.outcome().detail.find("still on the table"), std::string::npos);
+}
+
+TEST(ScoopGraspTask, FingersClosingOnNothing) {
+  Params p;
+  p.max_attempts = 1;
+  Harness h(p);
+  h.ToPlanning();
+  h.task.OnPlan(h.t, true, 1.0, "", "");
+  h.task.OnController(h.t, ControllerEvent::kTrajectoryDone, "");
+  h.task.OnController(h.t, ControllerEvent::kGraspDone, "");
+  h.task.OnGripper(h.t, GripperPhase::kFlexing, 0.3);
+  h.Collect();
+  EXPECT_EQ(h.task.stage(), Stage::kClosing);
+  h.Advance(p.closing_timeout_s + 0.1);
+  h.Advance(0.0);
+  EXPECT_EQ(h.task.outcome().failure, Failure::kNothingGrasped);
+}
+
+TEST(ScoopGraspTask, EveryWaitEnds) {
+  // Planner silent, controller silent, operator absent: each ends in its typed failure.
+  {
+    Params p;
+    p.max_attempts = 1;
+    Harness h(p);
+    h.ToPlanning();
+    h.Advance(p.planning_timeout_s + 0.1);
+    h.Advance(0.0);
+    EXPECT_EQ(h.task.outcome().failure, Failure::kPlanningFailed);
+    EXPECT_EQ(h.task.stage(), Stage::kFailed);
+  }
+  {
+    Params p;
+    p.max_attempts = 1;
+    Harness h(p);
+    h.ToPlanning();
+    h.task.OnPlan(h.t, true, 2.0, "", "");
+    h.Advance(2.0 + p.motion_timeout_margin_s + 0.1);
+    h.Advance(0.0);
+    EXPECT_EQ(h.task.outcome().failure, Failure::kTimeout);
+  }
+  {
+    Params p;
+    p.max_attempts = 1;
+    p.operator_sets_fingers = true;
+    p.operator_timeout_s = 10.0;
+    Harness h(p);
+    h.Advance(0.2);
+    h.task.OnDetection(h.t, h.t, {Box(7, 0.6, 0.1)});
+    h.task.OnConfiguration(h.t, h.t, 7, "C3", M_PI / 2, -M_PI / 2);
+    h.Advance(5.0);
+    EXPECT_EQ(h.task.stage(), Stage::kSettingFingers);  // waits for the operator
+    h.Advance(5.1);
+    h.Advance(0.0);
+    EXPECT_EQ(h.task.outcome().failure, Failure::kOperatorTimeout);
+  }
+}
+
+TEST(ScoopGraspTask, OperatorConfirmationStartsPlanning) {
+  Params p;
+  p.operator_sets_fingers = true;
+  Harness h(p);
+  h.Advance(0.2);
+  h.task.OnDetection(h.t, h.t, {Box(7, 0.6, 0.1)});
+  h.task.OnConfiguration(h.t, h.t, 7, "C3", M_PI / 2, -M_PI / 2);
+  h.Advance(30.0);
+  EXPECT_EQ(h.task.stage(), Stage::kSettingFingers);
+  h.task.OnOperatorConfirm(h.t);
+  h.Collect();
+  EXPECT_EQ(h.task.stage(), Stage::kPlanning);
+  EXPECT_TRUE(Has(h.Take(), Kind::kRequestPlan));
+}
+
+TEST(ScoopGraspTask, ControllerAbortIsTyped) {
+  Params p;
+  p.max_attempts = 1;
+  Harness h(p);
+  h.ToPlanning();
+  h.task.OnPlan(h.t, true, 1.0, "", "");
+  h.task.OnController(h.t, ControllerEvent::kTrajectoryDone, "");
+  h.task.OnController(h.t, ControllerEvent::kAborted, "wrench_timeout: no wrench for 0.06 s");
+  h.Collect();
+  EXPECT_EQ(h.task.outcome().failure, Failure::kControllerAbort);
+  EXPECT_NE(h.task.outcome().detail.find("wrench_timeout"), std::string::npos);
+}
+
+TEST(ScoopGraspTask, BadParametersAreRefusedByName) {
+  Params p;
+  p.max_attempts = 0;
+  try {
+    ScoopGraspTask t(p, Model());
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("max_attempts"), std::string::npos);
+  }
+  p = Params{};
+  p.lift_speed_mps = -1;
+  EXPECT_THROW(ScoopGraspTask(p, Model()), std::invalid_argument);
+  p = Params{};
+  p.q_home_rad(0) = 10.0;
+  EXPECT_THROW(ScoopGraspTask(p, Model()), std::exception);
+}
+
+TEST(ScoopGraspTask, FailureWordsRoundTrip) {
+  for (Failure f : {Failure::kUnreachable, Failure::kInCollision, Failure::kNoIk,
+                    Failure::kTableNotFound, Failure::kObjectNotFound, Failure::kObjectLost}) {
+    EXPECT_EQ(ParseFailure(ToString(f), Failure::kNone), f);
+  }
+  EXPECT_EQ(ParseFailure("bad_request", Failure::kPlanningFailed), Failure::kPlanningFailed);
+}
+
+}  // namespace
+}  // namespace ssg::task
