@@ -68,7 +68,7 @@ endif()
 # Command-line tools are dominated by compile time (CLI11, nlohmann::json and Eigen
 # templates, 30-50 s a file at -O3 on the 2-core CI machine) and do little work
 # themselves: the heavy code is in the libraries, which keep -O3. -O1 cuts about a third.
-foreach(tool ssg ssg-cs ssg-gii ssg-select ssg-scene ssg-segment ssg-plan ssg-ik ssg-fk)
+foreach(tool ssg ssg-cs ssg-gii ssg-select ssg-scene ssg-segment ssg-plan ssg-ik ssg-fk ssg-grasp)
   if(TARGET ${tool})
     target_compile_options(${tool} PRIVATE -O1)
   endif()

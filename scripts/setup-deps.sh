@@ -9,6 +9,7 @@ PACKAGES=(
   libeigen3-dev libpcl-dev libompl-dev libfcl-dev libceres-dev
   libbenchmark-dev libgtest-dev libgmock-dev
   libyaml-cpp-dev libmujoco-dev liborocos-kdl-dev liburdfdom-dev
+  libegl-dev libgl-dev libpng-dev libegl-mesa0 libgl1-mesa-dri
   libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
   iproute2 procps
 )

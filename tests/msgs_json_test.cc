@@ -345,6 +345,148 @@ TEST(MsgsJsonTest, TaskStatus) {
   EXPECT_EQ(j.at("detail"), detail);
 }
 
+TEST(MsgsJsonTest, ServoCommand) {
+  ServoCommand m{};
+  m.header = MakeHeader();
+  m.finger_goal_rad = 4.0;
+  m.finger_torque_limit_nm = 2.0;
+  m.scoop_goal_rad = 2.5;
+  m.scoop_torque_limit_nm = kNaN;
+
+  const json j = Print(m);
+  ExpectHeader(j.at("header"));
+  EXPECT_NEAR(j.at("finger_goal_rad").get<double>(), 4.0, kTol);
+  EXPECT_NEAR(j.at("finger_torque_limit_nm").get<double>(), 2.0, kTol);
+  EXPECT_NEAR(j.at("scoop_goal_rad").get<double>(), 2.5, kTol);
+  EXPECT_TRUE(j.at("scoop_torque_limit_nm").is_null());
+}
+
+TEST(MsgsJsonTest, ServoStatus) {
+  ServoStatus m{};
+  m.header = MakeHeader();
+  m.finger_position_rad = 1.25;
+  m.finger_velocity_radps = -0.5;
+  m.finger_load_nm = 1.4;
+  m.scoop_position_rad = 2.0;
+  m.scoop_velocity_radps = 0.0;
+  m.scoop_load_nm = 0.25;
+
+  const json j = Print(m);
+  ExpectHeader(j.at("header"));
+  EXPECT_EQ(j.size(), 7u) << j;
+  EXPECT_NEAR(j.at("finger_position_rad").get<double>(), 1.25, kTol);
+  EXPECT_NEAR(j.at("finger_velocity_radps").get<double>(), -0.5, kTol);
+  EXPECT_NEAR(j.at("finger_load_nm").get<double>(), 1.4, kTol);
+  EXPECT_NEAR(j.at("scoop_position_rad").get<double>(), 2.0, kTol);
+  EXPECT_NEAR(j.at("scoop_velocity_radps").get<double>(), 0.0, kTol);
+  EXPECT_NEAR(j.at("scoop_load_nm").get<double>(), 0.25, kTol);
+}
+
+TEST(MsgsJsonTest, ObjectStates) {
+  const std::vector<std::string> names = {"cbox", "cbox#1"};
+  std::vector<ObjectState> objects(2);
+  for (size_t i = 0; i < 2; ++i) {
+    Borrow(objects[i].name, names[i]);
+    objects[i].pose = MakePose();
+    objects[i].linear_velocity_mps = {0.01 * (i + 1), 0.0, -0.02};
+    objects[i].angular_velocity_radps = {0.0, 0.5, 0.0};
+  }
+  ObjectStates m{};
+  m.header = MakeHeader();
+  Borrow(m.objects, objects);
+
+  const json j = Print(m);
+  ExpectHeader(j.at("header"));
+  const json& a = j.at("objects");
+  ASSERT_TRUE(a.is_array());
+  ASSERT_EQ(a.size(), 2u);
+  for (size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(a[i].at("name"), names[i]);
+    ExpectPose(a[i].at("pose"));
+    ExpectVector3(a[i].at("linear_velocity_mps"), 0.01 * (i + 1), 0.0, -0.02);
+    ExpectVector3(a[i].at("angular_velocity_radps"), 0.0, 0.5, 0.0);
+  }
+}
+
+TEST(MsgsJsonTest, ObjectStatesEmpty) {
+  ObjectStates m{};
+  const json j = Print(m);
+  EXPECT_TRUE(j.at("objects").is_array());
+  EXPECT_TRUE(j.at("objects").empty());
+}
+
+// --- Controller (ssg.controller.hybrid_force_velocity) ---
+
+TEST(MsgsJsonTest, ControllerCommand) {
+  ControllerCommand m{};
+  m.header = MakeHeader();
+  m.command = ssg_msgs_CONTROLLER_CMD_RESET;
+  const std::string reason = "operator cleared the table";
+  Borrow(m.reason, reason);
+
+  const json j = Print(m);
+  ExpectHeader(j.at("header"));
+  EXPECT_EQ(j.at("command"), "RESET");
+  EXPECT_EQ(j.at("reason"), reason);
+}
+
+TEST(MsgsJsonTest, TaskOutcome) {
+  TaskOutcome m{};
+  m.header.frame_id = const_cast<char*>("base");
+  m.success = false;
+  m.failure = const_cast<char*>("unreachable");
+  m.detail = const_cast<char*>("unreachable: 1.9 m away");
+  m.attempts = 3;
+  m.config = const_cast<char*>("C1");
+  m.perception_s = 0.5;
+  m.execution_s = 2.25;
+  const auto j = nlohmann::json::parse(Registry().Find("ssg::msgs::TaskOutcome")->to_json(&m, false));
+  EXPECT_EQ(j["failure"], "unreachable");
+  EXPECT_EQ(j["attempts"], 3);
+  EXPECT_EQ(j["config"], "C1");
+  EXPECT_DOUBLE_EQ(j["execution_s"].get<double>(), 2.25);
+  EXPECT_EQ(j["success"], false);
+}
+
+TEST(MsgsJsonTest, ControllerStatus) {
+  ControllerStatus m{};
+  m.header = MakeHeader();
+  m.phase = ssg_msgs_CONTROLLER_ABORTED;
+  const std::string reason = "wrench_timeout", detail = "no wrench for 0.051 s";
+  Borrow(m.reason, reason);
+  Borrow(m.detail, detail);
+  m.command_stamp_ns = 42;
+  m.force_setpoint_n = 1.0;
+  m.normal_force_n = 0.98;
+  m.height_m = kNaN;
+  m.table_contact = true;
+  m.missed_deadlines = 3;
+  m.wrench_age_s = 0.051;
+
+  const json j = Print(m);
+  ExpectHeader(j.at("header"));
+  EXPECT_EQ(j.size(), 18u) << j;
+  EXPECT_EQ(j.at("phase"), "ABORTED");
+  EXPECT_EQ(j.at("reason"), reason);
+  EXPECT_EQ(j.at("detail"), detail);
+  EXPECT_EQ(j.at("rejection"), "");
+  EXPECT_EQ(j.at("command_stamp_ns").get<int64_t>(), 42);
+  EXPECT_NEAR(j.at("normal_force_n").get<double>(), 0.98, kTol);
+  EXPECT_TRUE(j.at("height_m").is_null());
+  EXPECT_EQ(j.at("table_contact"), true);
+  EXPECT_EQ(j.at("close_sent"), false);
+  EXPECT_EQ(j.at("missed_deadlines").get<uint64_t>(), 3u);
+  EXPECT_NEAR(j.at("wrench_age_s").get<double>(), 0.051, kTol);
+}
+
+TEST(MsgsJsonTest, ControllerEnumNames) {
+  EXPECT_STREQ(ToString(ssg_msgs_CONTROLLER_WAITING), "WAITING");
+  EXPECT_STREQ(ToString(ssg_msgs_CONTROLLER_POST_CONTACT_SLIDE), "POST_CONTACT_SLIDE");
+  EXPECT_STREQ(ToString(ssg_msgs_CONTROLLER_ABORTED), "ABORTED");
+  EXPECT_STREQ(ToString(ssg_msgs_CONTROLLER_CMD_HOLD), "HOLD");
+  EXPECT_STREQ(ToString(ssg_msgs_CONTROLLER_CMD_ABORT), "ABORT");
+}
+
 TEST(MsgsJsonTest, NullStringsPrintEmpty) {
   TaskStatus m{};  // header.frame_id and detail are null
   const json j = Print(m);
@@ -400,7 +542,12 @@ TEST(TypeRegistryTest, MsgsTypesAreRegisteredUnderTheirDescriptorNames) {
       "ssg::msgs::JointState",      "ssg::msgs::JointTrajectory",
       "ssg::msgs::Wrench",          "ssg::msgs::Twist",
       "ssg::msgs::GripperCommand",  "ssg::msgs::GripperMotorStatus",
-      "ssg::msgs::TaskStatus"};
+      "ssg::msgs::TaskStatus",      "ssg::msgs::ServoCommand",
+      "ssg::msgs::ServoStatus",     "ssg::msgs::ObjectStates",
+      // Controller.
+      "ssg::msgs::ControllerCommand", "ssg::msgs::ControllerStatus",
+      // Task.
+      "ssg::msgs::TaskOutcome"};
   const std::vector<std::string> names = Registry().Names();
   EXPECT_EQ(std::set<std::string>(names.begin(), names.end()), expected);
   for (const std::string& name : names) {
@@ -432,6 +579,12 @@ TEST(TypeRegistryTest, RegistryDescriptorsAreTheTraitsDescriptors) {
   ExpectTraitsMatchRegistry<GripperCommand>();
   ExpectTraitsMatchRegistry<GripperMotorStatus>();
   ExpectTraitsMatchRegistry<TaskStatus>();
+  ExpectTraitsMatchRegistry<ServoCommand>();
+  ExpectTraitsMatchRegistry<ServoStatus>();
+  ExpectTraitsMatchRegistry<ObjectStates>();
+  ExpectTraitsMatchRegistry<ControllerCommand>();
+  ExpectTraitsMatchRegistry<ControllerStatus>();
+  ExpectTraitsMatchRegistry<TaskOutcome>();
   EXPECT_EQ(ssg::dds::MessageTraits<Wrench>::descriptor(), &ssg_msgs_Wrench_desc);
 }
 
@@ -448,7 +601,7 @@ TEST(TypeRegistryTest, RegisteringTwiceIsHarmless) {
   const MessageTypeInfo* first = registry.Find("ssg::msgs::Wrench");
   RegisterTypes(registry);
   EXPECT_EQ(registry.Find("ssg::msgs::Wrench"), first);
-  EXPECT_EQ(registry.Names().size(), 11u);
+  EXPECT_EQ(registry.Names().size(), 17u);  // 14 + the controller's 2 + the task's outcome
 }
 
 TEST(TypeRegistryTest, ConflictingDefinitionThrows) {

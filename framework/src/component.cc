@@ -30,6 +30,34 @@ void OutputBase::WriteRaw(const void* sample) {
   ++published_;
 }
 
+size_t InputBase::Poll() {
+  if (entity_ <= 0) return 0;
+  // The executor's batch size (executor.cc DrainInput).
+  constexpr int kBatch = 16;
+  void* samples[kBatch];
+  dds_sample_info_t infos[kBatch];
+  size_t dispatched = 0;
+  for (;;) {
+    samples[0] = nullptr;
+    const dds_return_t n = dds_take(entity_, samples, infos, kBatch, kBatch);
+    if (n <= 0) break;
+    const int64_t now = (host_ != nullptr && *host_ != nullptr) ? (*host_)->NowNs() : 0;
+    try {
+      for (dds_return_t i = 0; i < n; ++i) {
+        if (!infos[i].valid_data) continue;
+        Dispatch(samples[i], SampleInfo{infos[i].source_timestamp, now});
+        ++dispatched;
+      }
+    } catch (...) {
+      dds_return_loan(entity_, samples, n);
+      throw;
+    }
+    dds_return_loan(entity_, samples, n);
+    if (n < kBatch) break;
+  }
+  return dispatched;
+}
+
 int OutputBase::matched_readers() const {
   if (entity_ <= 0) return 0;
   dds_publication_matched_status_t st;

@@ -147,6 +147,68 @@ TEST(ExecutorTest, StopFromAnotherThreadDeactivatesCleanly) {
   EXPECT_LT((Clock::MonotonicNowNs() - t0) * 1e-9, 2.0);
 }
 
+// A component that publishes on its own input's topic and polls the input in the same
+// periodic callback (what a simulator does with its commands before a step).
+class PollProbe final : public Component {
+ public:
+  explicit PollProbe(std::string topic) {
+    out_ = &DeclareOutput<ssg_core_Blob>("out", Qos::Reliable(100));
+    in_ = &DeclareInput<ssg_core_Blob>("in", Qos::Reliable(100),
+                                       [this](const ssg_core_Blob& b, const SampleInfo& info) {
+                                         seqs_.push_back(b.header.seq);
+                                         receive_ns_.push_back(info.receive_clock_ns);
+                                       });
+    out_->set_topic(topic);
+    in_->set_topic(std::move(topic));
+    DeclarePeriodic("tick", 100.0, [this] { Tick(); });
+  }
+  void OnConfigure() override { polled_before_activation_ = in_->Poll(); }
+
+  size_t polled_before_activation_ = 99;
+  std::vector<size_t> polled_;
+  std::vector<size_t> seen_before_poll_;
+  std::vector<uint32_t> seqs_;
+  std::vector<int64_t> receive_ns_;
+  int64_t tick_ns_ = 0;
+
+ private:
+  void Tick() {
+    ssg_core_Blob b{};
+    for (int i = 0; i < 3; ++i) out_->Publish(b);
+    seen_before_poll_.push_back(seqs_.size());
+    tick_ns_ = NowNs();
+    polled_.push_back(in_->Poll());
+    polled_.push_back(in_->Poll());  // nothing left
+    RequestShutdown(0, "polled");
+  }
+  Output<ssg_core_Blob>* out_;
+  Input<ssg_core_Blob>* in_;
+};
+
+// Tests that Poll dispatches, inside a callback, the samples the reader already holds
+// (written a moment before in the same process), in order, exactly once, stamped with
+// the framework clock; the executor does not deliver them again; before activation
+// there is nothing to poll.
+TEST(ExecutorTest, PollDispatchesReceivedSamplesNowAndOnlyOnce) {
+  Executor ex(Opts(5.0));
+  auto probe = std::make_unique<PollProbe>(UniqueTopic("poll"));
+  PollProbe* p = probe.get();
+  ex.Add(std::move(probe), "probe", "test.poll_probe");
+  EXPECT_EQ(ex.Run(), 0);
+  EXPECT_EQ(p->polled_before_activation_, 0u);
+  ASSERT_EQ(p->polled_.size(), 2u);
+  EXPECT_EQ(p->seen_before_poll_[0], 0u);
+  EXPECT_EQ(p->polled_[0], 3u);
+  EXPECT_EQ(p->polled_[1], 0u);
+  EXPECT_EQ(p->seqs_, (std::vector<uint32_t>{0, 1, 2}));
+  auto* in = static_cast<InputBase*>(p->FindPort("in"));
+  EXPECT_EQ(in->received(), 3u);
+  for (int64_t t : p->receive_ns_) {
+    EXPECT_GE(t, p->tick_ns_);
+    EXPECT_LT(t - p->tick_ns_, 1'000'000'000);
+  }
+}
+
 // Tests that periodic callbacks follow the simulation clock in lock-step: the clock
 // advances 1 ms at a time, each step only after the process acknowledged the previous
 // one on "clock_ack"; 20 ms at 1 kHz is exactly 20 calls and 20 acknowledgements.

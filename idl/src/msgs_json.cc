@@ -185,6 +185,79 @@ Json ToJson(const TaskStatus& m, bool) {
               {"detail", Str(m.detail)}};
 }
 
+Json ToJson(const ServoCommand& m, bool) {
+  return Json{{"header", ToJson(m.header)},
+              {"finger_goal_rad", Real(m.finger_goal_rad)},
+              {"finger_torque_limit_nm", Real(m.finger_torque_limit_nm)},
+              {"scoop_goal_rad", Real(m.scoop_goal_rad)},
+              {"scoop_torque_limit_nm", Real(m.scoop_torque_limit_nm)}};
+}
+
+Json ToJson(const ServoStatus& m, bool) {
+  return Json{{"header", ToJson(m.header)},
+              {"finger_position_rad", Real(m.finger_position_rad)},
+              {"finger_velocity_radps", Real(m.finger_velocity_radps)},
+              {"finger_load_nm", Real(m.finger_load_nm)},
+              {"scoop_position_rad", Real(m.scoop_position_rad)},
+              {"scoop_velocity_radps", Real(m.scoop_velocity_radps)},
+              {"scoop_load_nm", Real(m.scoop_load_nm)}};
+}
+
+Json ToJson(const ObjectState& o) {
+  return Json{{"name", Str(o.name)},
+              {"pose", ToJson(o.pose)},
+              {"linear_velocity_mps", ToJson(o.linear_velocity_mps)},
+              {"angular_velocity_radps", ToJson(o.angular_velocity_radps)}};
+}
+
+Json ToJson(const ObjectStates& m, bool) {
+  return Json{{"header", ToJson(m.header)},
+              {"objects", Array(m.objects, [](const ObjectState& o) { return ToJson(o); })}};
+}
+
+// --- Controller (ssg.controller.hybrid_force_velocity) ---
+
+Json ToJson(const ControllerCommand& m, bool) {
+  return Json{
+      {"header", ToJson(m.header)}, {"command", EnumName(m.command)}, {"reason", Str(m.reason)}};
+}
+
+Json ToJson(const ControllerStatus& m, bool) {
+  return Json{{"header", ToJson(m.header)},
+              {"phase", EnumName(m.phase)},
+              {"reason", Str(m.reason)},
+              {"detail", Str(m.detail)},
+              {"command_stamp_ns", m.command_stamp_ns},
+              {"rejected_stamp_ns", m.rejected_stamp_ns},
+              {"rejection", Str(m.rejection)},
+              {"force_setpoint_n", Real(m.force_setpoint_n)},
+              {"normal_force_n", Real(m.normal_force_n)},
+              {"height_m", Real(m.height_m)},
+              {"slide_distance_m", Real(m.slide_distance_m)},
+              {"alpha_rad", Real(m.alpha_rad)},
+              {"table_contact", m.table_contact},
+              {"close_sent", m.close_sent},
+              {"tracking_error_rad", Real(m.tracking_error_rad)},
+              {"missed_deadlines", m.missed_deadlines},
+              {"wrench_age_s", Real(m.wrench_age_s)},
+              {"joint_state_age_s", Real(m.joint_state_age_s)}};
+}
+
+// --- Task (ssg.task.scoop_grasp) ---
+
+Json ToJson(const TaskOutcome& m, bool) {
+  return Json{{"header", ToJson(m.header)},
+              {"success", m.success},
+              {"failure", Str(m.failure)},
+              {"detail", Str(m.detail)},
+              {"attempts", m.attempts},
+              {"config", Str(m.config)},
+              {"perception_s", Real(m.perception_s)},
+              {"selection_s", Real(m.selection_s)},
+              {"planning_s", Real(m.planning_s)},
+              {"execution_s", Real(m.execution_s)}};
+}
+
 // The descriptor comes from the same MessageTraits the ports use, so the registry
 // cannot pair a printer with another type's descriptor.
 template <typename T>
@@ -211,6 +284,14 @@ void RegisterTypes(ssg::TypeRegistry& registry) {
   registry.Add(Info<GripperCommand>());
   registry.Add(Info<GripperMotorStatus>());
   registry.Add(Info<TaskStatus>());
+  registry.Add(Info<ServoCommand>());
+  registry.Add(Info<ServoStatus>());
+  registry.Add(Info<ObjectStates>());
+  // Controller.
+  registry.Add(Info<ControllerCommand>());
+  registry.Add(Info<ControllerStatus>());
+  // Task.
+  registry.Add(Info<TaskOutcome>());
 }
 
 }  // namespace ssg::msgs

@@ -64,4 +64,46 @@ const char* ToString(ssg_msgs_TaskState state) {
   return "UNKNOWN";
 }
 
+// --- Controller (ssg.controller.hybrid_force_velocity) ---
+
+const char* ToString(ssg_msgs_ControllerPhase phase) {
+  switch (phase) {
+    case ssg_msgs_CONTROLLER_WAITING:
+      return "WAITING";
+    case ssg_msgs_CONTROLLER_IDLE:
+      return "IDLE";
+    case ssg_msgs_CONTROLLER_TRAJECTORY:
+      return "TRAJECTORY";
+    case ssg_msgs_CONTROLLER_HOLD:
+      return "HOLD";
+    case ssg_msgs_CONTROLLER_BIAS:
+      return "BIAS";
+    case ssg_msgs_CONTROLLER_DESCEND:
+      return "DESCEND";
+    case ssg_msgs_CONTROLLER_SLIDE:
+      return "SLIDE";
+    case ssg_msgs_CONTROLLER_POST_CONTACT_SLIDE:
+      return "POST_CONTACT_SLIDE";
+    case ssg_msgs_CONTROLLER_DONE:
+      return "DONE";
+    case ssg_msgs_CONTROLLER_FAILED:
+      return "FAILED";
+    case ssg_msgs_CONTROLLER_ABORTED:
+      return "ABORTED";
+  }
+  return "UNKNOWN";
+}
+
+const char* ToString(ssg_msgs_ControllerCommandType command) {
+  switch (command) {
+    case ssg_msgs_CONTROLLER_CMD_HOLD:
+      return "HOLD";
+    case ssg_msgs_CONTROLLER_CMD_ABORT:
+      return "ABORT";
+    case ssg_msgs_CONTROLLER_CMD_RESET:
+      return "RESET";
+  }
+  return "UNKNOWN";
+}
+
 }  // namespace ssg::msgs

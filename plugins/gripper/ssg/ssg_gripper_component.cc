@@ -4,6 +4,7 @@
 
 #include "ssg/framework/registry.h"
 #include "ssg/gripper/ideal_servo_backend.h"
+#include "topic_servo_backend.h"
 
 namespace ssg::gripper {
 namespace {
@@ -31,10 +32,17 @@ SsgGripperComponent::SsgGripperComponent() {
       "command", Qos::Reliable(10),
       [this](const ssg_msgs_GripperCommand& m, const SampleInfo&) { OnCommand(m); });
   status_ = &DeclareOutput<ssg_msgs_GripperMotorStatus>("status", Qos::Reliable(10));
+  // Backend `topics`: the servos on the bus (the simulator's, or any driver speaking
+  // ServoCommand / ServoStatus). Unused with the ideal backend.
+  servo_command_ = &DeclareOutput<ssg_msgs_ServoCommand>("servo_command", Qos::Reliable(10));
+  DeclareOptionalInput<ssg_msgs_ServoStatus>(
+      "servo_status", Qos::Sensor(),
+      [this](const ssg_msgs_ServoStatus& m, const SampleInfo&) { OnServoStatus(m); });
 
   const GripperStateMachine::Params d;
-  DeclareString("backend", "ideal", {"ideal"},
-                "motor backend: ideal (test double; mujoco and dynamixel to come)");
+  DeclareString("backend", "ideal", {"ideal", "topics"},
+                "motor backend: ideal (test double) or topics (servos on the bus: the "
+                "simulator's); dynamixel to come");
   DeclareDouble("control_rate_hz", 100.0, 1.0, 1000.0, "Hz", "state machine and backend rate");
   DeclareDouble("status_rate_hz", 50.0, 0.1, 1000.0, "Hz", "rate of the status output");
   DeclareDouble("finger_closed_rad", d.finger_closed_rad, 0.1, 6.0, "rad",
@@ -61,7 +69,7 @@ SsgGripperComponent::SsgGripperComponent() {
                 "ideal backend: the object's stiffness at the finger shaft");
 }
 
-std::unique_ptr<MotorBackend> SsgGripperComponent::MakeBackend() const {
+std::unique_ptr<MotorBackend> SsgGripperComponent::MakeBackend() {
   const std::string& name = parameters().GetString("backend");
   // Where the others plug in: "mujoco" -> a backend writing the simulator's actuator
   // topics; "dynamixel" -> the Arbotix-M serial bus. Both implement MotorBackend.
@@ -75,8 +83,13 @@ std::unique_ptr<MotorBackend> SsgGripperComponent::MakeBackend() const {
     }
     return b;
   }
+  if (name == "topics") {
+    auto b = std::make_unique<TopicServoBackend>(*servo_command_);
+    topic_backend_ = b.get();
+    return b;
+  }
   throw ParameterError("parameter 'backend' = \"" + name +
-                       "\" has no implementation in this build; use \"ideal\"");
+                       "\" has no implementation in this build; use \"ideal\" or \"topics\"");
 }
 
 void SsgGripperComponent::OnConfigure() {
@@ -109,6 +122,16 @@ void SsgGripperComponent::OnConfigure() {
     }
   });
   DeclarePeriodic("status", ps.GetDouble("status_rate_hz"), [this] { PublishStatus(); });
+}
+
+void SsgGripperComponent::OnServoStatus(const ssg_msgs_ServoStatus& msg) {
+  if (topic_backend_ == nullptr) return;
+  if (!topic_backend_->OnStatus(msg) && !warned_bad_status_) {
+    warned_bad_status_ = true;
+    Warn("ignoring servo_status with a non-finite position or load (seq {}); keeping the last "
+         "values (logged once)",
+         msg.header.seq);
+  }
 }
 
 void SsgGripperComponent::OnCommand(const ssg_msgs_GripperCommand& msg) {

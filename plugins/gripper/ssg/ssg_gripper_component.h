@@ -10,6 +10,8 @@
 
 namespace ssg::gripper {
 
+class TopicServoBackend;
+
 /// `ssg.gripper.ssg`: the Soft ScoopGripper's hand control (thesis section 3.3.4,
 /// Fig. 3.20) as a component, over a MotorBackend chosen by parameter.
 ///
@@ -17,10 +19,10 @@ namespace ssg::gripper {
 /// HOLD; an unknown enumerator is logged and ignored.
 /// Output `status` (ssg::msgs::GripperMotorStatus, /motor-status) at `status_rate_hz`:
 /// the state and both motors' positions and loads.
-/// Parameters: see README.md. Backends: `ideal` (IdealServoBackend); `mujoco` (the
-/// simulator's tendon actuators, through its motor topics) and `dynamixel` (the
-/// Arbotix-M bus) are the two to come, as further MotorBackend implementations
-/// selected in MakeBackend().
+/// Parameters: see README.md. Backends: `ideal` (IdealServoBackend, a test double),
+/// `topics` (TopicServoBackend: the servos on the bus, i.e. the simulator's MX-28
+/// models through `servo_command` / `servo_status`); `dynamixel` (the Arbotix-M bus)
+/// is to come, as a further MotorBackend selected in MakeBackend().
 class SsgGripperComponent final : public Component {
  public:
   static constexpr PluginKind kKind = PluginKind::kGripper;
@@ -31,11 +33,15 @@ class SsgGripperComponent final : public Component {
   void OnConfigure() override;
 
  private:
-  std::unique_ptr<MotorBackend> MakeBackend() const;
+  std::unique_ptr<MotorBackend> MakeBackend();
   void OnCommand(const ssg_msgs_GripperCommand& msg);
+  void OnServoStatus(const ssg_msgs_ServoStatus& msg);
   void PublishStatus();
 
   Output<ssg_msgs_GripperMotorStatus>* status_ = nullptr;
+  Output<ssg_msgs_ServoCommand>* servo_command_ = nullptr;
+  TopicServoBackend* topic_backend_ = nullptr;  // backend_ when backend = topics
+  bool warned_bad_status_ = false;
   std::unique_ptr<MotorBackend> backend_;
   std::unique_ptr<GripperStateMachine> fsm_;
   GripperState last_state_ = GripperState::kFullExtended;

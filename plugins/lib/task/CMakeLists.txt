@@ -16,3 +16,17 @@ if(SSG_BUILD_TESTS)
   target_compile_options(task_scoop_grasp_task_test PRIVATE -Wall -Wextra)
   gtest_discover_tests(task_scoop_grasp_task_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
 endif()
+
+# `ssg grasp`: one trial in simulation (git-style: ssg dispatches to ssg-grasp). It runs
+# deployments/sim.yaml, found at <exe>/../share/ssg/deployments as when installed.
+if(TARGET ssg_perception AND TARGET ssg_hand)
+  set(SSG_SIM_DEPLOYMENT_SOURCE ${PROJECT_SOURCE_DIR}/deployments/sim.yaml)
+  add_executable(ssg-grasp tools/ssg_grasp.cc)
+  target_link_libraries(ssg-grasp PRIVATE ssg::framework ssg::msgs ssg::arm ssg::hand
+    ssg::perception CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_compile_options(ssg-grasp PRIVATE -Wall -Wextra)
+  target_compile_definitions(ssg-grasp PRIVATE
+    SSG_SOURCE_SIM_DEPLOYMENT="${SSG_SIM_DEPLOYMENT_SOURCE}")
+  install(TARGETS ssg-grasp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(FILES ${SSG_SIM_DEPLOYMENT_SOURCE} DESTINATION ${CMAKE_INSTALL_DATADIR}/ssg/deployments)
+endif()

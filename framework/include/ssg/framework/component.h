@@ -88,10 +88,24 @@ class InputBase : public PortBase {
   /// [ns] framework clock when the last sample arrived; -1 before the first.
   int64_t last_receive_ns() const { return last_receive_ns_; }
 
+  /// Takes the samples this input's reader has already received and dispatches them to
+  /// the callback now, on the calling thread, as the executor would (on loan, in
+  /// arrival order); returns how many valid samples were dispatched (0 when the port is
+  /// not active). Call it only from the component's own callbacks (the executor
+  /// thread): for a simulator that must apply the commands of a step before it
+  /// advances, whichever of its inputs the executor happens to drain first. A callback
+  /// that throws propagates out of Poll (the remaining samples of the batch are
+  /// dropped with the loan returned).
+  size_t Poll();
+
+  // Set up by the framework (Component::DeclareInput).
+  void set_host(const ComponentHost* const* host) { host_ = host; }
+
  protected:
   using PortBase::PortBase;
   uint64_t received_ = 0;
   int64_t last_receive_ns_ = -1;
+  const ComponentHost* const* host_ = nullptr;
 };
 
 template <typename T>
@@ -201,6 +215,7 @@ class Component {
   Input<T>& DeclareInput(const std::string& name, Qos qos,
                          typename Input<T>::Callback callback) {
     auto port = std::make_unique<Input<T>>(name, qos, std::move(callback));
+    port->set_host(&host_);
     auto& ref = *port;
     AddPort(std::move(port));
     return ref;

@@ -22,6 +22,14 @@ SSG_DDS_MESSAGE(ssg_msgs_Twist);
 SSG_DDS_MESSAGE(ssg_msgs_GripperCommand);
 SSG_DDS_MESSAGE(ssg_msgs_GripperMotorStatus);
 SSG_DDS_MESSAGE(ssg_msgs_TaskStatus);
+SSG_DDS_MESSAGE(ssg_msgs_ServoCommand);
+SSG_DDS_MESSAGE(ssg_msgs_ServoStatus);
+SSG_DDS_MESSAGE(ssg_msgs_ObjectStates);
+// Controller (ssg.controller.hybrid_force_velocity).
+SSG_DDS_MESSAGE(ssg_msgs_ControllerCommand);
+SSG_DDS_MESSAGE(ssg_msgs_ControllerStatus);
+// Task (ssg.task.scoop_grasp).
+SSG_DDS_MESSAGE(ssg_msgs_TaskOutcome);
 
 namespace ssg::msgs {
 
@@ -31,6 +39,7 @@ using Quaternion = ssg_msgs_Quaternion;
 using Pose = ssg_msgs_Pose;
 using OrientedBox = ssg_msgs_OrientedBox;
 using JointTrajectoryPoint = ssg_msgs_JointTrajectoryPoint;
+using ObjectState = ssg_msgs_ObjectState;
 
 // Topic types.
 using PoseStamped = ssg_msgs_PoseStamped;
@@ -44,12 +53,23 @@ using Twist = ssg_msgs_Twist;
 using GripperCommand = ssg_msgs_GripperCommand;
 using GripperMotorStatus = ssg_msgs_GripperMotorStatus;
 using TaskStatus = ssg_msgs_TaskStatus;
+using ServoCommand = ssg_msgs_ServoCommand;
+using ServoStatus = ssg_msgs_ServoStatus;
+using ObjectStates = ssg_msgs_ObjectStates;
+// Controller.
+using ControllerCommand = ssg_msgs_ControllerCommand;
+using ControllerStatus = ssg_msgs_ControllerStatus;
+// Task.
+using TaskOutcome = ssg_msgs_TaskOutcome;
 
 // Enums. The enumerators stay C names (ssg_msgs_GRIPPER_OPEN): an alias cannot
 // rename them.
 using GripperCommandType = ssg_msgs_GripperCommandType;
 using GripperState = ssg_msgs_GripperState;
 using TaskState = ssg_msgs_TaskState;
+// Controller.
+using ControllerPhase = ssg_msgs_ControllerPhase;
+using ControllerCommandType = ssg_msgs_ControllerCommandType;
 
 /// Adds every topic type of ssg/msgs.idl, with its JSON printer, to `registry`
 /// (usually TypeRegistry::Global()). Calling it more than once is harmless.
@@ -60,5 +80,8 @@ void RegisterTypes(ssg::TypeRegistry& registry);
 const char* ToString(ssg_msgs_GripperCommandType command);
 const char* ToString(ssg_msgs_GripperState state);
 const char* ToString(ssg_msgs_TaskState state);
+// Controller: "DESCEND", "ABORTED"...; "HOLD", "ABORT", "RESET".
+const char* ToString(ssg_msgs_ControllerPhase phase);
+const char* ToString(ssg_msgs_ControllerCommandType command);
 
 }  // namespace ssg::msgs

@@ -6,6 +6,7 @@
 
 #include "ssg/framework/executor.h"
 #include "ssg/framework/plugin_loader.h"
+#include "ssg/gripper/ideal_servo_backend.h"
 #include "ssg/msgs/types.h"
 #include "ssg/test_support/plugin_test.h"
 
@@ -159,6 +160,84 @@ TEST(SsgGripperPluginTest, ClosesOnAnObjectAndOpensOverDds) {
   EXPECT_NEAR(max_finger_nm, 2.6, 0.06);  // closed on the maximum torque
   EXPECT_NEAR(max_scoop_rad, 2.5, 0.06);  // the scoop wound before the OPEN at 2.5 s
   EXPECT_LT(s->got.back().finger_rad, 0.05);
+}
+
+// Servos on the bus: reads ServoCommand, runs an IdealServoBackend with an object at
+// 1.5 rad on the finger, publishes ServoStatus. Stands in for the simulator.
+class BusServos final : public Component {
+ public:
+  BusServos() {
+    servos_.set_obstacle(Motor::kFinger, IdealServoBackend::Obstacle{1.5, 2.0});
+    DeclareInput<ssg_msgs_ServoCommand>(
+        "command", Qos::Reliable(10), [this](const ssg_msgs_ServoCommand& c, const SampleInfo&) {
+          ++commands;
+          servos_.SetGoalPosition(Motor::kFinger, c.finger_goal_rad);
+          servos_.SetTorqueLimit(Motor::kFinger, c.finger_torque_limit_nm);
+          servos_.SetGoalPosition(Motor::kScoop, c.scoop_goal_rad);
+          servos_.SetTorqueLimit(Motor::kScoop, c.scoop_torque_limit_nm);
+        });
+    out_ = &DeclareOutput<ssg_msgs_ServoStatus>("status", Qos::Reliable(10));
+    DeclarePeriodic("servo", 200.0, [this] {
+      servos_.Update(0.005);
+      ssg_msgs_ServoStatus s{};
+      dds::Borrow(s.header.frame_id, frame_);
+      s.finger_position_rad = servos_.PresentPosition(Motor::kFinger);
+      s.finger_load_nm = servos_.PresentLoad(Motor::kFinger);
+      s.scoop_position_rad = servos_.PresentPosition(Motor::kScoop);
+      s.scoop_load_nm = servos_.PresentLoad(Motor::kScoop);
+      out_->Publish(s);
+    });
+  }
+  int commands = 0;
+
+ private:
+  IdealServoBackend servos_;
+  Output<ssg_msgs_ServoStatus>* out_;
+  std::string frame_;
+};
+
+// The `topics` backend: the same close-on-an-object sequence with the servos on the bus.
+TEST(SsgGripperPluginTest, TopicsBackendDrivesServosOnTheBus) {
+  Executor::Options o;
+  o.process_name = "test";
+  o.domain_id = TestDomain();
+  o.run_for_s = 10.0;
+  Executor ex(o);
+  auto plugin = Make();
+  plugin->mutable_parameters().Set("backend", std::string("topics"));
+  plugin->mutable_parameters().Set("status_rate_hz", 100.0);
+  plugin->FindPort("command")->set_topic(UniqueTopic("cmd_gripper_t"));
+  plugin->FindPort("status")->set_topic(UniqueTopic("motor_status_t"));
+  plugin->FindPort("servo_command")->set_topic(UniqueTopic("servo_command_t"));
+  plugin->FindPort("servo_status")->set_topic(UniqueTopic("servo_status_t"));
+  auto servos = std::make_unique<BusServos>();
+  servos->FindPort("command")->set_topic(UniqueTopic("servo_command_t"));
+  servos->FindPort("status")->set_topic(UniqueTopic("servo_status_t"));
+  BusServos* bus = servos.get();
+  auto src = std::make_unique<CommandSource>(
+      std::vector<double>{0.1, 2.5},
+      std::vector<int>{ssg_msgs_GRIPPER_CLOSE, ssg_msgs_GRIPPER_OPEN});
+  src->FindPort("out")->set_topic(UniqueTopic("cmd_gripper_t"));
+  auto sink = std::make_unique<StatusSink>();
+  sink->FindPort("in")->set_topic(UniqueTopic("motor_status_t"));
+  StatusSink* s = sink.get();
+  ex.Add(std::move(servos), "servos", "test.bus_servos");
+  ex.Add(std::move(src), "source", "test.command_source");
+  ex.Add(std::move(plugin), "gripper", "ssg.gripper.ssg");
+  ex.Add(std::move(sink), "sink", "test.status_sink");
+  ASSERT_EQ(ex.Run(), 0);
+  for (const auto& st : ex.stats()) EXPECT_FALSE(st.failed) << st.name << ": " << st.failure;
+  std::vector<ssg_msgs_GripperState> seq;
+  for (const auto& st : s->got)
+    if (seq.empty() || seq.back() != st.state) seq.push_back(st.state);
+  const std::vector<ssg_msgs_GripperState> want = {
+      ssg_msgs_GRIPPER_FULL_EXTENDED, ssg_msgs_GRIPPER_FLEXING, ssg_msgs_GRIPPER_CONTACT,
+      ssg_msgs_GRIPPER_READY_TO_BE_EXTENDED, ssg_msgs_GRIPPER_FULL_EXTENDED};
+  EXPECT_EQ(seq, want);
+  EXPECT_GT(bus->commands, 100);  // one per control cycle
+  double max_finger_nm = 0;
+  for (const auto& st : s->got) max_finger_nm = std::max(max_finger_nm, st.finger_nm);
+  EXPECT_NEAR(max_finger_nm, 2.6, 0.06);
 }
 
 }  // namespace

@@ -400,13 +400,13 @@ std::vector<Action> ScoopGraspTask::Step(double now_s) {
       if (timed_out) Fail(now_s, Failure::kNoConfiguration, "no configuration for the target");
       break;
     case Stage::kSettingFingers:
-      if (timed_out) {
-        if (params_.operator_sets_fingers) {
+      if (params_.operator_sets_fingers) {
+        if (timed_out) {
           Fail(now_s, Failure::kOperatorTimeout, "the operator did not confirm the finger setting");
-        } else {
-          Enter(now_s, Stage::kPlanning, "planning to the pre-grasp (" + config_name_ + ")");
-          Emit(Action::Kind::kRequestPlan);
         }
+      } else if (elapsed >= params_.finger_settle_s) {  // 0 s: at once
+        Enter(now_s, Stage::kPlanning, "planning to the pre-grasp (" + config_name_ + ")");
+        Emit(Action::Kind::kRequestPlan);
       }
       break;
     case Stage::kPlanning:

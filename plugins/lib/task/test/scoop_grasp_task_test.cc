@@ -312,6 +312,18 @@ TEST(ScoopGraspTask, EveryWaitEnds) {
   }
 }
 
+TEST(ScoopGraspTask, ZeroFingerSettleGoesStraightToPlanning) {
+  Params p;
+  p.finger_settle_s = 0.0;
+  Harness h(p);
+  h.Advance(0.2);
+  h.task.OnDetection(h.t, h.t, {Box(7, 0.6, 0.1)});
+  h.task.OnConfiguration(h.t, h.t, 7, "C1", 0, 0);
+  h.Collect();
+  EXPECT_EQ(h.task.stage(), Stage::kPlanning);
+  EXPECT_TRUE(Has(h.Take(), Kind::kRequestPlan));
+}
+
 TEST(ScoopGraspTask, OperatorConfirmationStartsPlanning) {
   Params p;
   p.operator_sets_fingers = true;

@@ -1,0 +1,321 @@
+// ssg grasp --objects FILE --object NAME [--x X --y Y --yaw YAW] [--seed S] [--json]
+// One scoop-grasp trial in simulation: the deployment deployments/sim.yaml (simulator,
+// perception, selector, planner, controller, gripper, task; one process, lock-step
+// clock) run in this process on a scene holding the one object, plus an evaluator that
+// reads the simulator's ground truth. Exit code: 0 success, 3 the trial failed, 2 bad
+// arguments, 1 anything else.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <Eigen/Geometry>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "ssg/arm/robot_model.h"
+#include "ssg/framework/deployment.h"
+#include "ssg/framework/executor.h"
+#include "ssg/framework/plugin_loader.h"
+#include "ssg/hand/hand_model.h"
+#include "ssg/msgs/types.h"
+#include "ssg/perception/object_catalog.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace sp = ssg::perception;
+
+struct Args {
+  std::string objects, object, deployment;
+  double x = 0.6, y = 0.0, yaw = 0.0;
+  int64_t seed = 1;
+  double timeout_s = 120.0;
+  int domain = -1;
+  bool json = false;
+};
+
+std::string DefaultDeployment() {
+  if (const char* e = std::getenv("SSG_SIM_DEPLOYMENT")) return e;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed = exe.parent_path().parent_path() / "share/ssg/deployments/sim.yaml";
+    if (fs::exists(installed)) return installed.string();
+  }
+  return SSG_SOURCE_SIM_DEPLOYMENT;
+}
+
+/// What the evaluator saw: the task's outcome and the ground truth at that moment.
+struct Evaluation {
+  bool have_outcome = false;
+  bool success = false;
+  std::string failure, detail, config;
+  uint32_t attempts = 0;
+  double perception_s = 0, selection_s = 0, planning_s = 0, execution_s = 0;
+  bool have_object = false;
+  Eigen::Vector3d object_initial = Eigen::Vector3d::Constant(NAN);
+  Eigen::Vector3d object_final = Eigen::Vector3d::Constant(NAN);
+  Eigen::Quaterniond object_q = Eigen::Quaterniond::Identity();
+  std::optional<ssg::arm::JointVector> q;
+  int64_t sim_time_ns = 0;
+};
+
+/// Reads the task's outcome, the ground-truth object pose and the joint state; stops the
+/// process when the outcome arrives.
+class Evaluator final : public ssg::Component {
+ public:
+  explicit Evaluator(Evaluation* out) : out_(out) {
+    DeclareInput<ssg_msgs_TaskOutcome>(
+        "outcome", ssg::Qos::Latched(), [this](const ssg_msgs_TaskOutcome& m, const ssg::SampleInfo&) {
+          out_->have_outcome = true;
+          out_->success = m.success;
+          out_->failure = m.failure ? m.failure : "";
+          out_->detail = m.detail ? m.detail : "";
+          out_->config = m.config ? m.config : "";
+          out_->attempts = m.attempts;
+          out_->perception_s = m.perception_s;
+          out_->selection_s = m.selection_s;
+          out_->planning_s = m.planning_s;
+          out_->execution_s = m.execution_s;
+          out_->sim_time_ns = NowNs();
+          RequestShutdown(0, "trial over");
+        });
+    DeclareInput<ssg_msgs_ObjectStates>(
+        "object_states", ssg::Qos::Reliable(10),
+        [this](const ssg_msgs_ObjectStates& m, const ssg::SampleInfo&) {
+          if (m.objects._length < 1) return;
+          const auto& p = m.objects._buffer[0].pose;
+          Eigen::Vector3d pos(p.position_m.x, p.position_m.y, p.position_m.z);
+          if (!out_->have_object) out_->object_initial = pos;
+          out_->have_object = true;
+          out_->object_final = pos;
+          out_->object_q = Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y,
+                                              p.orientation.z);
+        });
+    DeclareInput<ssg_msgs_JointState>(
+        "joint_states", ssg::Qos::Sensor(), [this](const ssg_msgs_JointState& m, const ssg::SampleInfo&) {
+          if (m.position_rad._length != ssg::arm::kNumJoints) return;
+          ssg::arm::JointVector q;
+          for (int i = 0; i < ssg::arm::kNumJoints; ++i) q[i] = m.position_rad._buffer[i];
+          out_->q = q;
+        });
+  }
+
+ private:
+  Evaluation* out_;
+};
+
+ssg::RawParam Scalar(const std::string& v, bool quoted) {
+  ssg::RawParam p;
+  p.kind = ssg::RawParam::Kind::kScalar;
+  p.scalar = v;
+  p.quoted = quoted;
+  p.where.file = "ssg grasp";
+  return p;
+}
+
+std::string Num(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+/// The scoop was used if the object rests on it: its lowest point (along {H} z) within
+/// a few millimetres of the scoop plate and its centre above the plate's footprint.
+bool OnScoop(const ssg::arm::RobotModel& model, const ssg::arm::JointVector& q,
+             const sp::ObjectSpec& spec, const Evaluation& e, double* gap_m) {
+  const ssg::hand::HandGeometry g;
+  const Eigen::Isometry3d X_base_hand = model.CalcHandPose(q);
+  const Eigen::Vector3d c_H = X_base_hand.inverse() * e.object_final;
+  const Eigen::Matrix3d R_H_obj =
+      X_base_hand.linear().transpose() * e.object_q.normalized().toRotationMatrix();
+  double half_extent_z = 0;
+  for (int i = 0; i < 3; ++i) half_extent_z += std::abs(R_H_obj(2, i)) * 0.5 * spec.size_m[i];
+  // Ellipsoids, spheres and cylinders are not boxes: their lowest point is within the
+  // box extent; use the box (an over-estimate of the gap for round objects).
+  *gap_m = c_H.z() - half_extent_z;
+  const bool over_plate = std::abs(c_H.x() - g.mid_plane_x_m) < 0.5 * g.scoop_width_m &&
+                          c_H.y() > -0.01 && c_H.y() < g.scoop_length_m + 0.02;
+  return over_plate && *gap_m > -0.01 && *gap_m < 0.015;
+}
+
+int Run(const Args& a) {
+  const sp::ObjectCatalog catalog = sp::ObjectCatalog::Load(a.objects);
+  if (!catalog.Has(a.object)) {
+    std::string names;
+    for (const auto& o : catalog.objects()) names += (names.empty() ? "" : ", ") + o.name;
+    std::fprintf(stderr, "ssg grasp: --object '%s' is not in %s; known: %s\n", a.object.c_str(),
+                 a.objects.c_str(), names.c_str());
+    return 2;
+  }
+  const sp::ObjectSpec& spec = catalog.Get(a.object);
+
+  // A scene with the one object, in a private temporary file.
+  char tmpl[] = "/tmp/ssg-grasp-scene-XXXXXX";
+  const int fd = mkstemp(tmpl);
+  if (fd < 0) throw std::runtime_error("cannot create a temporary scene file in /tmp");
+  close(fd);
+  const std::string scene_path = tmpl;
+  struct Remove {
+    std::string p;
+    ~Remove() { std::remove(p.c_str()); }
+  } remove_scene{scene_path};
+  {
+    std::ofstream f(scene_path);
+    f << "objects:\n  - {object: \"" << a.object << "\", x_m: " << Num(a.x) << ", y_m: " << Num(a.y)
+      << ", yaw_rad: " << Num(a.yaw) << "}\n";
+  }
+  sp::Scene::Load(scene_path, catalog);  // same checks as the simulator's, before starting
+
+  ssg::Deployment d = ssg::Deployment::Load(a.deployment);
+  if (d.processes.size() != 1) {
+    throw ssg::DeploymentError(a.deployment + ": ssg grasp needs a one-process deployment, found " +
+                               std::to_string(d.processes.size()));
+  }
+  ssg::ProcessSpec& p = d.processes[0];
+  bool have_sim = false, have_task = false;
+  for (auto& c : p.components) {
+    if (c.plugin == "ssg.sim.mujoco") {
+      have_sim = true;
+      c.parameters["objects_file"] = Scalar(a.objects, true);
+      c.parameters["scene_file"] = Scalar(scene_path, true);
+      c.parameters["seed"] = Scalar(std::to_string(a.seed), false);
+    } else if (c.plugin == "ssg.task.scoop_grasp") {
+      have_task = true;
+      c.parameters["use_target_hint"] = Scalar("true", false);
+      c.parameters["target_x_m"] = Scalar(Num(a.x), false);
+      c.parameters["target_y_m"] = Scalar(Num(a.y), false);
+      c.parameters["exit_when_done"] = Scalar("false", false);  // the evaluator stops the run
+    } else if (c.plugin == "ssg.planner.ompl") {
+      c.parameters["seed"] = Scalar(std::to_string(a.seed), false);
+    }
+  }
+  if (!have_sim || !have_task) {
+    throw ssg::DeploymentError(a.deployment +
+                               ": ssg grasp needs ssg.sim.mujoco and ssg.task.scoop_grasp in it");
+  }
+
+  ssg::PluginLoader loader;
+  loader.LoadAll();
+  const auto issues = ssg::Validate(d, loader);
+  if (!issues.empty()) {
+    for (const auto& i : issues) std::fprintf(stderr, "%s\n", i.ToString().c_str());
+    return 1;
+  }
+  ssg::Executor::Options opts;
+  opts.process_name = p.name;
+  opts.domain_id = a.domain >= 0 ? static_cast<uint32_t>(a.domain) : d.domain;
+  opts.network = d.NetworkOf(p);
+  opts.clock = p.clock;
+  opts.run_for_s = a.timeout_s;
+  ssg::Executor executor(opts);
+  for (const auto& cs : p.components) {
+    executor.Add(ssg::Instantiate(d, cs, loader), cs.name, cs.plugin, cs.on_error);
+  }
+  Evaluation e;
+  executor.Add(std::make_unique<Evaluator>(&e), "evaluator", "ssg-grasp.evaluator");
+  ssg::Executor::InstallSignalHandlers();
+  const auto t0 = std::chrono::steady_clock::now();
+  const int code = executor.Run();
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double sim_s = executor.clock().NowNs() * 1e-9;
+  for (const auto& s : executor.stats()) {
+    if (s.failed) std::fprintf(stderr, "component '%s' failed: %s\n", s.name.c_str(), s.failure.c_str());
+  }
+
+  bool scoop = false;
+  double gap_m = NAN;
+  if (e.have_object && e.q) {
+    const auto model = ssg::arm::RobotModel::LoadDefault();
+    scoop = e.success && OnScoop(model, *e.q, spec, e, &gap_m);
+  }
+  if (!e.have_outcome) {
+    e.failure = code != 0 ? "error" : "timeout";
+    e.detail = code != 0 ? "the pipeline stopped (exit code " + std::to_string(code) + ")"
+                         : "no outcome within --timeout " + Num(a.timeout_s) + " s of simulated time";
+  }
+  const double lifted_m = e.object_final.z() - e.object_initial.z();
+  if (a.json) {
+    nlohmann::json j;
+    j["success"] = e.success;
+    j["scoop"] = scoop;
+    j["config"] = e.config;
+    j["failure"] = e.success ? nlohmann::json(nullptr) : nlohmann::json(e.failure);
+    j["detail"] = e.detail;
+    j["attempts"] = e.attempts;
+    j["stage_times_s"] = {{"perception", e.perception_s},
+                          {"selection", e.selection_s},
+                          {"planning", e.planning_s},
+                          {"execution", e.execution_s}};
+    j["object"] = a.object;
+    j["object_lifted_m"] = std::isfinite(lifted_m) ? nlohmann::json(lifted_m) : nlohmann::json(nullptr);
+    j["scoop_gap_m"] = std::isfinite(gap_m) ? nlohmann::json(gap_m) : nlohmann::json(nullptr);
+    j["sim_time_s"] = sim_s;
+    j["wall_time_s"] = wall_s;
+    j["real_time_factor"] = wall_s > 0 ? sim_s / wall_s : 0.0;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::printf("%s: %s%s, config %s, %u attempt(s)%s\n", a.object.c_str(),
+                e.success ? "success" : "FAILED", e.success ? (scoop ? ", scoop used" : ", scoop not used") : "",
+                e.config.empty() ? "-" : e.config.c_str(), e.attempts,
+                e.success ? "" : (" - " + e.failure + ": " + e.detail).c_str());
+    std::printf("time: perception %.2f s, selection %.2f s, planning %.2f s, execution %.2f s "
+                "(simulated %.1f s in %.1f s wall, %.1fx real time)\n",
+                e.perception_s, e.selection_s, e.planning_s, e.execution_s, sim_s, wall_s,
+                wall_s > 0 ? sim_s / wall_s : 0.0);
+  }
+  if (!e.have_outcome && code != 0) return 1;
+  return e.success ? 0 : 3;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"One scoop-grasp trial in simulation (docs/sim.md)"};
+  Args a;
+  a.deployment = DefaultDeployment();
+  app.add_option("--objects", a.objects, "object catalog (YAML, docs/formats.md)")->required();
+  app.add_option("--object", a.object, "catalog name of the object to grasp")->required();
+  app.add_option("--x", a.x, "object centre x in the base frame [m]")->capture_default_str();
+  app.add_option("--y", a.y, "object centre y in the base frame [m]")->capture_default_str();
+  app.add_option("--yaw", a.yaw, "object yaw about the base z [rad]")->capture_default_str();
+  app.add_option("--seed", a.seed, "seed of the simulator and the planner")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--timeout", a.timeout_s, "give up after this much simulated time [s]")
+      ->check(CLI::Range(1.0, 3600.0))
+      ->capture_default_str();
+  app.add_option("--deployment", a.deployment, "the one-process simulation deployment")
+      ->capture_default_str();
+  app.add_option("--domain", a.domain, "DDS domain id (default: the deployment's)")
+      ->check(CLI::Range(0, 230));
+  app.add_flag("--json", a.json, "print the result as JSON");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+  for (double v : {a.x, a.y, a.yaw}) {
+    if (!std::isfinite(v)) {
+      std::fprintf(stderr, "ssg grasp: --x, --y and --yaw must be finite numbers\n");
+      return 2;
+    }
+  }
+  try {
+    return Run(a);
+  } catch (const sp::FormatError& e) {
+    std::fprintf(stderr, "ssg grasp: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ssg grasp: %s\n", e.what());
+    return 1;
+  }
+}

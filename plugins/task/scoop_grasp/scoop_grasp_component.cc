@@ -1,0 +1,455 @@
+#include "scoop_grasp_component.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "ssg/framework/registry.h"
+
+namespace ssg::task {
+namespace {
+
+ssg_msgs_TaskState ToMsg(Stage s) {
+  switch (s) {
+    case Stage::kIdle: return ssg_msgs_TASK_IDLE;
+    case Stage::kDetecting: return ssg_msgs_TASK_DETECTING;
+    case Stage::kSelecting:
+    case Stage::kSettingFingers: return ssg_msgs_TASK_SELECTING;
+    case Stage::kPlanning: return ssg_msgs_TASK_PLANNING;
+    case Stage::kApproaching: return ssg_msgs_TASK_APPROACHING;
+    case Stage::kScooping: return ssg_msgs_TASK_SCOOPING;
+    case Stage::kClosing: return ssg_msgs_TASK_CLOSING;
+    case Stage::kLifting: return ssg_msgs_TASK_LIFTING;
+    // The planner plans the way to q_final on TASK_RETURNING: only kReturning says it.
+    case Stage::kReturning: return ssg_msgs_TASK_RETURNING;
+    case Stage::kVerifying: return ssg_msgs_TASK_DETECTING;
+    case Stage::kRecovering: return ssg_msgs_TASK_IDLE;
+    case Stage::kSucceeded: return ssg_msgs_TASK_SUCCEEDED;
+    case Stage::kFailed: return ssg_msgs_TASK_FAILED;
+  }
+  return ssg_msgs_TASK_IDLE;
+}
+
+GripperPhase ToPhase(ssg_msgs_GripperState s) {
+  switch (s) {
+    case ssg_msgs_GRIPPER_FULL_EXTENDED: return GripperPhase::kFullExtended;
+    case ssg_msgs_GRIPPER_FLEXING: return GripperPhase::kFlexing;
+    case ssg_msgs_GRIPPER_CONTACT: return GripperPhase::kContact;
+    case ssg_msgs_GRIPPER_READY_TO_BE_EXTENDED: return GripperPhase::kReadyToBeExtended;
+    default: return GripperPhase::kFault;
+  }
+}
+
+std::string Str(const char* s) { return s != nullptr ? s : ""; }
+
+}  // namespace
+
+ScoopGraspComponent::ScoopGraspComponent() {
+  const Params d;
+  DeclareInput<ssg_msgs_DetectedObjects>(
+      "objects", Qos::Reliable(10),
+      [this](const ssg_msgs_DetectedObjects& m, const SampleInfo&) { OnObjects(m); });
+  DeclareInput<ssg_msgs_GraspConfiguration>(
+      "config", Qos::Reliable(50),
+      [this](const ssg_msgs_GraspConfiguration& m, const SampleInfo&) { OnConfig(m); });
+  DeclareInput<ssg_msgs_JointTrajectory>(
+      "planned_trajectory", Qos::Reliable(2),
+      [this](const ssg_msgs_JointTrajectory& m, const SampleInfo&) { OnPlannedTrajectory(m); });
+  DeclareInput<ssg_msgs_TaskStatus>(
+      "planner_status", Qos::Reliable(10),
+      [this](const ssg_msgs_TaskStatus& m, const SampleInfo&) { OnPlannerStatus(m); });
+  DeclareInput<ssg_msgs_ControllerStatus>(
+      "controller_status", Qos::Reliable(50),
+      [this](const ssg_msgs_ControllerStatus& m, const SampleInfo&) { OnControllerStatus(m); });
+  DeclareInput<ssg_msgs_GripperMotorStatus>(
+      "gripper_status", Qos::Reliable(10),
+      [this](const ssg_msgs_GripperMotorStatus& m, const SampleInfo&) { OnGripperStatus(m); });
+  DeclareInput<ssg_msgs_JointState>(
+      "joint_states", Qos::Sensor(),
+      [this](const ssg_msgs_JointState& m, const SampleInfo&) { OnJointStates(m); });
+  DeclareOptionalInput<ssg_core_Blob>("confirm", Qos::Reliable(10),
+                                      [this](const ssg_core_Blob&, const SampleInfo&) {
+                                        if (task_) task_->OnOperatorConfirm(Now());
+                                      });
+  status_ = &DeclareOutput<ssg_msgs_TaskStatus>("task_status", Qos::Reliable(50));
+  outcome_ = &DeclareOutput<ssg_msgs_TaskOutcome>("outcome", Qos::Latched());
+  plan_request_ = &DeclareOutput<ssg_msgs_GraspConfiguration>("plan_request", Qos::Reliable(10));
+  finger_setting_ =
+      &DeclareOutput<ssg_msgs_GraspConfiguration>("finger_setting", Qos::Reliable(10));
+  grasp_goal_ = &DeclareOutput<ssg_msgs_GraspConfiguration>("grasp_goal", Qos::Reliable(10));
+  arm_trajectory_ = &DeclareOutput<ssg_msgs_JointTrajectory>("arm_trajectory", Qos::Reliable(10));
+  gripper_command_ = &DeclareOutput<ssg_msgs_GripperCommand>("gripper_command", Qos::Reliable(10));
+  controller_command_ =
+      &DeclareOutput<ssg_msgs_ControllerCommand>("controller_command", Qos::Reliable(10));
+
+  DeclareDouble("rate_hz", 100.0, 1.0, 1000.0, "Hz", "rate of the state machine's timeouts");
+  DeclareDouble("start_delay_s", 0.5, 0.0, 60.0, "s",
+                "time on the framework clock before the procedure starts (peers discover)");
+  DeclareInt("max_attempts", d.max_attempts, 1, 100, "-", "attempts, the first included");
+  DeclareBool("use_target_hint", false,
+              "target: the box nearest (target_x_m, target_y_m); false: the box nearest the base");
+  DeclareDouble("target_x_m", 0.6, -3.0, 3.0, "m", "target hint x in {base}");
+  DeclareDouble("target_y_m", 0.0, -3.0, 3.0, "m", "target hint y in {base}");
+  DeclareDouble("detection_settle_s", d.detection_settle_s, 0.0, 10.0, "s",
+                "a detection counts if stamped this long after the arm stopped");
+  DeclareDouble("detection_timeout_s", d.detection_timeout_s, 0.1, 600.0, "s",
+                "no object seen this long -> no_object");
+  DeclareDouble("configuration_timeout_s", d.configuration_timeout_s, 0.1, 600.0, "s",
+                "no configuration for the target this long -> no_configuration");
+  DeclareBool("operator_sets_fingers", d.operator_sets_fingers,
+              "real hand: wait for a sample on `confirm` after asking for the dovetail angles");
+  DeclareDouble("finger_settle_s", d.finger_settle_s, 0.0, 10.0, "s",
+                "simulation: wait after setting the dovetails directly");
+  DeclareDouble("operator_timeout_s", d.operator_timeout_s, 1.0, 3600.0, "s",
+                "no confirmation this long -> operator_timeout");
+  DeclareDouble("planning_timeout_s", d.planning_timeout_s, 0.1, 600.0, "s",
+                "no answer from the planner this long -> planning_failed");
+  DeclareDouble("motion_timeout_margin_s", d.motion_timeout_margin_s, 0.1, 600.0, "s",
+                "a trajectory not finished this long after its duration -> timeout");
+  DeclareDouble("scoop_timeout_s", d.scoop_timeout_s, 1.0, 600.0, "s",
+                "descend + slide + post-contact slide longer than this -> timeout");
+  DeclareDouble("closing_timeout_s", d.closing_timeout_s, 0.1, 600.0, "s",
+                "gripper not READY_TO_BE_EXTENDED this long after the slide -> nothing_grasped");
+  DeclareDouble("lift_height_m", d.lift_height_m, 0.01, 0.5, "m", "straight lift after the grasp");
+  DeclareDouble("lift_speed_mps", d.lift_speed_mps, 0.01, 0.5, "m/s", "speed of the lift");
+  DeclareDouble("verify_timeout_s", d.verify_timeout_s, 0.1, 600.0, "s",
+                "no detection to verify this long -> timeout");
+  DeclareDouble("held_torque_nm", d.held_torque_nm, 0.0, 3.1, "N*m",
+                "finger motor load that says something is held");
+  DeclareDouble("table_top_z_m", d.table_top_z_m, -2.0, 2.0, "m", "table top in {base}");
+  DeclareDouble("velocity_scale", d.velocity_scale, 0.01, 1.0, "-",
+                "share of the joint velocity limits for the task's own moves (lift, home)");
+  DeclareDouble("acceleration_radps2", d.acceleration_radps2, 0.1, 20.0, "rad/s^2",
+                "joint acceleration of the task's own moves");
+  DeclareString("urdf_file", "", {}, "robot model; empty = the installed iiwa7_ssg.urdf");
+  DeclareString("frame_id", "base", {}, "frame of the published headers");
+  DeclareBool("exit_when_done", false,
+              "ask the process to stop when the procedure ends (exit code 0 success, 3 failure)");
+}
+
+void ScoopGraspComponent::OnConfigure() {
+  const auto& ps = parameters();
+  Params p;
+  p.max_attempts = static_cast<int>(ps.GetInt("max_attempts"));
+  if (ps.GetBool("use_target_hint")) {
+    p.target_x_m = ps.GetDouble("target_x_m");
+    p.target_y_m = ps.GetDouble("target_y_m");
+  }
+  p.detection_settle_s = ps.GetDouble("detection_settle_s");
+  p.detection_timeout_s = ps.GetDouble("detection_timeout_s");
+  p.configuration_timeout_s = ps.GetDouble("configuration_timeout_s");
+  p.operator_sets_fingers = ps.GetBool("operator_sets_fingers");
+  p.finger_settle_s = ps.GetDouble("finger_settle_s");
+  p.operator_timeout_s = ps.GetDouble("operator_timeout_s");
+  p.planning_timeout_s = ps.GetDouble("planning_timeout_s");
+  p.motion_timeout_margin_s = ps.GetDouble("motion_timeout_margin_s");
+  p.scoop_timeout_s = ps.GetDouble("scoop_timeout_s");
+  p.closing_timeout_s = ps.GetDouble("closing_timeout_s");
+  p.lift_height_m = ps.GetDouble("lift_height_m");
+  p.lift_speed_mps = ps.GetDouble("lift_speed_mps");
+  p.verify_timeout_s = ps.GetDouble("verify_timeout_s");
+  p.held_torque_nm = ps.GetDouble("held_torque_nm");
+  p.table_top_z_m = ps.GetDouble("table_top_z_m");
+  p.velocity_scale = ps.GetDouble("velocity_scale");
+  p.acceleration_radps2 = ps.GetDouble("acceleration_radps2");
+  const std::string urdf = ps.GetString("urdf_file");
+  try {
+    model_ = std::make_unique<arm::RobotModel>(
+        arm::RobotModel::FromUrdfFile(urdf.empty() ? arm::RobotModel::DefaultUrdfPath() : urdf));
+    task_ = std::make_unique<ScoopGraspTask>(p, *model_);
+  } catch (const std::exception& e) {
+    throw ParameterError(std::string("ssg.task.scoop_grasp: ") + e.what());
+  }
+  frame_id_ = ps.GetString("frame_id");
+  joint_names_.clear();
+  for (const auto& j : model_->joints()) joint_names_.push_back(j.name);
+  start_delay_s_ = ps.GetDouble("start_delay_s");
+  DeclarePeriodic("task", ps.GetDouble("rate_hz"), [this] { Run(); });
+}
+
+void ScoopGraspComponent::OnActivate() {
+  started_ = false;
+  reported_ = false;
+}
+
+void ScoopGraspComponent::Run() {
+  const double now = Now();
+  if (!started_) {
+    if (now < start_delay_s_) return;
+    started_ = true;
+    task_->Start(now);
+  }
+  for (const Action& a : task_->Step(now)) Apply(a);
+  if (task_->outcome().finished && !reported_) {
+    reported_ = true;
+    PublishOutcome();
+    if (parameters().GetBool("exit_when_done")) {
+      RequestShutdown(task_->outcome().success ? 0 : 3,
+                      task_->outcome().success ? "grasp succeeded" : task_->outcome().detail);
+    }
+  }
+}
+
+void ScoopGraspComponent::PublishStatus(Stage stage, int attempt, const std::string& detail) {
+  const std::string text = fmt::format("{}: {}", ToString(stage), detail);
+  Info("attempt {}: {}", attempt, text);
+  ssg_msgs_TaskStatus s{};
+  dds::Borrow(s.header.frame_id, frame_id_);
+  s.state = ToMsg(stage);
+  s.attempt = static_cast<uint32_t>(attempt);
+  dds::Borrow(s.detail, text);
+  status_->Publish(s);
+}
+
+void ScoopGraspComponent::PublishOutcome() {
+  const Outcome& o = task_->outcome();
+  ssg_msgs_TaskOutcome m{};
+  dds::Borrow(m.header.frame_id, frame_id_);
+  m.success = o.success;
+  const std::string failure = o.success ? "" : ToString(o.failure);
+  dds::Borrow(m.failure, failure);
+  dds::Borrow(m.detail, o.detail);
+  m.attempts = static_cast<uint32_t>(o.attempts);
+  dds::Borrow(m.config, o.config);
+  m.perception_s = o.perception_s;
+  m.selection_s = o.selection_s;
+  m.planning_s = o.planning_s;
+  m.execution_s = o.execution_s;
+  outcome_->Publish(m);
+}
+
+void ScoopGraspComponent::Apply(const Action& a) {
+  auto config_msg = [&](const Config& c) {
+    ssg_msgs_GraspConfiguration m{};
+    dds::Borrow(m.header.frame_id, frame_id_);
+    m.header.stamp_ns = c.stamp_ns;
+    m.object_id = c.object_id;
+    m.name = const_cast<char*>(c.name.c_str());
+    m.theta_left_rad = c.theta_left_rad;
+    m.theta_right_rad = c.theta_right_rad;
+    m.closure_direction = c.closure_direction;
+    m.closure_point_m = c.closure_point_m;
+    m.approach_axis = c.approach_axis;
+    m.alignment_angle_rad = c.alignment_angle_rad;
+    return m;
+  };
+  switch (a.kind) {
+    case Action::Kind::kStatus:
+      PublishStatus(a.stage, a.attempt, a.detail);
+      if (a.stage == Stage::kRecovering && controller_aborted_) {
+        // Leave the abort so the recovery can move the arm.
+        ssg_msgs_ControllerCommand c{};
+        dds::Borrow(c.header.frame_id, frame_id_);
+        c.command = ssg_msgs_CONTROLLER_CMD_RESET;
+        const std::string why = "task recovery";
+        dds::Borrow(c.reason, why);
+        controller_command_->Publish(c);
+        controller_aborted_ = false;
+      }
+      break;
+    case Action::Kind::kSetFingers: {
+      if (!chosen_) break;
+      auto m = config_msg(*chosen_);
+      finger_setting_->Publish(m);
+      break;
+    }
+    case Action::Kind::kRequestPlan: {
+      if (!chosen_) break;
+      planned_.clear();
+      auto m = config_msg(*chosen_);
+      plan_request_->Publish(m);
+      break;
+    }
+    case Action::Kind::kFollowPlan:
+      PublishTrajectory(planned_);
+      break;
+    case Action::Kind::kFollowTrajectory:
+      PublishTrajectory(a.trajectory);
+      break;
+    case Action::Kind::kStartGrasp: {
+      if (!chosen_) break;
+      auto m = config_msg(*chosen_);
+      m.header.stamp_ns = NowNs();
+      awaited_stamp_ns_ = m.header.stamp_ns;
+      awaiting_ = Awaiting::kGrasp;
+      grasp_goal_->Publish(m);
+      break;
+    }
+    case Action::Kind::kCloseGripper:
+    case Action::Kind::kOpenGripper: {
+      ssg_msgs_GripperCommand m{};
+      dds::Borrow(m.header.frame_id, frame_id_);
+      m.command = a.kind == Action::Kind::kOpenGripper ? ssg_msgs_GRIPPER_OPEN
+                                                        : ssg_msgs_GRIPPER_CLOSE;
+      gripper_command_->Publish(m);
+      break;
+    }
+    case Action::Kind::kRequestReturnPlan:
+      planned_.clear();
+      break;  // the kReturning status (TASK_RETURNING) is the request
+  }
+}
+
+void ScoopGraspComponent::PublishTrajectory(const std::vector<arm::TrajectoryPoint>& traj) {
+  std::vector<double> values(traj.size() * 3 * arm::kNumJoints);
+  std::vector<ssg_msgs_JointTrajectoryPoint> points(traj.size());
+  for (size_t k = 0; k < traj.size(); ++k) {
+    double* q = &values[k * 3 * arm::kNumJoints];
+    for (int i = 0; i < arm::kNumJoints; ++i) {
+      q[i] = traj[k].q[i];
+      q[arm::kNumJoints + i] = traj[k].qd[i];
+      q[2 * arm::kNumJoints + i] = traj[k].qdd[i];
+    }
+    points[k].time_from_start_ns = static_cast<int64_t>(std::llround(traj[k].time_s * 1e9));
+    dds::Borrow(points[k].position_rad, q, arm::kNumJoints);
+    dds::Borrow(points[k].velocity_radps, q + arm::kNumJoints, arm::kNumJoints);
+    dds::Borrow(points[k].acceleration_radps2, q + 2 * arm::kNumJoints, arm::kNumJoints);
+  }
+  std::vector<char*> names;
+  for (const auto& n : joint_names_) names.push_back(const_cast<char*>(n.c_str()));
+  ssg_msgs_JointTrajectory msg{};
+  dds::Borrow(msg.header.frame_id, frame_id_);
+  msg.header.stamp_ns = NowNs();
+  dds::Borrow(msg.joint_names, names);
+  dds::Borrow(msg.points, points);
+  awaited_stamp_ns_ = msg.header.stamp_ns;
+  awaiting_ = Awaiting::kTrajectory;
+  arm_trajectory_->Publish(msg);
+}
+
+void ScoopGraspComponent::OnObjects(const ssg_msgs_DetectedObjects& msg) {
+  if (!task_ || !started_) return;
+  std::vector<DetectedBox> boxes;
+  for (uint32_t k = 0; k < msg.objects._length; ++k) {
+    const auto& o = msg.objects._buffer[k];
+    DetectedBox b;
+    b.id = o.id;
+    const auto& q = o.pose.orientation;
+    const Eigen::Quaterniond quat(q.w, q.x, q.y, q.z);
+    const Eigen::Vector3d p(o.pose.position_m.x, o.pose.position_m.y, o.pose.position_m.z);
+    b.size_m = Eigen::Vector3d(o.w_m, o.l_m, o.h_m);
+    if (!p.allFinite() || !quat.coeffs().allFinite() || quat.norm() < 1e-6 ||
+        !b.size_m.allFinite()) {
+      Warn("object {} of detection seq {}: non-finite pose or size; skipped", o.id, msg.header.seq);
+      continue;
+    }
+    b.X_base_box.linear() = quat.normalized().toRotationMatrix();
+    b.X_base_box.translation() = p;
+    boxes.push_back(b);
+  }
+  task_->OnDetection(Now(), msg.header.stamp_ns * 1e-9, boxes);
+}
+
+void ScoopGraspComponent::OnConfig(const ssg_msgs_GraspConfiguration& m) {
+  if (!task_ || !started_) return;
+  Config c;
+  c.stamp_ns = m.header.stamp_ns;
+  c.object_id = m.object_id;
+  c.name = Str(m.name);
+  c.theta_left_rad = m.theta_left_rad;
+  c.theta_right_rad = m.theta_right_rad;
+  c.closure_direction = m.closure_direction;
+  c.closure_point_m = m.closure_point_m;
+  c.approach_axis = m.approach_axis;
+  c.alignment_angle_rad = m.alignment_angle_rad;
+  const Stage before = task_->stage();
+  task_->OnConfiguration(Now(), c.stamp_ns * 1e-9, c.object_id, c.name, c.theta_left_rad,
+                         c.theta_right_rad);
+  if (before == Stage::kSelecting && task_->stage() == Stage::kSettingFingers) chosen_ = c;
+  for (const Action& a : task_->Step(Now())) Apply(a);
+}
+
+void ScoopGraspComponent::OnPlannedTrajectory(const ssg_msgs_JointTrajectory& m) {
+  if (!task_) return;
+  planned_.clear();
+  for (uint32_t k = 0; k < m.points._length; ++k) {
+    const auto& p = m.points._buffer[k];
+    if (p.position_rad._length != arm::kNumJoints) {
+      Warn("planned trajectory point {} has {} positions, not {}: trajectory ignored", k,
+           p.position_rad._length, arm::kNumJoints);
+      planned_.clear();
+      return;
+    }
+    arm::TrajectoryPoint t;
+    t.time_s = p.time_from_start_ns * 1e-9;
+    for (int i = 0; i < arm::kNumJoints; ++i) {
+      t.q[i] = p.position_rad._buffer[i];
+      t.qd[i] = p.velocity_radps._length == arm::kNumJoints ? p.velocity_radps._buffer[i] : 0.0;
+      t.qdd[i] =
+          p.acceleration_radps2._length == arm::kNumJoints ? p.acceleration_radps2._buffer[i] : 0.0;
+    }
+    planned_.push_back(t);
+  }
+  planned_duration_s_ = planned_.empty() ? 0.0 : planned_.back().time_s;
+}
+
+void ScoopGraspComponent::OnPlannerStatus(const ssg_msgs_TaskStatus& m) {
+  if (!task_) return;
+  const std::string detail = Str(m.detail);
+  if (m.state == ssg_msgs_TASK_PLANNING) {
+    // The planner publishes the trajectory before its status.
+    if (planned_.empty()) {
+      task_->OnPlan(Now(), false, 0, "planning_failed", "status without a trajectory: " + detail);
+    } else {
+      task_->OnPlan(Now(), true, planned_duration_s_, "", detail);
+    }
+  } else if (m.state == ssg_msgs_TASK_FAILED) {
+    // "<failure>: <why>": the word types the failure, the rest explains it.
+    const auto colon = detail.find(':');
+    const std::string word = detail.substr(0, colon);
+    std::string why = colon == std::string::npos ? detail : detail.substr(colon + 1);
+    if (!why.empty() && why[0] == ' ') why.erase(0, 1);
+    task_->OnPlan(Now(), false, 0, word, why);
+  }
+  for (const Action& a : task_->Step(Now())) Apply(a);
+}
+
+void ScoopGraspComponent::OnControllerStatus(const ssg_msgs_ControllerStatus& m) {
+  if (!task_) return;
+  const std::string reason = Str(m.reason);
+  const std::string detail = Str(m.detail);
+  if (m.phase == ssg_msgs_CONTROLLER_ABORTED) {
+    if (!controller_aborted_) {
+      controller_aborted_ = true;
+      task_->OnController(Now(), ControllerEvent::kAborted, reason + ": " + detail);
+      awaiting_ = Awaiting::kNothing;
+    }
+  } else if (awaiting_ != Awaiting::kNothing && m.command_stamp_ns == awaited_stamp_ns_) {
+    if (awaiting_ == Awaiting::kTrajectory && m.phase == ssg_msgs_CONTROLLER_HOLD) {
+      awaiting_ = Awaiting::kNothing;
+      task_->OnController(Now(), ControllerEvent::kTrajectoryDone, detail);
+    } else if (awaiting_ == Awaiting::kGrasp && m.phase == ssg_msgs_CONTROLLER_DONE) {
+      awaiting_ = Awaiting::kNothing;
+      task_->OnController(Now(), ControllerEvent::kGraspDone, detail);
+    } else if (awaiting_ == Awaiting::kGrasp && m.phase == ssg_msgs_CONTROLLER_FAILED) {
+      awaiting_ = Awaiting::kNothing;
+      task_->OnController(Now(), ControllerEvent::kGraspFailed, reason);
+    }
+  }
+  if (m.rejected_stamp_ns != 0 && m.rejected_stamp_ns == awaited_stamp_ns_ &&
+      awaiting_ != Awaiting::kNothing) {
+    awaiting_ = Awaiting::kNothing;
+    task_->OnController(Now(), ControllerEvent::kAborted,
+                        "controller refused the command: " + Str(m.rejection));
+  }
+  for (const Action& a : task_->Step(Now())) Apply(a);
+}
+
+void ScoopGraspComponent::OnGripperStatus(const ssg_msgs_GripperMotorStatus& m) {
+  if (!task_) return;
+  task_->OnGripper(Now(), ToPhase(m.state), m.finger_torque_nm);
+}
+
+void ScoopGraspComponent::OnJointStates(const ssg_msgs_JointState& m) {
+  if (!task_ || m.position_rad._length != arm::kNumJoints) return;
+  arm::JointVector q;
+  for (int i = 0; i < arm::kNumJoints; ++i) q[i] = m.position_rad._buffer[i];
+  task_->OnJointState(Now(), q);
+}
+
+}  // namespace ssg::task
+
+SSG_REGISTER_PLUGINS(registry) {
+  registry.Add<ssg::task::ScoopGraspComponent>("ssg.task.scoop_grasp");
+}

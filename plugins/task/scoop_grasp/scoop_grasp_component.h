@@ -1,0 +1,82 @@
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ssg/arm/robot_model.h"
+#include "ssg/framework/component.h"
+#include "ssg/msgs/types.h"
+#include "ssg/task/scoop_grasp_task.h"
+
+namespace ssg::task {
+
+/// `ssg.task.scoop_grasp`: the whole procedure of thesis chapter 1 (detect, select,
+/// set the fingers, plan, approach, descend, slide, close, lift, return, verify) as
+/// the explicit state machine ssg::task::ScoopGraspTask, wired to the other plugins'
+/// topics. Ports and parameters: README.md.
+class ScoopGraspComponent final : public Component {
+ public:
+  static constexpr PluginKind kKind = PluginKind::kTask;
+  static constexpr const char* kDescription =
+      "the scoop grasp procedure: detect, select, plan, scoop, lift, verify, with retries";
+
+  ScoopGraspComponent();
+  void OnConfigure() override;
+  void OnActivate() override;
+
+  const ScoopGraspTask* task() const { return task_.get(); }
+
+ private:
+  double Now() const { return NowNs() * 1e-9; }
+  void Run();
+  void Apply(const Action& a);
+  void OnObjects(const ssg_msgs_DetectedObjects& msg);
+  void OnConfig(const ssg_msgs_GraspConfiguration& msg);
+  void OnPlannedTrajectory(const ssg_msgs_JointTrajectory& msg);
+  void OnPlannerStatus(const ssg_msgs_TaskStatus& msg);
+  void OnControllerStatus(const ssg_msgs_ControllerStatus& msg);
+  void OnGripperStatus(const ssg_msgs_GripperMotorStatus& msg);
+  void OnJointStates(const ssg_msgs_JointState& msg);
+  void PublishTrajectory(const std::vector<arm::TrajectoryPoint>& points);
+  void PublishStatus(Stage stage, int attempt, const std::string& detail);
+  void PublishOutcome();
+
+  Output<ssg_msgs_TaskStatus>* status_ = nullptr;
+  Output<ssg_msgs_TaskOutcome>* outcome_ = nullptr;
+  Output<ssg_msgs_GraspConfiguration>* plan_request_ = nullptr;
+  Output<ssg_msgs_GraspConfiguration>* finger_setting_ = nullptr;
+  Output<ssg_msgs_GraspConfiguration>* grasp_goal_ = nullptr;
+  Output<ssg_msgs_JointTrajectory>* arm_trajectory_ = nullptr;
+  Output<ssg_msgs_GripperCommand>* gripper_command_ = nullptr;
+  Output<ssg_msgs_ControllerCommand>* controller_command_ = nullptr;
+
+  std::unique_ptr<arm::RobotModel> model_;
+  std::unique_ptr<ScoopGraspTask> task_;
+  bool started_ = false;
+  bool reported_ = false;
+  double start_delay_s_ = 0.0;
+  std::string frame_id_;
+  std::vector<std::string> joint_names_;
+
+  // The target's configuration, as the selector sent it (forwarded to the planner,
+  // the controller and the simulator's dovetails).
+  struct Config {
+    int64_t stamp_ns = 0;
+    uint32_t object_id = 0;
+    std::string name;
+    double theta_left_rad = 0, theta_right_rad = 0;
+    ssg_msgs_Vector3 closure_direction{}, closure_point_m{}, approach_axis{};
+    double alignment_angle_rad = 0;
+  };
+  std::optional<Config> chosen_;
+  std::vector<arm::TrajectoryPoint> planned_;  // the planner's last trajectory
+  double planned_duration_s_ = 0;
+  // Which command the controller's status must report as finished.
+  int64_t awaited_stamp_ns_ = -1;
+  enum class Awaiting { kNothing, kTrajectory, kGrasp } awaiting_ = Awaiting::kNothing;
+  bool controller_aborted_ = false;
+};
+
+}  // namespace ssg::task
