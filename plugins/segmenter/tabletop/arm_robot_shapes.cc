@@ -42,10 +42,11 @@ perception::RobotShapes CalcArmRobotShapes(const arm::RobotModel& model,
       Append(s, X_base_body[b] * s.X_body_shape, &out);
     }
   }
-  // The gripper is not in the URDF's collision geometry (GripperShapes() is its one
-  // source, given in {H}); the collision model adds it the same way.
+  // The gripper is not in the URDF's collision geometry (ssg::arm's gripper_geometry is
+  // its one source, given in {H}); the collision model adds GripperShapes() the same
+  // way. The self-filter also removes the space the fingers can take.
   const Eigen::Isometry3d X_base_hand = X_base_body[arm::kNumBodies - 1] * model.X_7_hand();
-  for (const arm::Shape& s : arm::GripperShapes()) {
+  for (const arm::Shape& s : arm::GripperSelfFilterShapes()) {
     Append(s, X_base_hand * s.X_body_shape, &out);
   }
   return out;

@@ -10,17 +10,19 @@ namespace {
 struct Dimensions {
   double wrist_width_m, wrist_height_m, wrist_depth_m, scoop_width_m, scoop_length_m;
   double mid_plane_x_m;  // the hand's centre plane in {H} (docs/hand.md)
+  double finger_spacing_m, finger_base_z_m, finger_length_m;
 };
 
 Dimensions GetDimensions() {
 #ifdef SSG_ARM_HAVE_HAND
   const ssg::hand::HandGeometry g;
-  return {g.wrist_width_m, g.wrist_height_m, g.wrist_depth_m,
-          g.scoop_width_m, g.scoop_length_m, g.mid_plane_x_m};
+  return {g.wrist_width_m,   g.wrist_height_m,   g.wrist_depth_m,
+          g.scoop_width_m,   g.scoop_length_m,   g.mid_plane_x_m,
+          g.finger_spacing_m, g.finger_base_z_m, g.FingerLength()};
 #else
   // Thesis Table 3.1 and the hand model's identified mid-plane, used only when the hand
   // library is not built.
-  return {0.130, 0.105, 0.085, 0.101, 0.070, 0.032};
+  return {0.130, 0.105, 0.085, 0.101, 0.070, 0.032, 0.067, 0.097, 0.1445};
 #endif
 }
 
@@ -44,6 +46,26 @@ std::vector<Shape> GripperShapes() {
   scoop.X_body_shape.translation() =
       Eigen::Vector3d(d.mid_plane_x_m, d.scoop_length_m / 2, -kScoopThicknessM / 2);
   return {wrist, scoop};
+}
+
+std::vector<Shape> GripperSelfFilterShapes() {
+  const Dimensions d = GetDimensions();
+  std::vector<Shape> out = GripperShapes();
+  // A finger is a chain of length L from its base at (mid +- spacing/2, 0, base_z): open
+  // it lies along y; closing, it curls towards the scoop and, with the dovetails turned
+  // (C2, C3), across and up by up to about L/2.
+  const double L = d.finger_length_m;
+  const double half_x = d.finger_spacing_m / 2 + L / 2;
+  const double z_lo = -0.01, z_hi = d.finger_base_z_m + L / 2;
+  const double y_lo = -0.005, y_hi = L + 0.01;
+  Shape fingers;
+  fingers.name = "gripper_finger_space";
+  fingers.type = Shape::Type::kBox;
+  fingers.size_m = Eigen::Vector3d(2 * half_x, y_hi - y_lo, z_hi - z_lo);
+  fingers.X_body_shape.translation() =
+      Eigen::Vector3d(d.mid_plane_x_m, (y_lo + y_hi) / 2, (z_lo + z_hi) / 2);
+  out.push_back(fingers);
+  return out;
 }
 
 double GripperWristDepth() { return GetDimensions().wrist_depth_m; }

@@ -43,7 +43,7 @@ Eigen::Vector3d SampleInside(const arm::Shape& s, const Eigen::Isometry3d& X, st
 // not.
 TEST(TabletopArmShapesTest, CoversEveryShapeOfTheArmAndTheGripper) {
   const arm::RobotModel model = arm::RobotModel::LoadDefault();
-  size_t num_shapes = arm::GripperShapes().size();
+  size_t num_shapes = arm::GripperSelfFilterShapes().size();
   for (const auto& b : model.bodies()) num_shapes += b.shapes.size();
   std::mt19937 rng(3);
   for (const arm::JointVector& q :
@@ -61,7 +61,7 @@ TEST(TabletopArmShapesTest, CoversEveryShapeOfTheArmAndTheGripper) {
       for (const arm::Shape& s : model.bodies()[b].shapes)
         solids.push_back({s, X[b] * s.X_body_shape});
     const Eigen::Isometry3d X_base_hand = X[arm::kNumBodies - 1] * model.X_7_hand();
-    for (const arm::Shape& s : arm::GripperShapes())
+    for (const arm::Shape& s : arm::GripperSelfFilterShapes())
       solids.push_back({s, X_base_hand * s.X_body_shape});
     for (const auto& [s, X_base_shape] : solids) {
       for (int i = 0; i < 200; ++i) {
@@ -69,8 +69,10 @@ TEST(TabletopArmShapesTest, CoversEveryShapeOfTheArmAndTheGripper) {
         ASSERT_TRUE(filter.Contains(p)) << s.name << " at q " << q.transpose();
       }
     }
-    // In front of the scoop's far edge (7 cm along the approach {H} y), on its plane.
-    EXPECT_FALSE(filter.Contains(X_base_hand * Eigen::Vector3d(arm::GripperMidPlaneX(), 0.12, 0)));
+    // The open fingertips (14.45 cm along the approach {H} y, at the finger bases'
+    // height) are removed; 5 cm beyond them, on the scoop's plane, nothing is.
+    EXPECT_TRUE(filter.Contains(X_base_hand * Eigen::Vector3d(arm::GripperMidPlaneX() + 0.0335, 0.14, 0.097)));
+    EXPECT_FALSE(filter.Contains(X_base_hand * Eigen::Vector3d(arm::GripperMidPlaneX(), 0.21, 0)));
   }
 }
 

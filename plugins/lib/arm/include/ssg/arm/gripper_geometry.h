@@ -13,6 +13,12 @@ namespace ssg::arm {
 /// ssg::hand::HandGeometry when the hand library is built, else Table 3.1's.
 std::vector<Shape> GripperShapes();
 
+/// GripperShapes() plus one box around the space the fingers can take in {H}, open or
+/// closed, in any dovetail setting: for the self-filter of the segmenter, which must
+/// not report the fingers (or what they hold) as objects. Not for collision checking:
+/// the planner would see the fingers where they are not.
+std::vector<Shape> GripperSelfFilterShapes();
+
 /// [m] depth of the wrist behind the palm face, along -y of {H}: the URDF's
 /// ssg_hand_joint must place {H} this far past the adapter (checked by a test).
 double GripperWristDepth();
