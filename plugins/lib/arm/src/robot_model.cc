@@ -88,7 +88,21 @@ void AppendLinkShapes(const urdf::Link& link, const Eigen::Isometry3d& X_body_li
     shapes.push_back(s);
   }
   for (auto& s : FuseCapsules(std::move(shapes))) body->shapes.push_back(s);
-  if (link.inertial) body->mass_kg += link.inertial->mass;
+  LinkInfo info;
+  info.name = link.name;
+  info.X_body_link = X_body_link;
+  if (link.inertial) {
+    const urdf::Inertial& in = *link.inertial;
+    body->mass_kg += in.mass;
+    info.mass_kg = in.mass;
+    const Eigen::Isometry3d X_link_inertial = ToIsometry(in.origin);
+    info.p_link_com_m = X_link_inertial.translation();
+    Eigen::Matrix3d I;
+    I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+    const Eigen::Matrix3d R = X_link_inertial.linear();
+    info.I_com_link_kgm2 = R * I * R.transpose();
+  }
+  body->links.push_back(info);
 }
 
 // Walks the fixed joints below `link`, merging the links into `body`, and records the

@@ -38,6 +38,28 @@ TEST(RobotModelTest, MassesArePlausible) {
   EXPECT_NEAR(m.bodies()[7].mass_kg, 0.3129 + 0.255 + 0.12 + 0.6, 1e-6);
 }
 
+// Tests that body 7 keeps its URDF links apart, with their frames and mass properties
+// (the simulator splits body 7 at the F/T sensor).
+TEST(RobotModelTest, Body7ListsItsLinksWithInertia) {
+  const RobotModel m = Load();
+  const auto& links = m.bodies()[7].links;
+  std::vector<std::string> names;
+  double mass = 0;
+  for (const auto& l : links) {
+    names.push_back(l.name);
+    mass += l.mass_kg;
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"iiwa_link_7", "iiwa_link_ee", "ft_sensor",
+                                             "ssg_adapter", "ssg_hand"}));
+  EXPECT_NEAR(mass, m.bodies()[7].mass_kg, 1e-12);
+  EXPECT_TRUE(links[4].X_body_link.isApprox(m.X_7_hand(), 1e-12));
+  EXPECT_NEAR((links[3].X_body_link.translation() - Eigen::Vector3d(0, 0, 0.0783)).norm(), 0,
+              1e-12);
+  EXPECT_NEAR(links[2].p_link_com_m.z(), 0.0167, 1e-12);
+  EXPECT_NEAR(links[2].I_com_link_kgm2(2, 2), 0.000181, 1e-12);
+  EXPECT_EQ(links[1].mass_kg, 0.0);
+}
+
 TEST(RobotModelTest, LinksHaveCapsules) {
   const RobotModel m = Load();
   for (int b = 1; b <= 6; ++b) {

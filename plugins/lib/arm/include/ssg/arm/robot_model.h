@@ -42,10 +42,23 @@ struct JointInfo {
   double effort_nm = 0;
 };
 
+/// One URDF link merged into a body (the body's own link first, then the links rigidly
+/// attached to it, in tree order), with its mass properties as the URDF gives them.
+struct LinkInfo {
+  std::string name;
+  Eigen::Isometry3d X_body_link = Eigen::Isometry3d::Identity();
+  double mass_kg = 0;                                         ///< 0 for a frame-only link
+  Eigen::Vector3d p_link_com_m = Eigen::Vector3d::Zero();     ///< [m] CoM in the link frame
+  Eigen::Matrix3d I_com_link_kgm2 = Eigen::Matrix3d::Zero();  ///< [kg*m^2] about the CoM, link axes
+};
+
 struct BodyInfo {
   std::string name;
   std::vector<Shape> shapes;
   double mass_kg = 0;  ///< including rigidly attached links
+  /// The URDF links of this body (the simulator needs them apart: the F/T sensor splits
+  /// body 7 into the arm's side and the tool's side).
+  std::vector<LinkInfo> links;
 };
 
 /// The 7-DOF arm read from a URDF: joints, limits, bodies with their collision shapes,

@@ -1,0 +1,42 @@
+# ssg::sim: the cell in MuJoCo 2.2.2 (Debian's libmujoco-dev): the iiwa with its wrist
+# F/T sensor, the Soft ScoopGripper, the table and the objects (docs/sim.md). Plain
+# C++: no DDS (the plugin ssg.sim.mujoco wraps it). mujoco.h stays out of the public
+# header.
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(mujoco REQUIRED)
+
+set(_ssg_sim_sources
+  src/world.cc
+  src/mjcf_builder.cc
+  src/tendon_servo.cc
+  src/mujoco_ray_caster.cc
+  src/box_box_guard.cc)
+# Offscreen rendering (World::RenderRgb) and PNG output come with their own sources.
+set(_ssg_sim_render OFF)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/render.cc AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/png.cc)
+  set(_ssg_sim_render ON)
+  list(APPEND _ssg_sim_sources src/render.cc src/png.cc)
+endif()
+
+add_library(ssg_sim STATIC ${_ssg_sim_sources})
+add_library(ssg::sim ALIAS ssg_sim)
+target_include_directories(ssg_sim PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_compile_features(ssg_sim PUBLIC cxx_std_17)
+target_compile_options(ssg_sim PRIVATE -Wall -Wextra)
+target_link_libraries(ssg_sim
+  PUBLIC Eigen3::Eigen ssg::arm ssg::hand ssg::perception ssg::gripper
+  PRIVATE mujoco::mujoco)
+set_target_properties(ssg_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
+if(_ssg_sim_render)
+  find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+  find_package(PNG REQUIRED)
+  target_link_libraries(ssg_sim PRIVATE OpenGL::EGL OpenGL::OpenGL PNG::PNG)
+endif()
+
+if(SSG_BUILD_TESTS)
+  add_subdirectory(test)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/CMakeLists.txt)
+  add_subdirectory(tools)
+endif()

@@ -1,0 +1,807 @@
+// The MJCF of the cell, generated from the project's models: the arm from its URDF
+// (ssg::arm::RobotModel), the SSG from ssg::hand::HandGeometry, the table and the
+// objects from the catalog and scene (ssg::perception). docs/sim.md explains every number.
+#include "mjcf_builder.h"
+
+#include <mujoco/mujoco.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <tuple>
+
+namespace ssg::sim::internal {
+namespace {
+
+constexpr double kGravity = 9.81;
+// [m] where the motor shafts' rope ends start, behind the palm face (inside the wrist).
+constexpr double kShaftY = -0.04;
+constexpr double kGuideY = -0.02;
+// [m] height of the scoop tendon's exit on the palm face.
+constexpr double kScoopGuideZ = 0.03;
+
+std::string F(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.12g", v);
+  return buf;
+}
+std::string V(const Eigen::Vector3d& v) { return F(v.x()) + " " + F(v.y()) + " " + F(v.z()); }
+std::string Q(const Eigen::Quaterniond& q) {
+  const Eigen::Quaterniond n = q.normalized();
+  return F(n.w()) + " " + F(n.x()) + " " + F(n.y()) + " " + F(n.z());
+}
+std::string Pose(const Eigen::Isometry3d& X) {
+  return "pos=\"" + V(X.translation()) + "\" quat=\"" + Q(Eigen::Quaterniond(X.linear())) + "\"";
+}
+std::string FullInertia(const Eigen::Matrix3d& I) {
+  return F(I(0, 0)) + " " + F(I(1, 1)) + " " + F(I(2, 2)) + " " + F(I(0, 1)) + " " + F(I(0, 2)) +
+         " " + F(I(1, 2));
+}
+
+std::string SideName(hand::Side side) { return side == hand::Side::kLeft ? "left" : "right"; }
+
+Eigen::Matrix3d BoxInertia(double m, const Eigen::Vector3d& size) {
+  const Eigen::Vector3d s2 = size.cwiseProduct(size);
+  return (m / 12.0 * Eigen::Vector3d(s2.y() + s2.z(), s2.x() + s2.z(), s2.x() + s2.y()))
+      .asDiagonal();
+}
+
+// Mass properties of several rigid parts in one frame.
+struct Inertial {
+  double mass = 0;
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d I = Eigen::Matrix3d::Zero();  // about com
+};
+
+Inertial Merge(const std::vector<Inertial>& parts) {
+  Inertial out;
+  for (const auto& p : parts) {
+    out.mass += p.mass;
+    out.com += p.mass * p.com;
+  }
+  if (out.mass <= 0) return out;
+  out.com /= out.mass;
+  for (const auto& p : parts) {
+    const Eigen::Vector3d d = p.com - out.com;
+    out.I += p.I + p.mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
+  }
+  return out;
+}
+
+Inertial LinkInertial(const arm::LinkInfo& l, const Eigen::Isometry3d& X_frame_body) {
+  const Eigen::Isometry3d X = X_frame_body * l.X_body_link;
+  Inertial in;
+  in.mass = l.mass_kg;
+  in.com = X * l.p_link_com_m;
+  in.I = X.linear() * l.I_com_link_kgm2 * X.linear().transpose();
+  return in;
+}
+
+std::string InertialXml(const Inertial& in) {
+  // MuJoCo refuses a massless body with children that move; every body here has mass.
+  return "<inertial pos=\"" + V(in.com) + "\" mass=\"" + F(in.mass) + "\" fullinertia=\"" +
+         FullInertia(in.I) + "\"/>";
+}
+
+std::string ShapeXml(const arm::Shape& s, const Eigen::Isometry3d& X_frame_body,
+                     const std::string& cls) {
+  const Eigen::Isometry3d X = X_frame_body * s.X_body_shape;
+  std::string type, size;
+  switch (s.type) {
+    case arm::Shape::Type::kBox:
+      type = "box";
+      size = V(s.size_m / 2);
+      break;
+    case arm::Shape::Type::kSphere:
+      type = "sphere";
+      size = F(s.size_m.x());
+      break;
+    case arm::Shape::Type::kCylinder:
+      type = "cylinder";
+      size = F(s.size_m.x()) + " " + F(s.size_m.y() / 2);
+      break;
+    case arm::Shape::Type::kCapsule:
+      type = "capsule";
+      size = F(s.size_m.x()) + " " + F(s.size_m.y() / 2);
+      break;
+  }
+  return "<geom class=\"" + cls + "\" name=\"" + s.name + "_" + type + "\" type=\"" + type +
+         "\" size=\"" + size + "\" " + Pose(X) + "/>";
+}
+
+// Gravity torque on each hinge of a straight, horizontal finger whose bending plane holds
+// gravity: sum over the parts beyond the hinge of mass x lever (HandModel's layout).
+std::vector<double> StraightFingerGravityTorque(const hand::HandGeometry& g, const HandMasses& m) {
+  const int n = g.rigid_modules;
+  // Parts along the finger: (position of the CoM from the base [m], mass).
+  std::vector<std::pair<double, double>> parts;
+  double y = 0;
+  for (int k = 0; k < n; ++k) {
+    parts.push_back({y + g.rigid_length_m / 2, m.rigid_kg});
+    y += g.rigid_length_m;
+    if (k + 1 < n) {
+      parts.push_back({y + g.flex_length_m / 2, m.flex_kg});
+      y += g.flex_length_m;
+    }
+  }
+  std::vector<double> tau(n - 1, 0.0);
+  for (int j = 0; j < n - 1; ++j) {
+    const double hinge = (j + 1) * g.rigid_length_m + j * g.flex_length_m + g.flex_length_m / 2;
+    for (const auto& [p, mass] : parts) {
+      // The hinge's own module is split at the hinge: its distal half counts.
+      if (std::abs(p - hinge) < 1e-12) {
+        tau[j] += 0.5 * mass * kGravity * (g.flex_length_m / 4);
+      } else if (p > hinge) {
+        tau[j] += mass * kGravity * (p - hinge);
+      }
+    }
+  }
+  return tau;
+}
+
+std::string Require(bool ok, const std::string& message) {
+  if (!ok) throw SimError(message);
+  return {};
+}
+
+void RequirePositive(const std::string& name, double v, const std::string& unit) {
+  if (!std::isfinite(v) || v <= 0) {
+    std::ostringstream os;
+    os << "world spec: " << name << " = " << v << " " << unit
+       << " is not allowed; it must be a finite number > 0";
+    throw SimError(os.str());
+  }
+}
+
+void RequireNonNegative(const std::string& name, double v, const std::string& unit) {
+  if (!std::isfinite(v) || v < 0) {
+    std::ostringstream os;
+    os << "world spec: " << name << " = " << v << " " << unit
+       << " is not allowed; it must be a finite number >= 0";
+    throw SimError(os.str());
+  }
+}
+
+void RequireFinite(const std::string& name, double v) {
+  if (!std::isfinite(v)) throw SimError("world spec: " + name + " is not a finite number");
+}
+
+struct ObjectGeom {
+  std::string type;
+  std::string size;
+  Eigen::Quaterniond q_box_geom = Eigen::Quaterniond::Identity();
+};
+
+// The MuJoCo primitive that fills an object's box (docs/formats.md). MuJoCo's cylinders
+// and capsules are round: an elliptic cross-section takes the mean diameter.
+ObjectGeom GeomOf(const perception::ObjectSpec& o) {
+  const Eigen::Vector3d h = o.size_m / 2;
+  ObjectGeom g;
+  switch (o.shape) {
+    case perception::Shape::kBox:
+      g.type = "box";
+      g.size = V(h);
+      break;
+    case perception::Shape::kEllipsoid:
+      g.type = "ellipsoid";
+      g.size = V(h);
+      break;
+    case perception::Shape::kSphere:
+      g.type = "sphere";
+      g.size = F(h.mean());
+      break;
+    case perception::Shape::kCylinder:
+    case perception::Shape::kCapsule: {
+      const int a = o.axis;
+      const double r = 0.5 * (h[(a + 1) % 3] + h[(a + 2) % 3]);
+      const double half = h[a];
+      if (o.shape == perception::Shape::kCylinder) {
+        g.type = "cylinder";
+        g.size = F(r) + " " + F(half);
+      } else {
+        g.type = "capsule";
+        const double rr = std::min(r, half);
+        g.size = F(rr) + " " + F(half - rr);
+      }
+      if (a == 0) g.q_box_geom = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY());
+      if (a == 1) g.q_box_geom = Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitX());
+      break;
+    }
+  }
+  return g;
+}
+
+// Text that may stand in an XML comment (no "--").
+std::string CommentText(std::string s) {
+  for (size_t i = s.find("--"); i != std::string::npos; i = s.find("--", i)) s[i + 1] = '_';
+  return s;
+}
+
+const char* kObjectColours[] = {"0.85 0.33 0.10 1", "0.93 0.69 0.13 1", "0.47 0.67 0.19 1",
+                                "0.30 0.75 0.93 1", "0.64 0.08 0.18 1", "0.49 0.18 0.56 1"};
+
+}  // namespace
+
+std::string FingerBody(hand::Side side, int phalanx) {
+  return phalanx <= 1 ? "finger_" + SideName(side)
+                      : "finger_" + SideName(side) + "_" + std::to_string(phalanx);
+}
+std::string FingerHinge(hand::Side side, int hinge) {
+  return "finger_" + SideName(side) + "_hinge_" + std::to_string(hinge);
+}
+double ShaftRatio(const ServoSpec& servo, int branches) { return branches / servo.pulley_radius_m; }
+
+std::string ArmActuator(int joint) { return "arm_" + std::to_string(joint + 1); }
+std::string ObjectBody(int index) { return "object_" + std::to_string(index); }
+
+HandMasses ComputeHandMasses(const hand::HandGeometry& g, const HandPhysics& p,
+                             double gripper_mass_kg) {
+  HandMasses m;
+  m.rigid_kg = p.rigid_density_kgpm3 * g.rigid_length_m * g.finger_width_m * g.rigid_height_m;
+  m.flex_kg = p.flex_density_kgpm3 * g.flex_length_m * g.finger_width_m * g.flex_height_m;
+  m.scoop_kg = p.rigid_density_kgpm3 * g.scoop_width_m * g.scoop_length_m * p.scoop_thickness_m;
+  const double fingers = 2 * (g.rigid_modules * m.rigid_kg + (g.rigid_modules - 1) * m.flex_kg);
+  m.wrist_kg = gripper_mass_kg - fingers - m.scoop_kg - 2 * kShaftMassKg;
+  m.total_kg = gripper_mass_kg;
+  if (!(m.wrist_kg > 0)) {
+    std::ostringstream os;
+    os << "the URDF's gripper mass (link 'ssg_hand', " << gripper_mass_kg
+       << " kg) is less than the fingers and scoop of the hand model (" << fingers + m.scoop_kg
+       << " kg): raise it or lower the densities";
+    throw SimError(os.str());
+  }
+  return m;
+}
+
+Eigen::Quaterniond FingerBaseRotation(double theta_rad) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(-theta_rad, Eigen::Vector3d::UnitY()));
+}
+
+std::vector<double> FingerSpringRefs(const hand::HandGeometry& g, const HandPhysics& p,
+                                     double theta_rad) {
+  std::vector<double> refs(g.rigid_modules - 1, 0.0);
+  if (!p.finger_pretilt) return refs;
+  const HandMasses m = ComputeHandMasses(g, p, 1e9);
+  const std::vector<double> tau = StraightFingerGravityTorque(g, m);
+  // With {H} z up, gravity's component along the bend direction (sin t, 0, -cos t) is
+  // g cos(theta): the torque bends the finger towards its bend direction by that share.
+  for (size_t j = 0; j < refs.size(); ++j)
+    refs[j] = -tau[j] * std::cos(theta_rad) / p.finger_hinge_stiffness_nm_per_rad;
+  return refs;
+}
+
+double ScoopSpringRef(const hand::HandGeometry& g, const HandPhysics& p) {
+  const HandMasses m = ComputeHandMasses(g, p, 1e9);
+  // Positive rotation about x lifts the tip; gravity pulls it down with m g (L/2) cos psi.
+  const double tau = -m.scoop_kg * kGravity * (g.scoop_length_m / 2) * std::cos(p.scoop_rest_rad);
+  return p.scoop_rest_rad - tau / p.scoop_hinge_stiffness_nm_per_rad;
+}
+
+Eigen::Vector3d FingerTipInBody(const hand::HandGeometry& g) {
+  return {0, g.flex_length_m / 2 + g.rigid_length_m, 0};
+}
+Eigen::Vector3d FingerPhalanxInBody(const hand::HandGeometry& g) {
+  return {0, g.flex_length_m / 2 + g.rigid_length_m / 2, 0};
+}
+Eigen::Vector3d ScoopEdgeInBody(const hand::HandGeometry& g) {
+  return {g.mid_plane_x_m, g.scoop_length_m, 0};
+}
+
+std::vector<std::string> ObjectNames(const WorldSpec& spec) {
+  std::map<std::string, int> count, seen;
+  for (size_t i = 0; i < spec.scene.objects.size(); ++i) {
+    const std::string& name = spec.scene.objects[i].object;
+    if (!spec.catalog.Has(name)) {
+      std::string known;
+      for (const auto& o : spec.catalog.objects()) known += (known.empty() ? "" : ", ") + o.name;
+      throw SimError("scene object " + std::to_string(i) + " '" + name +
+                     "' is not in the catalog (known: " + (known.empty() ? "none" : known) + ")");
+    }
+    ++count[name];
+  }
+  std::vector<std::string> out;
+  for (const auto& p : spec.scene.objects) {
+    if (count[p.object] > 1) {
+      out.push_back(p.object + "#" + std::to_string(++seen[p.object]));
+    } else {
+      out.push_back(p.object);
+    }
+  }
+  return out;
+}
+
+arm::RobotModel LoadRobot(const WorldSpec& spec) {
+  try {
+    return spec.urdf_path.empty() ? arm::RobotModel::LoadDefault()
+                                  : arm::RobotModel::FromUrdfFile(spec.urdf_path);
+  } catch (const std::exception& e) {
+    throw SimError(std::string("cannot load the arm: ") + e.what());
+  }
+}
+
+const arm::LinkInfo& Body7Link(const arm::RobotModel& robot, const std::string& name) {
+  for (const auto& l : robot.bodies()[arm::kNumJoints].links)
+    if (l.name == name) return l;
+  throw SimError("URDF '" + robot.source() + "': no link '" + name +
+                 "' rigidly attached to the last link (the simulator splits the arm there)");
+}
+
+void ValidateSpec(const WorldSpec& spec, const arm::RobotModel& robot) {
+  try {
+    spec.hand.Validate();
+  } catch (const std::exception& e) {
+    throw SimError(e.what());
+  }
+  try {
+    robot.ValidateJoints(spec.q_initial_rad, "world spec: q_initial_rad");
+  } catch (const std::exception& e) {
+    throw SimError(e.what());
+  }
+  RequireFinite("fingers.theta_left_rad", spec.fingers.theta_left_rad);
+  RequireFinite("fingers.theta_right_rad", spec.fingers.theta_right_rad);
+  const PhysicsOptions& o = spec.physics;
+  RequirePositive("physics.timestep_s", o.timestep_s, "s");
+  if (o.timestep_s > 0.01)
+    throw SimError("world spec: physics.timestep_s = " + F(o.timestep_s) +
+                   " s is not allowed; it must be <= 0.01 s (the notes' grasps failed at 2 ms)");
+  if (o.solver_iterations < 1 || o.solver_iterations > 10000)
+    throw SimError("world spec: physics.solver_iterations = " +
+                   std::to_string(o.solver_iterations) + " must be in [1, 10000]");
+  RequirePositive("physics.solver_tolerance", o.solver_tolerance, "");
+  RequirePositive("physics.contact_timeconst_s", o.contact_timeconst_s, "s");
+  RequirePositive("physics.contact_dampratio", o.contact_dampratio, "");
+  for (const auto& [name, s] :
+       {std::pair<std::string, const ServoSpec*>{"finger_servo", &spec.finger_servo},
+        std::pair<std::string, const ServoSpec*>{"scoop_servo", &spec.scoop_servo}}) {
+    RequirePositive(name + ".stall_torque_nm", s->stall_torque_nm, "N*m");
+    RequirePositive(name + ".no_load_speed_radps", s->no_load_speed_radps, "rad/s");
+    RequirePositive(name + ".pulley_radius_m", s->pulley_radius_m, "m");
+    RequirePositive(name + ".position_gain_nm_per_rad", s->position_gain_nm_per_rad, "N*m/rad");
+    RequirePositive(name + ".max_position_rad", s->max_position_rad, "rad");
+    RequirePositive(name + ".rotor_inertia_kgm2", s->rotor_inertia_kgm2, "kg*m^2");
+  }
+  RequireNonNegative("ft_noise_n", spec.ft_noise_n, "N");
+  const HandPhysics& p = spec.hand_physics;
+  RequirePositive("hand_physics.rigid_density_kgpm3", p.rigid_density_kgpm3, "kg/m^3");
+  RequirePositive("hand_physics.flex_density_kgpm3", p.flex_density_kgpm3, "kg/m^3");
+  RequirePositive("hand_physics.finger_hinge_stiffness_nm_per_rad",
+                  p.finger_hinge_stiffness_nm_per_rad, "N*m/rad");
+  RequireNonNegative("hand_physics.finger_hinge_damping_nms_per_rad",
+                     p.finger_hinge_damping_nms_per_rad, "N*m*s/rad");
+  RequireNonNegative("hand_physics.finger_hinge_armature_kgm2", p.finger_hinge_armature_kgm2,
+                     "kg*m^2");
+  RequireFinite("hand_physics.finger_hinge_min_rad", p.finger_hinge_min_rad);
+  RequireFinite("hand_physics.finger_hinge_max_rad", p.finger_hinge_max_rad);
+  Require(p.finger_hinge_min_rad < 0 && p.finger_hinge_max_rad > 0,
+          "world spec: hand_physics.finger_hinge_min_rad must be < 0 < finger_hinge_max_rad");
+  RequirePositive("hand_physics.tendon_offset_m", p.tendon_offset_m, "m");
+  Require(p.tendon_offset_m < spec.hand.rigid_height_m / 2,
+          "world spec: hand_physics.tendon_offset_m must lie inside the phalanx (< " +
+              F(spec.hand.rigid_height_m / 2) + " m)");
+  RequirePositive("hand_physics.scoop_thickness_m", p.scoop_thickness_m, "m");
+  RequirePositive("hand_physics.scoop_hinge_stiffness_nm_per_rad",
+                  p.scoop_hinge_stiffness_nm_per_rad, "N*m/rad");
+  RequireNonNegative("hand_physics.scoop_hinge_damping_nms_per_rad",
+                     p.scoop_hinge_damping_nms_per_rad, "N*m*s/rad");
+  RequirePositive("hand_physics.scoop_heave_stiffness_npm", p.scoop_heave_stiffness_npm, "N/m");
+  RequireNonNegative("hand_physics.scoop_heave_damping_nspm", p.scoop_heave_damping_nspm, "N*s/m");
+  RequireFinite("hand_physics.scoop_rest_rad", p.scoop_rest_rad);
+  Require(p.scoop_hinge_min_rad < p.scoop_rest_rad && p.scoop_rest_rad <= 0 &&
+              p.scoop_hinge_max_rad > 0,
+          "world spec: hand_physics needs scoop_hinge_min_rad < scoop_rest_rad <= 0 < "
+          "scoop_hinge_max_rad");
+  RequirePositive("hand_physics.friction", p.friction, "");
+  for (int i = 0; i < arm::kNumJoints; ++i) {
+    RequirePositive("arm_servo.kp_nm_per_rad[" + std::to_string(i) + "]",
+                    spec.arm_servo.kp_nm_per_rad[i], "N*m/rad");
+    RequireNonNegative("arm_servo.armature_kgm2[" + std::to_string(i) + "]",
+                       spec.arm_servo.armature_kgm2[i], "kg*m^2");
+  }
+  RequireNonNegative("arm_servo.damping_ratio", spec.arm_servo.damping_ratio, "");
+  const perception::TableSpec& t = spec.scene.table;
+  RequireFinite("scene.table.top_z_m", t.top_z_m);
+  RequirePositive("scene.table.thickness_m", t.thickness_m, "m");
+  RequirePositive("scene.table.size_xy_m.x", t.size_xy_m.x(), "m");
+  RequirePositive("scene.table.size_xy_m.y", t.size_xy_m.y(), "m");
+  const std::vector<std::string> names = ObjectNames(spec);
+  for (size_t i = 0; i < spec.scene.objects.size(); ++i) {
+    const auto& placed = spec.scene.objects[i];
+    const auto& o = spec.catalog.Get(placed.object);
+    const std::string what = "object '" + names[i] + "'";
+    for (int k = 0; k < 3; ++k) RequirePositive(what + " size_m", o.size_m[k], "m");
+    RequirePositive(what + " mass_kg", o.mass_kg, "kg");
+    if (o.friction) RequirePositive(what + " friction", *o.friction, "");
+    RequireFinite(what + " x_m", placed.x_m);
+    RequireFinite(what + " y_m", placed.y_m);
+    RequireFinite(what + " yaw_rad", placed.yaw_rad);
+    RequireNonNegative(what + " lift_m", placed.lift_m, "m");
+    Require(o.axis >= 0 && o.axis <= 2, "world spec: " + what + " axis must be 0, 1 or 2");
+  }
+}
+
+namespace {
+
+// The MJCF with the arm joints' damping `kd` (computed from the mass matrix, below).
+std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
+                     const arm::JointVector& kd, const std::array<double, 2>& rope_m) {
+  const hand::HandGeometry& g = spec.hand;
+  const HandPhysics& hp = spec.hand_physics;
+  const hand::HandModel hand_model(g);
+  const arm::LinkInfo& adapter = Body7Link(robot, "ssg_adapter");
+  const arm::LinkInfo& gripper = Body7Link(robot, "ssg_hand");
+  const HandMasses masses = ComputeHandMasses(g, hp, gripper.mass_kg);
+  // The tool body starts where the adapter is bolted to the sensor's tool side.
+  const Eigen::Isometry3d X_7_S = adapter.X_body_link;
+  const Eigen::Isometry3d X_S_H = X_7_S.inverse() * robot.X_7_hand();
+  const PhysicsOptions& o = spec.physics;
+
+  std::ostringstream x;
+  x << "<mujoco model=\"ssg_cell\">\n"
+    << "  <!-- Generated by ssg::sim::BuildMjcf from " << robot.source()
+    << ", ssg::hand::HandGeometry and the scene; docs/sim.md. The arm joints, the\n"
+       "       tendon servos and the gravity compensation are driven by ssg::sim::World:\n"
+       "       on its own this model has no controller. -->\n"
+    << "  <compiler angle=\"radian\" autolimits=\"true\" inertiafromgeom=\"auto\"/>\n"
+    << "  <option timestep=\"" << F(o.timestep_s) << "\" integrator=\""
+    << (o.implicit_integrator ? "implicit" : "Euler")
+    << "\" cone=\"elliptic\" solver=\"Newton\" iterations=\"" << o.solver_iterations
+    << "\" tolerance=\"" << F(o.solver_tolerance) << "\" gravity=\"0 0 " << F(-kGravity) << "\">\n"
+    << "    <flag multiccd=\"enable\"/>\n"
+    << "  </option>\n"
+    << "  <size njmax=\"1000\" nconmax=\"300\"/>\n"
+    << "  <visual><global offwidth=\"1920\" offheight=\"1080\"/>"
+       "<quality shadowsize=\"2048\"/></visual>\n"
+    << "  <default>\n"
+    << "    <geom condim=\"3\" solref=\"" << F(o.contact_timeconst_s) << " "
+    << F(o.contact_dampratio) << "\" solimp=\"0.95 0.99 0.001\" friction=\"" << F(hp.friction)
+    << " 0.005 0.0001\"/>\n"
+    << "    <joint solreflimit=\"0.002 1\" solimplimit=\"0.99 0.999 0.001\"/>\n"
+    << "    <site size=\"0.002\" rgba=\"0.9 0.1 0.1 1\" group=\"4\"/>\n"
+    // Collision bits: 1 = the world (table, objects); arm 2, collides with the world
+    // only (the planner keeps the arm off itself); hand 4, collides with the world and
+    // with itself (fingers on the scoop, on each other).
+    << "    <default class=\"arm\"><geom contype=\"2\" conaffinity=\"1\" "
+       "rgba=\"0.93 0.45 0.1 1\"/></default>\n"
+    << "    <default class=\"hand\"><geom contype=\"4\" conaffinity=\"5\" "
+       "rgba=\"0.25 0.25 0.28 1\"/></default>\n"
+    << "    <default class=\"flex\"><geom contype=\"0\" conaffinity=\"0\" "
+       "rgba=\"0.1 0.1 0.1 1\"/></default>\n"
+    << "    <default class=\"object\"><geom contype=\"1\" conaffinity=\"1\" priority=\"1\"/>"
+       "</default>\n"
+    << "  </default>\n"
+    << "  <worldbody>\n"
+    << "    <light name=\"top\" pos=\"0.6 0 2.5\" dir=\"0 0 -1\" directional=\"true\" "
+       "castshadow=\"true\"/>\n";
+
+  // Table: seen (rays, images) as its box, touched as the plane of its top. MuJoCo's
+  // box-box collider returns phantom contacts a box deep for boxes resting face to face
+  // on a large box (docs/sim.md); its plane colliders are exact. The plane is unbounded:
+  // nothing falls off the table's edges.
+  const perception::TableSpec& t = spec.scene.table;
+  x << "    <geom name=\"" << names::kTable << "\" type=\"box\" contype=\"0\" conaffinity=\"0\" "
+    << "pos=\"" << F(t.center_xy_m.x()) << " " << F(t.center_xy_m.y()) << " "
+    << F(t.top_z_m - t.thickness_m / 2) << "\" size=\"" << F(t.size_xy_m.x() / 2) << " "
+    << F(t.size_xy_m.y() / 2) << " " << F(t.thickness_m / 2) << "\" rgba=\"0.75 0.7 0.6 1\"/>\n";
+  x << "    <geom name=\"" << names::kTableTop << "\" type=\"plane\" contype=\"1\" "
+    << "conaffinity=\"1\" group=\"" << kCollisionOnlyGroup << "\" pos=\"" << F(t.center_xy_m.x())
+    << " " << F(t.center_xy_m.y()) << " " << F(t.top_z_m) << "\" size=\"" << F(t.size_xy_m.x() / 2)
+    << " " << F(t.size_xy_m.y() / 2) << " 0.01\"/>\n";
+
+  // Arm: body 0 welded to the world, bodies 1..7 on the revolute joints.
+  const auto& bodies = robot.bodies();
+  const auto& joints = robot.joints();
+  std::string indent = "    ";
+  x << indent << "<body name=\"" << bodies[0].name << "\">\n";
+  {
+    std::vector<Inertial> parts;
+    for (const auto& l : bodies[0].links)
+      parts.push_back(LinkInertial(l, Eigen::Isometry3d::Identity()));
+    x << indent << "  " << InertialXml(Merge(parts)) << "\n";
+    for (const auto& s : bodies[0].shapes)
+      x << indent << "  " << ShapeXml(s, Eigen::Isometry3d::Identity(), "arm") << "\n";
+  }
+  for (int i = 0; i < arm::kNumJoints; ++i) {
+    indent += "  ";
+    const arm::JointInfo& j = joints[i];
+    const arm::BodyInfo& b = bodies[i + 1];
+    x << indent << "<body name=\"" << b.name << "\" " << Pose(j.X_parent_joint) << ">\n";
+    x << indent << "  <joint name=\"" << j.name << "\" type=\"hinge\" axis=\"" << V(j.axis)
+      << "\" range=\"" << F(j.lower_rad) << " " << F(j.upper_rad) << "\" armature=\""
+      << F(spec.arm_servo.armature_kgm2[i]) << "\" damping=\"" << F(kd[i]) << "\"/>\n";
+    std::vector<Inertial> parts;
+    for (const auto& l : b.links) {
+      if (l.name == adapter.name || l.name == gripper.name) continue;
+      parts.push_back(LinkInertial(l, Eigen::Isometry3d::Identity()));
+    }
+    x << indent << "  " << InertialXml(Merge(parts)) << "\n";
+    for (const auto& s : b.shapes) {
+      // Body 7: link 7 and the sensor here; the adapter on the tool; shapes of other
+      // parts (the planner's gripper boxes) are not the URDF's.
+      bool urdf_link = false;
+      for (const auto& l : b.links) urdf_link |= l.name == s.name;
+      if (!urdf_link || s.name == adapter.name || s.name == gripper.name) continue;
+      x << indent << "  " << ShapeXml(s, Eigen::Isometry3d::Identity(), "arm") << "\n";
+    }
+  }
+
+  // The F/T sensor splits body 7: the tool (adapter + gripper) is a welded child body,
+  // and MuJoCo's force/torque sensors on its site read the interaction with link 7.
+  indent += "  ";
+  x << indent << "<body name=\"" << names::kTool << "\" " << Pose(X_7_S) << ">\n";
+  x << indent << "  " << InertialXml(LinkInertial(adapter, X_7_S.inverse())) << "\n";
+  // S is the URDF's sensor frame (link ft_sensor): the sensor reads about its origin.
+  const Eigen::Isometry3d X_tool_S = X_7_S.inverse() * Body7Link(robot, "ft_sensor").X_body_link;
+  x << indent << "  <site name=\"" << names::kFtSite << "\" " << Pose(X_tool_S) << "/>\n";
+  for (const auto& s : bodies[arm::kNumJoints].shapes)
+    if (s.name == adapter.name) x << indent << "  " << ShapeXml(s, X_7_S.inverse(), "arm") << "\n";
+
+  // The SSG in {H}.
+  indent += "  ";
+  x << indent << "<body name=\"" << names::kHand << "\" " << Pose(X_S_H) << ">\n";
+  const Eigen::Vector3d wrist_size(g.wrist_width_m, g.wrist_depth_m, g.wrist_height_m);
+  const Eigen::Vector3d wrist_centre(g.mid_plane_x_m, -g.wrist_depth_m / 2, g.wrist_height_m / 2);
+  {
+    // The wrist (motors, electronics, housing) takes the URDF's gripper mass less the
+    // moving parts, its CoM placed so that the whole gripper's CoM is the URDF's: the
+    // wrench compensation, which reads the URDF, then models the same tool.
+    Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+    const double finger_kg =
+        g.rigid_modules * masses.rigid_kg + (g.rigid_modules - 1) * masses.flex_kg;
+    for (hand::Side side : {hand::Side::kLeft, hand::Side::kRight}) {
+      // A straight finger's CoM lies on its dovetail axis: the same at every angle.
+      double y_moment = 0, y = 0;
+      for (int k = 0; k < g.rigid_modules; ++k) {
+        y_moment += masses.rigid_kg * (y + g.rigid_length_m / 2);
+        y += g.rigid_length_m;
+        if (k + 1 < g.rigid_modules) {
+          y_moment += masses.flex_kg * (y + g.flex_length_m / 2);
+          y += g.flex_length_m;
+        }
+      }
+      moment += finger_kg * hand_model.FingerBase(side) + Eigen::Vector3d(0, y_moment, 0);
+    }
+    const double psi = hp.scoop_rest_rad;
+    const double half_l = g.scoop_length_m / 2, half_t = hp.scoop_thickness_m / 2;
+    moment += masses.scoop_kg * Eigen::Vector3d(g.mid_plane_x_m,
+                                                half_l * std::cos(psi) + half_t * std::sin(psi),
+                                                half_l * std::sin(psi) - half_t * std::cos(psi));
+    moment += kShaftMassKg * Eigen::Vector3d(g.mid_plane_x_m, kShaftY, g.finger_base_z_m);
+    moment += kShaftMassKg * Eigen::Vector3d(g.mid_plane_x_m, kShaftY, kScoopGuideZ);
+    Inertial w;
+    w.mass = masses.wrist_kg;
+    w.com = (gripper.mass_kg * gripper.p_link_com_m - moment) / masses.wrist_kg;
+    w.I = BoxInertia(masses.wrist_kg, wrist_size);
+    x << indent << "  " << InertialXml(w) << "\n";
+  }
+  x << indent << "  <geom class=\"hand\" name=\"wrist\" type=\"box\" size=\"" << V(wrist_size / 2)
+    << "\" pos=\"" << V(wrist_centre) << "\"/>\n";
+  const double mid = g.mid_plane_x_m;
+  // The servos' output shafts as slide joints (see tendon_servo.h): the rope ends ride
+  // on them, running to guides straight ahead, so the tendon pays in exactly what the
+  // shaft winds. The armature is the rotor's inertia reflected through the gear.
+  const double x_left = hand_model.FingerBase(hand::Side::kLeft).x();
+  const double x_right = hand_model.FingerBase(hand::Side::kRight).x();
+  const double zb = g.finger_base_z_m;
+  for (int k = 0; k < 2; ++k) {
+    const ServoSpec& sv = k == 0 ? spec.finger_servo : spec.scoop_servo;
+    const double ratio = ShaftRatio(sv, k == 0 ? 2 : 1);
+    const std::string name = k == 0 ? names::kFingerShaft : names::kScoopShaft;
+    x << indent << "  <body name=\"" << name << "\">\n";
+    x << indent << "    <joint name=\"" << name << "\" type=\"slide\" axis=\"0 -1 0\" range=\""
+      << F(-kShaftBacklashRad / ratio) << " "
+      << F((sv.max_position_rad + kShaftBacklashRad) / ratio) << "\" armature=\""
+      << F(sv.rotor_inertia_kgm2 * ratio * ratio) << "\"/>\n";
+    x << indent << "    <inertial pos=\"" << V({mid, kShaftY, k == 0 ? zb : kScoopGuideZ})
+      << "\" mass=\"" << F(kShaftMassKg) << "\" diaginertia=\"1e-9 1e-9 1e-9\"/>\n";
+    if (k == 0) {
+      x << indent << "    <site name=\"finger_shaft_left\" pos=\"" << V({x_left, kShaftY, zb})
+        << "\"/>\n";
+      x << indent << "    <site name=\"finger_shaft_right\" pos=\"" << V({x_right, kShaftY, zb})
+        << "\"/>\n";
+    } else {
+      x << indent << "    <site name=\"scoop_shaft\" pos=\"" << V({mid, kShaftY, kScoopGuideZ})
+        << "\"/>\n";
+    }
+    x << indent << "  </body>\n";
+  }
+  x << indent << "  <site name=\"finger_guide_left\" pos=\"" << V({x_left, kGuideY, zb})
+    << "\"/>\n";
+  x << indent << "  <site name=\"finger_guide_right\" pos=\"" << V({x_right, kGuideY, zb})
+    << "\"/>\n";
+  x << indent << "  <site name=\"scoop_guide\" pos=\"" << V({mid, kGuideY, kScoopGuideZ})
+    << "\"/>\n";
+
+  // Scoop: a plate on a passive flexible hinge along x at {H}'s origin.
+  x << indent << "  <body name=\"" << names::kScoop << "\">\n";
+  // The flexure is compliant across the plate too: without this the back corners,
+  // right under the hinge, meet the table with the whole arm's inertia behind them and
+  // the sliding scoop chatters (docs/sim.md).
+  x << indent << "    <joint name=\"" << names::kScoopHeave
+    << "\" type=\"slide\" axis=\"0 0 1\" stiffness=\"" << F(hp.scoop_heave_stiffness_npm)
+    << "\" damping=\"" << F(hp.scoop_heave_damping_nspm) << "\" range=\"" << F(-kScoopHeaveRangeM)
+    << " " << F(kScoopHeaveRangeM) << "\"/>\n";
+  x << indent << "    <joint name=\"" << names::kScoopHinge
+    << "\" type=\"hinge\" axis=\"1 0 0\" stiffness=\"" << F(hp.scoop_hinge_stiffness_nm_per_rad)
+    << "\" springref=\"" << F(ScoopSpringRef(g, hp)) << "\" damping=\""
+    << F(hp.scoop_hinge_damping_nms_per_rad) << "\" armature=\"1e-5\" range=\""
+    << F(hp.scoop_hinge_min_rad) << " " << F(hp.scoop_hinge_max_rad) << "\"/>\n";
+  x << indent << "    <geom class=\"hand\" name=\"scoop_plate\" type=\"box\" size=\""
+    << V({g.scoop_width_m / 2, g.scoop_length_m / 2, hp.scoop_thickness_m / 2}) << "\" pos=\""
+    << V({mid, g.scoop_length_m / 2, -hp.scoop_thickness_m / 2}) << "\" mass=\""
+    << F(masses.scoop_kg) << "\" rgba=\"0.35 0.35 0.4 1\"/>\n";
+  x << indent << "    <site name=\"scoop_anchor\" pos=\"" << V({mid, g.scoop_length_m / 2, 0})
+    << "\"/>\n";
+  x << indent << "  </body>\n";
+
+  // Fingers: the dovetail body carries the first phalanx; each flexible module is a
+  // hinge in its middle, its two halves on the neighbouring phalanxes.
+  const double rl = g.rigid_length_m, fl = g.flex_length_m, off = hp.tendon_offset_m;
+  const std::string rigid_size = V({g.finger_width_m / 2, rl / 2, g.rigid_height_m / 2});
+  const std::string flex_size = V({g.finger_width_m / 2, fl / 4, g.flex_height_m / 2});
+  for (hand::Side side : {hand::Side::kLeft, hand::Side::kRight}) {
+    const double theta =
+        side == hand::Side::kLeft ? spec.fingers.theta_left_rad : spec.fingers.theta_right_rad;
+    const std::vector<double> refs = FingerSpringRefs(g, hp, theta);
+    const std::string base = FingerBody(side, 1);
+    std::string in = indent + "  ";
+    x << in << "<body name=\"" << base << "\" pos=\"" << V(hand_model.FingerBase(side))
+      << "\" quat=\"" << Q(FingerBaseRotation(theta)) << "\">\n";
+    x << in << "  <geom class=\"hand\" name=\"" << base << "_phalanx\" type=\"box\" size=\""
+      << rigid_size << "\" pos=\"" << V({0, rl / 2, 0}) << "\" mass=\"" << F(masses.rigid_kg)
+      << "\"/>\n";
+    x << in << "  <geom class=\"flex\" name=\"" << base << "_flex\" type=\"box\" size=\""
+      << flex_size << "\" pos=\"" << V({0, rl + fl / 4, 0}) << "\" mass=\"" << F(masses.flex_kg / 2)
+      << "\"/>\n";
+    x << in << "  <site name=\"" << base << "_in\" pos=\"0 0 0\"/>\n";
+    x << in << "  <site name=\"" << base << "_out\" pos=\"" << V({0, rl, -off}) << "\"/>\n";
+    for (int k = 2; k <= g.rigid_modules; ++k) {
+      in += "  ";
+      const std::string body = FingerBody(side, k);
+      const double y0 = k == 2 ? rl + fl / 2 : rl + fl;
+      x << in << "<body name=\"" << body << "\" pos=\"" << V({0, y0, 0}) << "\">\n";
+      x << in << "  <joint name=\"" << FingerHinge(side, k - 1)
+        << "\" type=\"hinge\" axis=\"-1 0 0\" stiffness=\""
+        << F(hp.finger_hinge_stiffness_nm_per_rad) << "\" springref=\"" << F(refs[k - 2])
+        << "\" damping=\"" << F(hp.finger_hinge_damping_nms_per_rad) << "\" armature=\""
+        << F(hp.finger_hinge_armature_kgm2) << "\" range=\"" << F(hp.finger_hinge_min_rad) << " "
+        << F(hp.finger_hinge_max_rad) << "\"/>\n";
+      x << in << "  <geom class=\"flex\" name=\"" << body << "_flex_in\" type=\"box\" size=\""
+        << flex_size << "\" pos=\"" << V({0, fl / 4, 0}) << "\" mass=\"" << F(masses.flex_kg / 2)
+        << "\"/>\n";
+      x << in << "  <geom class=\"hand\" name=\"" << body << "_phalanx\" type=\"box\" size=\""
+        << rigid_size << "\" pos=\"" << V({0, fl / 2 + rl / 2, 0}) << "\" mass=\""
+        << F(masses.rigid_kg) << "\"/>\n";
+      if (k < g.rigid_modules) {
+        x << in << "  <geom class=\"flex\" name=\"" << body << "_flex\" type=\"box\" size=\""
+          << flex_size << "\" pos=\"" << V({0, fl / 2 + rl + fl / 4, 0}) << "\" mass=\""
+          << F(masses.flex_kg / 2) << "\"/>\n";
+      }
+      x << in << "  <site name=\"" << body << "_in\" pos=\"" << V({0, fl / 2, -off}) << "\"/>\n";
+      x << in << "  <site name=\"" << body << "_out\" pos=\"" << V({0, fl / 2 + rl, -off})
+        << "\"/>\n";
+    }
+    for (int k = g.rigid_modules; k >= 2; --k) {
+      x << in << "</body>\n";
+      in.resize(in.size() - 2);
+    }
+    x << in << "</body>\n";
+  }
+  x << indent << "</body>\n";  // hand
+  indent.resize(indent.size() - 2);
+  x << indent << "</body>\n";  // tool
+  for (int i = arm::kNumJoints; i >= 0; --i) {
+    indent.resize(indent.size() - 2);
+    x << indent << "</body>\n";
+  }
+
+  // Objects.
+  const std::vector<std::string> object_names = ObjectNames(spec);
+  for (size_t i = 0; i < spec.scene.objects.size(); ++i) {
+    const auto& placed = spec.scene.objects[i];
+    const auto& o = spec.catalog.Get(placed.object);
+    const Eigen::Isometry3d X = perception::PlacedObjectPose(placed, o, t);
+    const ObjectGeom geom = GeomOf(o);
+    const std::string body = ObjectBody(static_cast<int>(i));
+    x << "    <body name=\"" << body << "\" " << Pose(X) << ">\n"
+      << "      <!-- " << CommentText(object_names[i]) << " -->\n"
+      << "      <freejoint name=\"" << body << "\"/>\n"
+      << "      <geom class=\"object\" name=\"" << body << "\" type=\"" << geom.type << "\" size=\""
+      << geom.size << "\" quat=\"" << Q(geom.q_box_geom) << "\" mass=\"" << F(o.mass_kg)
+      << "\" friction=\"" << F(o.friction.value_or(0.5)) << " 0.005 0.0001\" rgba=\""
+      << kObjectColours[i % 6] << "\"/>\n"
+      << "    </body>\n";
+  }
+  x << "  </worldbody>\n";
+
+  // Tendons: one through both fingers with a pulley between the branches (the
+  // differential: one tension in both, a blocked finger lets the other go on), one for
+  // the scoop.
+  // A rope: the length limit is the tendon's length at rest (fingers straight, scoop at
+  // rest, shafts at 0), so it only pulls.
+  const std::string rope =
+      "\" limited=\"true\" solreflimit=\"0.002 1\" "
+      "solimplimit=\"0.99 0.999 0.001\" width=\"0.0008\" "
+      "rgba=\"0.9 0.9 0.2 1\" range=\"0 ";
+  x << "  <tendon>\n    <spatial name=\"" << names::kFingerTendon << rope << F(rope_m[0])
+    << "\">\n";
+  for (hand::Side side : {hand::Side::kLeft, hand::Side::kRight}) {
+    const std::string s = SideName(side);
+    if (side == hand::Side::kRight) x << "      <pulley divisor=\"1\"/>\n";
+    x << "      <site site=\"finger_shaft_" << s << "\"/>\n";
+    x << "      <site site=\"finger_guide_" << s << "\"/>\n";
+    for (int k = 1; k <= g.rigid_modules; ++k) {
+      x << "      <site site=\"" << FingerBody(side, k) << "_in\"/>\n";
+      x << "      <site site=\"" << FingerBody(side, k) << "_out\"/>\n";
+    }
+  }
+  x << "    </spatial>\n    <spatial name=\"" << names::kScoopTendon << rope << F(rope_m[1])
+    << "\">\n"
+    << "      <site site=\"scoop_shaft\"/>\n      <site site=\"scoop_guide\"/>\n"
+    << "      <site site=\"scoop_anchor\"/>\n    </spatial>\n  </tendon>\n";
+
+  // Actuators: the arm's joint torques; the servos' torques on their shafts.
+  x << "  <actuator>\n";
+  for (int i = 0; i < arm::kNumJoints; ++i) {
+    x << "    <motor name=\"" << ArmActuator(i) << "\" joint=\"" << joints[i].name
+      << "\" gear=\"1\" ctrlrange=\"" << F(-joints[i].effort_nm) << " " << F(joints[i].effort_nm)
+      << "\"/>\n";
+  }
+  x << "    <motor name=\"" << names::kFingerMotor << "\" joint=\"" << names::kFingerShaft
+    << "\" gear=\"1\"/>\n";
+  x << "    <motor name=\"" << names::kScoopMotor << "\" joint=\"" << names::kScoopShaft
+    << "\" gear=\"1\"/>\n";
+  x << "  </actuator>\n";
+  x << "  <sensor>\n    <force name=\"" << names::kFtForce << "\" site=\"" << names::kFtSite
+    << "\"/>\n    <torque name=\"" << names::kFtTorque << "\" site=\"" << names::kFtSite
+    << "\"/>\n  </sensor>\n";
+  x << "</mujoco>\n";
+  return x.str();
+}
+
+}  // namespace
+
+std::string BuildMjcf(const WorldSpec& spec, const arm::RobotModel& robot) {
+  ValidateSpec(spec, robot);
+  // Compiled once first: the joints' damping (the servo's D term, implicit in MuJoCo's
+  // integrator) needs the mass matrix at q_initial, the ropes their length at rest.
+  const std::string first = Generate(spec, robot, arm::JointVector::Zero(), {10.0, 10.0});
+  std::unique_ptr<mjModel, void (*)(mjModel*)> m(CompileMjcf(first), mj_deleteModel);
+  std::unique_ptr<mjData, void (*)(mjData*)> d(mj_makeData(m.get()), mj_deleteData);
+  const int j1 = mj_name2id(m.get(), mjOBJ_JOINT, robot.joints()[0].name.c_str());
+  for (int i = 0; i < arm::kNumJoints; ++i) d->qpos[m->jnt_qposadr[j1 + i]] = spec.q_initial_rad[i];
+  d->qpos[m->jnt_qposadr[mj_name2id(m.get(), mjOBJ_JOINT, names::kScoopHinge)]] =
+      spec.hand_physics.scoop_rest_rad;
+  mj_forward(m.get(), d.get());
+  std::vector<mjtNum> M(static_cast<size_t>(m->nv) * m->nv);
+  mj_fullM(m.get(), M.data(), d->qM);
+  arm::JointVector kd;
+  for (int i = 0; i < arm::kNumJoints; ++i) {
+    const int dof = m->jnt_dofadr[j1 + i];
+    const double inertia = M[static_cast<size_t>(dof) * m->nv + dof];  // includes armature
+    kd[i] = 2 * spec.arm_servo.damping_ratio * std::sqrt(spec.arm_servo.kp_nm_per_rad[i] * inertia);
+  }
+  const std::array<double, 2> rope = {
+      d->ten_length[mj_name2id(m.get(), mjOBJ_TENDON, names::kFingerTendon)],
+      d->ten_length[mj_name2id(m.get(), mjOBJ_TENDON, names::kScoopTendon)]};
+  return Generate(spec, robot, kd, rope);
+}
+
+mjModel* CompileMjcf(const std::string& xml) {
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  const char* kFile = "ssg_cell.xml";
+  if (mj_makeEmptyFileVFS(vfs.get(), kFile, static_cast<int>(xml.size())) != 0)
+    throw SimError("MuJoCo: cannot create the in-memory MJCF file");
+  const int idx = mj_findFileVFS(vfs.get(), kFile);
+  std::memcpy(vfs->filedata[idx], xml.data(), xml.size());
+  char error[1024] = {0};
+  mjModel* m = mj_loadXML(kFile, vfs.get(), error, sizeof(error));
+  mj_deleteVFS(vfs.get());
+  if (!m) throw SimError(std::string("MuJoCo refused the generated MJCF: ") + error);
+  return m;
+}
+
+}  // namespace ssg::sim::internal

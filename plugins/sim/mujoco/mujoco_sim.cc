@@ -1,0 +1,713 @@
+#include "mujoco_sim.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "ssg/arm/robot_model.h"
+#include "ssg/framework/clock.h"
+#include "ssg/framework/executor.h"
+#include "ssg/framework/registry.h"
+#include "ssg/hand/hand_model.h"
+#include "ssg/perception/object_catalog.h"
+#include "ssg/sim/default_layout.h"
+
+namespace ssg::sim {
+namespace {
+
+namespace sp = ssg::perception;
+
+constexpr const char* kPlugin = "ssg.sim.mujoco";
+// The executor's fixed topics of the simulation clock (framework/src/executor.cc).
+constexpr const char* kClockTopic = "clock";
+constexpr const char* kAckTopic = "clock_ack";
+// A wall clock (CLOCK_REALTIME) reads more than this; the simulation clock starts at 0.
+constexpr int64_t kWallClockFloorNs = 100'000'000'000'000'000;  // 1973
+// [ns] simulated time of the first clock of the start barrier (step 0).
+constexpr int64_t kStartClockNs = 1;
+
+ParamSpec ListParam(const std::string& name, std::vector<double> def, size_t size,
+                    const std::string& unit, const std::string& description) {
+  ParamSpec s;
+  s.name = name;
+  s.type = ParamType::kDoubleList;
+  s.default_value = std::move(def);
+  s.list_size = size;
+  s.unit = unit;
+  s.description = description;
+  return s;
+}
+
+// A sequence with a length but no buffer is malformed: treat it as empty.
+template <typename Seq>
+uint32_t Length(const Seq& s) {
+  return s._buffer != nullptr ? s._length : 0;
+}
+
+std::string NumberText(double v) { return std::isnan(v) ? "NaN" : fmt::format("{}", v); }
+
+}  // namespace
+
+MujocoSim::MujocoSim() {
+  joint_states_out_ = &DeclareOutput<ssg_msgs_JointState>("joint_states", Qos::Reliable(10));
+  wrench_out_ = &DeclareOutput<ssg_msgs_Wrench>("wrench", Qos::Reliable(10));
+  servo_out_ = &DeclareOutput<ssg_msgs_ServoStatus>("servo_status", Qos::Reliable(10));
+  // As ssg.sensor.sim_depth publishes them, so the segmenter plugs in unchanged.
+  cloud_out_ = &DeclareOutput<ssg_msgs_PointCloud>("cloud", Qos::Reliable(2));
+  camera_pose_out_ = &DeclareOutput<ssg_msgs_PoseStamped>("camera_pose", Qos::Latched());
+  objects_out_ = &DeclareOutput<ssg_msgs_ObjectStates>("object_states", Qos::Reliable(10));
+  // The executor's clock reader and ack writer are Reliable(100) (executor.cc).
+  clock_out_ = &DeclareOutput<ssg_core_Clock>("clock", Qos::Reliable(100));
+  joint_command_in_ = &DeclareOptionalInput<ssg_msgs_JointState>(
+      "joint_command", Qos::Reliable(10),
+      [this](const ssg_msgs_JointState& m, const SampleInfo&) { OnJointCommand(m); });
+  servo_command_in_ = &DeclareOptionalInput<ssg_msgs_ServoCommand>(
+      "servo_command", Qos::Reliable(10),
+      [this](const ssg_msgs_ServoCommand& m, const SampleInfo&) { OnServoCommand(m); });
+  finger_setting_in_ = &DeclareOptionalInput<ssg_msgs_GraspConfiguration>(
+      "finger_setting", Qos::Reliable(10),
+      [this](const ssg_msgs_GraspConfiguration& m, const SampleInfo&) { OnFingerSetting(m); });
+  // Any sample asks for a depth frame at the next step (its content is not read).
+  capture_in_ = &DeclareOptionalInput<ssg_core_Blob>(
+      "capture", Qos::Reliable(10), [this](const ssg_core_Blob&, const SampleInfo&) {
+        capture_requested_ = true;
+        ++capture_requests_;
+      });
+  DeclareOptionalInput<ssg_core_ClockAck>(
+      "clock_ack", Qos::Reliable(100),
+      [this](const ssg_core_ClockAck& a, const SampleInfo&) { OnClockAck(a); });
+
+  DeclareString("objects_file", "", {}, "object catalog (YAML, docs/formats.md); required");
+  DeclareString("scene_file", "", {},
+                "scene: table and placed objects (YAML); empty = every catalog object once, "
+                "in the default separated layout");
+  DeclareString("fingers", "C1", {"C1", "C2", "C3", "custom"},
+                "finger configuration at start (thesis section 3.1); custom = finger_angles_rad");
+  DeclareParameter(ListParam("finger_angles_rad", {0.0, 0.0}, 2, "rad",
+                             "dovetail angles theta_left, theta_right when fingers is custom"));
+  DeclareParameter(ListParam("q_initial_rad", {0.0, 0.0, 0.0, -1.69, 0.0, 1.46, 0.76}, 7, "rad",
+                             "arm joint positions at start, held until a joint_command; "
+                             "default q_home (docs/arm.md)"));
+  DeclareInt("seed", 1, 0, std::nullopt, "",
+             "seeds the sensor noise: the same seed gives the same run in lock-step");
+  DeclareString("mode", "lockstep", {"lockstep", "realtime"},
+                "lockstep: step when every sim-clock process acknowledged (process on clock: "
+                "sim); realtime: one period per wall-clock tick (process on clock: wall)");
+  DeclareDouble("control_rate_hz", 1000.0, 1.0, 10000.0, "Hz",
+                "control period = whole physics steps; joint_states, wrench, servo_status and "
+                "clock once per period");
+  DeclareDouble("camera_rate_hz", 5.0, 0.0, 120.0, "Hz",
+                "depth frames per simulated second; 0 = only on request (input capture)");
+  DeclareString("camera_caster", "analytic", {"analytic", "mujoco"},
+                "depth frames cast against: analytic = a snapshot of every geom as a "
+                "closed-form shape (~5x faster), mujoco = mj_ray per pixel");
+  DeclareDouble("ground_truth_rate_hz", 100.0, 0.0, 10000.0, "Hz",
+                "object_states per simulated second; 0 = none");
+  DeclareBool("noise", true, "time-of-flight noise on the depth frames and ft_noise_n on the wrench");
+  DeclareDouble("ft_noise_n", 0.02, 0.0, 10.0, "N",
+                "standard deviation of the wrist sensor's force noise (torque: x 0.01 m) when "
+                "noise is on");
+  const sp::CameraIntrinsics k;
+  DeclareInt("width", k.width, 8, 4096, "px", "depth image width");
+  DeclareInt("height", k.height, 8, 4096, "px", "depth image height");
+  DeclareDouble("fx", k.fx, 1.0, 10000.0, "px", "focal length along x");
+  DeclareDouble("fy", k.fy, 1.0, 10000.0, "px", "focal length along y");
+  DeclareDouble("cx", k.cx, -10000.0, 10000.0, "px", "principal point x");
+  DeclareDouble("cy", k.cy, -10000.0, 10000.0, "px", "principal point y");
+  DeclareParameter(ListParam("x_base_camera", sp::PoseToVector(sp::ThesisCameraPose()), 7, "m",
+                             "camera pose in the base frame: x, y, z [m], qx, qy, qz, qw; "
+                             "default: thesis calibration"));
+  DeclareString("frame_id", "camera_depth_optical_frame", {}, "frame of the cloud");
+  DeclareString("base_frame_id", "base", {}, "frame of camera_pose and object_states");
+  DeclareString("ft_frame_id", "ft_sensor", {}, "frame of the wrench");
+  DeclareInt("wait_for_clock_readers", 1, 1, 1000, "",
+             "lockstep: start once this many readers of 'clock' (sim-clock processes, this "
+             "one included) are matched");
+  DeclareDouble("start_timeout_s", 10.0, 0.0, 3600.0, "s",
+                "lockstep: fail if wait_for_clock_readers are not matched by then (wall time)");
+  DeclareDouble("ack_timeout_s", 5.0, 0.1, 3600.0, "s",
+                "lockstep: warn when a step waits this long for acknowledgements (wall time)");
+}
+
+MujocoSim::~MujocoSim() {
+  if (watchdog_.joinable()) {
+    {
+      std::lock_guard<std::mutex> lock(watchdog_mu_);
+      watchdog_stop_ = true;
+    }
+    watchdog_cv_.notify_all();
+    watchdog_.join();
+  }
+}
+
+bool MujocoSim::WallClockProcess() const { return NowNs() > kWallClockFloorNs; }
+
+void MujocoSim::OnConfigure() {
+  const ParameterSet& p = parameters();
+  lockstep_ = p.GetString("mode") == "lockstep";
+  if (lockstep_ && WallClockProcess()) {
+    throw Error(fmt::format(
+        "{}: mode 'lockstep' needs its process on the simulation clock: set 'clock: sim' on "
+        "the process (its own executor's acknowledgement is what drives the simulator when "
+        "it is alone), or use mode 'realtime' on the wall clock",
+        kPlugin));
+  }
+  if (!lockstep_ && !WallClockProcess()) {
+    throw Error(fmt::format(
+        "{}: mode 'realtime' steps on the wall clock: set 'clock: wall' on its process "
+        "(processes on 'clock: sim' still follow the simulator's 'clock')",
+        kPlugin));
+  }
+  if (clock_out_->topic() != kClockTopic) {
+    throw ParameterError(fmt::format(
+        "{}: port 'clock' is remapped to '{}': the executors read the simulation clock on "
+        "topic '{}' only; remove the remap",
+        kPlugin, clock_out_->topic(), kClockTopic));
+  }
+  if (PortBase* ack = FindPort("clock_ack"); ack->topic() != kAckTopic) {
+    throw ParameterError(fmt::format(
+        "{}: port 'clock_ack' is remapped to '{}': the executors acknowledge on topic '{}' "
+        "only; remove the remap",
+        kPlugin, ack->topic(), kAckTopic));
+  }
+
+  ConfigureWorld();
+  const double rate_hz = p.GetDouble("control_rate_hz");
+  const double dt_s = world_->spec().physics.timestep_s;
+  const double steps = 1.0 / (rate_hz * dt_s);
+  steps_per_period_ = static_cast<int>(std::lround(steps));
+  if (steps_per_period_ < 1 || std::abs(steps - steps_per_period_) > 1e-6) {
+    throw ParameterError(fmt::format(
+        "{}: parameter 'control_rate_hz': {} Hz is not a whole number of physics steps of {} s "
+        "(allowed: {} Hz / n, e.g. 1000, 500, 250, 100)",
+        kPlugin, rate_hz, dt_s, 1.0 / dt_s));
+  }
+  period_ns_ = std::llround(steps_per_period_ * dt_s * 1e9);
+  const double gt_hz = p.GetDouble("ground_truth_rate_hz");
+  if (gt_hz > rate_hz) {
+    throw ParameterError(fmt::format(
+        "{}: parameter 'ground_truth_rate_hz': {} Hz is above control_rate_hz ({} Hz); states "
+        "exist once per control period",
+        kPlugin, gt_hz, rate_hz));
+  }
+  ground_truth_period_ns_ = gt_hz > 0 ? std::llround(1e9 / gt_hz) : 0;
+  ConfigureCamera();
+
+  wait_for_readers_ = static_cast<int>(p.GetInt("wait_for_clock_readers"));
+  start_timeout_s_ = p.GetDouble("start_timeout_s");
+  ack_timeout_s_ = p.GetDouble("ack_timeout_s");
+  base_frame_id_ = p.GetString("base_frame_id");
+  ft_frame_id_ = p.GetString("ft_frame_id");
+  joint_names_.clear();
+  for (int i = 1; i <= arm::kNumJoints; ++i) joint_names_.push_back(fmt::format("iiwa_joint_{}", i));
+  joint_name_ptrs_.clear();
+  for (std::string& n : joint_names_) joint_name_ptrs_.push_back(n.data());
+  q_.assign(arm::kNumJoints, 0.0);
+  qd_.assign(arm::kNumJoints, 0.0);
+  tau_.assign(arm::kNumJoints, 0.0);
+
+  if (!lockstep_) DeclarePeriodic("step", rate_hz, [this] { Advance(); });
+  const double camera_hz = p.GetDouble("camera_rate_hz");
+  Info("{} objects, fingers {}, {} mode, {} Hz control ({} physics step(s) of {} ms), camera {} "
+       "({} caster)",
+       world_->Objects().size(), p.GetString("fingers"), lockstep_ ? "lock-step" : "real-time",
+       rate_hz, steps_per_period_, dt_s * 1e3,
+       camera_hz > 0 ? fmt::format("{} Hz and on request", camera_hz) : std::string("on request"),
+       p.GetString("camera_caster"));
+}
+
+void MujocoSim::ConfigureWorld() {
+  const ParameterSet& p = parameters();
+  const std::string objects_file = p.GetString("objects_file");
+  if (objects_file.empty()) {
+    throw ParameterError(fmt::format(
+        "{}: parameter 'objects_file' is required (an object catalog, e.g. "
+        "data/objects/thesis.yaml)",
+        kPlugin));
+  }
+  WorldSpec spec;
+  // FormatError from these names the file, the entry and the field.
+  try {
+    spec.catalog = sp::ObjectCatalog::Load(objects_file);
+  } catch (const std::exception& e) {
+    throw ParameterError(fmt::format("{}: parameter 'objects_file': {}", kPlugin, e.what()));
+  }
+  const std::string scene_file = p.GetString("scene_file");
+  try {
+    spec.scene = scene_file.empty() ? DefaultLayout(spec.catalog)
+                                    : sp::Scene::Load(scene_file, spec.catalog);
+  } catch (const std::exception& e) {
+    throw ParameterError(fmt::format("{}: parameter 'scene_file'{}: {}", kPlugin,
+                                     scene_file.empty() ? " (empty: the default layout)" : "",
+                                     e.what()));
+  }
+
+  const std::string fingers = p.GetString("fingers");
+  if (fingers == "custom") {
+    const std::vector<double>& a = p.GetDoubleList("finger_angles_rad");
+    if (!std::isfinite(a[0]) || !std::isfinite(a[1])) {
+      throw ParameterError(fmt::format("{}: parameter 'finger_angles_rad': [{}, {}] is not finite",
+                                       kPlugin, NumberText(a[0]), NumberText(a[1])));
+    }
+    spec.fingers = hand::FingerSetting{a[0], a[1]};
+  } else {
+    spec.fingers = hand::FindConfiguration(fingers)->setting;
+  }
+
+  const std::vector<double>& q0 = p.GetDoubleList("q_initial_rad");
+  try {
+    spec.q_initial_rad = arm::RobotModel::LoadDefault().ToJointVector(q0, "q_initial_rad");
+  } catch (const std::exception& e) {
+    throw ParameterError(fmt::format("{}: parameter 'q_initial_rad': {}", kPlugin, e.what()));
+  }
+  spec.seed = static_cast<uint64_t>(p.GetInt("seed"));
+  spec.ft_noise_n = p.GetBool("noise") ? p.GetDouble("ft_noise_n") : 0.0;
+  try {
+    world_ = std::make_unique<World>(spec);
+  } catch (const std::exception& e) {
+    throw Error(fmt::format("{}: cannot build the world from objects_file '{}'{}: {}", kPlugin,
+                            objects_file,
+                            scene_file.empty() ? " (default layout)"
+                                               : fmt::format(" and scene_file '{}'", scene_file),
+                            e.what()));
+  }
+  // The names World reports (catalog names, "#k" for repeats), kept for the messages.
+  object_names_.clear();
+  for (const ObjectState& o : world_->Objects()) object_names_.push_back(o.name);
+  object_msgs_.assign(object_names_.size(), ssg_msgs_ObjectState{});
+}
+
+void MujocoSim::ConfigureCamera() {
+  const ParameterSet& p = parameters();
+  cloud_frame_id_ = p.GetString("frame_id");
+  try {
+    X_base_camera_ = sp::PoseFromVector(p.GetDoubleList("x_base_camera"));
+  } catch (const std::exception& e) {
+    throw ParameterError(fmt::format("{}: parameter 'x_base_camera': {}", kPlugin, e.what()));
+  }
+  const double rate_hz = p.GetDouble("camera_rate_hz");
+  analytic_caster_ = p.GetString("camera_caster") == "analytic";
+  sp::CameraIntrinsics k;
+  k.width = static_cast<uint32_t>(p.GetInt("width"));
+  k.height = static_cast<uint32_t>(p.GetInt("height"));
+  k.fx = p.GetDouble("fx");
+  k.fy = p.GetDouble("fy");
+  k.cx = p.GetDouble("cx");
+  k.cy = p.GetDouble("cy");
+  sp::TofNoiseModel noise;
+  noise.enabled = p.GetBool("noise");
+  // Also without a rate: a capture request may come.
+  camera_ = std::make_unique<sp::DepthCamera>(k, noise, static_cast<uint64_t>(p.GetInt("seed")));
+  camera_period_ns_ = rate_hz > 0 ? std::llround(1e9 / rate_hz) : 0;
+}
+
+void MujocoSim::OnActivate() {
+  ssg_msgs_PoseStamped pose{};
+  dds::Borrow(pose.header.frame_id, base_frame_id_);
+  dds::Borrow(pose.child_frame_id, cloud_frame_id_);
+  const std::vector<double> v = sp::PoseToVector(X_base_camera_);
+  pose.pose.position_m = {v[0], v[1], v[2]};
+  pose.pose.orientation = {v[3], v[4], v[5], v[6]};
+  camera_pose_out_->Publish(pose);
+
+  step_ = 0;
+  next_camera_ns_ = 0;
+  capture_requested_ = false;
+  next_ground_truth_ns_ = 0;
+  started_wall_ns_ = Clock::MonotonicNowNs();
+  if (!lockstep_) return;
+  WaitForClockReaders();
+  {
+    std::lock_guard<std::mutex> lock(watchdog_mu_);
+    watchdog_stop_ = false;
+  }
+  watchdog_ = std::thread([this] { Watchdog(); });
+  // The start barrier. Components after this one in the process are not active yet, and
+  // other processes may still be activating theirs: the first step waits until every
+  // executor has acknowledged a clock, which each writes from its loop, after activating
+  // all its components. A clock at t = 0 would advance nobody's clock (the simulation
+  // clock starts at 0) and go unacknowledged, hence 1 ns: no periodic is due then.
+  start_clock_ns_ = kStartClockNs;
+  repeated_start_ns_ = 0;
+  PublishClock(start_clock_ns_);
+}
+
+void MujocoSim::WaitForClockReaders() {
+  const int64_t deadline = Clock::MonotonicNowNs() + static_cast<int64_t>(start_timeout_s_ * 1e9);
+  bool logged = false;
+  while (clock_out_->matched_readers() < wait_for_readers_) {
+    if (Executor::received_signal() != 0) return;  // the executor stops after this hook
+    if (Clock::MonotonicNowNs() > deadline) {
+      throw Error(fmt::format(
+          "{}: only {} of wait_for_clock_readers = {} reader(s) of topic 'clock' matched within "
+          "start_timeout_s = {} s: start the other sim-clock processes of the deployment, or "
+          "lower wait_for_clock_readers",
+          kPlugin, clock_out_->matched_readers(), wait_for_readers_, start_timeout_s_));
+    }
+    if (!logged) {
+      Info("waiting for {} reader(s) of 'clock' (processes on the simulation clock)",
+           wait_for_readers_);
+      logged = true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+void MujocoSim::OnDeactivate() {
+  if (watchdog_.joinable()) {
+    {
+      std::lock_guard<std::mutex> lock(watchdog_mu_);
+      watchdog_stop_ = true;
+    }
+    watchdog_cv_.notify_all();
+    watchdog_.join();
+  }
+  const double wall_s = (Clock::MonotonicNowNs() - started_wall_ns_) * 1e-9;
+  const double sim_s = static_cast<double>(step_) * period_ns_ * 1e-9;
+  Info("{} steps, {:.3f} s simulated in {:.3f} s: {:.0f} steps/s, real-time factor {:.2f} "
+       "(physics {:.3f} s, {} depth frames {:.3f} s, {} capture request(s))",
+       step_, sim_s, wall_s, wall_s > 0 ? step_ / wall_s : 0.0, wall_s > 0 ? sim_s / wall_s : 0.0,
+       physics_wall_s_, frames_, camera_wall_s_, capture_requests_);
+}
+
+void MujocoSim::OnShutdown() { world_.reset(); }
+
+void MujocoSim::Advance() {
+  const int64_t w0 = Clock::MonotonicNowNs();
+  world_->Step(steps_per_period_);
+  ++step_;
+  physics_wall_s_ += (Clock::MonotonicNowNs() - w0) * 1e-9;
+  const int64_t t_ns = static_cast<int64_t>(step_) * period_ns_;
+  PublishSensors(lockstep_ ? t_ns : NowNs());
+  PublishClock(t_ns);
+}
+
+void MujocoSim::PublishSensors(int64_t stamp_ns) {
+  const int64_t t_ns = static_cast<int64_t>(step_) * period_ns_;
+  const arm::JointVector q = world_->q(), qd = world_->qd(), tau = world_->tau();
+  for (int i = 0; i < arm::kNumJoints; ++i) {
+    q_[i] = q[i];
+    qd_[i] = qd[i];
+    tau_[i] = tau[i];
+  }
+  ssg_msgs_JointState js{};
+  js.header.stamp_ns = stamp_ns;
+  dds::Borrow(js.header.frame_id, empty_);
+  dds::Borrow(js.name, joint_name_ptrs_);
+  dds::Borrow(js.position_rad, q_);
+  dds::Borrow(js.velocity_radps, qd_);
+  dds::Borrow(js.effort_nm, tau_);
+  joint_states_out_->Publish(js);
+
+  const Eigen::Matrix<double, 6, 1> w = world_->RawWrench();
+  ssg_msgs_Wrench wr{};
+  wr.header.stamp_ns = stamp_ns;
+  dds::Borrow(wr.header.frame_id, ft_frame_id_);
+  wr.force_n = {w[0], w[1], w[2]};
+  wr.torque_nm = {w[3], w[4], w[5]};
+  wrench_out_->Publish(wr);
+
+  const ServoState finger = world_->Servo(gripper::Motor::kFinger);
+  const ServoState scoop = world_->Servo(gripper::Motor::kScoop);
+  ssg_msgs_ServoStatus ss{};
+  ss.header.stamp_ns = stamp_ns;
+  dds::Borrow(ss.header.frame_id, empty_);
+  ss.finger_position_rad = finger.position_rad;
+  ss.finger_velocity_radps = finger.velocity_radps;
+  ss.finger_load_nm = finger.load_nm;
+  ss.scoop_position_rad = scoop.position_rad;
+  ss.scoop_velocity_radps = scoop.velocity_radps;
+  ss.scoop_load_nm = scoop.load_nm;
+  servo_out_->Publish(ss);
+
+  const bool frame_due = camera_period_ns_ > 0 && t_ns >= next_camera_ns_;
+  if (camera_ && (frame_due || capture_requested_)) {
+    PublishCloud(stamp_ns);
+    capture_requested_ = false;
+    // A requested frame between two periodic ones leaves their schedule as it was.
+    while (camera_period_ns_ > 0 && next_camera_ns_ <= t_ns) next_camera_ns_ += camera_period_ns_;
+  }
+
+  if (ground_truth_period_ns_ > 0 && t_ns >= next_ground_truth_ns_) {
+    const std::vector<ObjectState> objects = world_->Objects();
+    const size_t n = std::min(objects.size(), object_msgs_.size());
+    for (size_t i = 0; i < n; ++i) {
+      const ObjectState& o = objects[i];
+      ssg_msgs_ObjectState& m = object_msgs_[i];
+      dds::Borrow(m.name, object_names_[i]);
+      const Eigen::Vector3d p = o.X_base_object.translation();
+      const Eigen::Quaterniond r(o.X_base_object.linear());
+      m.pose.position_m = {p.x(), p.y(), p.z()};
+      m.pose.orientation = {r.x(), r.y(), r.z(), r.w()};
+      m.linear_velocity_mps = {o.v_base_mps.x(), o.v_base_mps.y(), o.v_base_mps.z()};
+      m.angular_velocity_radps = {o.w_base_radps.x(), o.w_base_radps.y(), o.w_base_radps.z()};
+    }
+    ssg_msgs_ObjectStates os{};
+    os.header.stamp_ns = stamp_ns;
+    dds::Borrow(os.header.frame_id, base_frame_id_);
+    dds::Borrow(os.objects, object_msgs_.data(), n);
+    objects_out_->Publish(os);
+    while (next_ground_truth_ns_ <= t_ns) next_ground_truth_ns_ += ground_truth_period_ns_;
+  }
+}
+
+void MujocoSim::PublishCloud(int64_t stamp_ns) {
+  const int64_t c0 = Clock::MonotonicNowNs();
+  // The physics world's frame is the base frame.
+  if (analytic_caster_) {
+    // The camera's origin as the viewpoint: its rays test only the bodies near them.
+    snapshot_.Update(world_->raw_model(), world_->raw_data(), X_base_camera_.translation());
+    frame_ = camera_->Render(snapshot_, X_base_camera_);
+  } else {
+    frame_ = camera_->Render(world_->caster(), X_base_camera_);
+  }
+  camera_wall_s_ += (Clock::MonotonicNowNs() - c0) * 1e-9;
+  ++frames_;
+  ssg_msgs_PointCloud cloud{};
+  cloud.header.stamp_ns = stamp_ns;
+  dds::Borrow(cloud.header.frame_id, cloud_frame_id_);
+  cloud.width = frame_.width;
+  cloud.height = frame_.height;
+  dds::Borrow(cloud.xyz_m, frame_.xyz_m);
+  cloud_out_->Publish(cloud);
+}
+
+void MujocoSim::PublishClock(int64_t t_ns) {
+  if (lockstep_) {
+    // Readers matched now receive this sample (reliable): they are the ones to wait for.
+    std::lock_guard<std::mutex> lock(barrier_.mu);
+    barrier_.step = step_;
+    barrier_.required = static_cast<size_t>(std::max(0, clock_out_->matched_readers()));
+    barrier_.acked.clear();
+    barrier_.since_wall_ns = Clock::MonotonicNowNs();
+  }
+  ssg_core_Clock c{};
+  c.sim_time_ns = t_ns;
+  c.step = step_;
+  clock_out_->Write(c);
+}
+
+void MujocoSim::OnClockAck(const ssg_core_ClockAck& ack) {
+  if (!lockstep_ || !world_) return;
+  bool ready = false;
+  bool repeat_start = false;
+  bool resumed = false;
+  double waited_s = 0.0;
+  {
+    std::lock_guard<std::mutex> lock(barrier_.mu);
+    // Acknowledgements of an earlier step (or of another simulator) are not this barrier.
+    if (ack.step != barrier_.step) return;
+    const std::string process = ack.process != nullptr ? ack.process : "";
+    if (std::find(barrier_.acked.begin(), barrier_.acked.end(), process) == barrier_.acked.end()) {
+      barrier_.acked.push_back(process);
+    }
+    barrier_.any_ack = true;
+    ready = barrier_.required > 0 && barrier_.acked.size() >= barrier_.required;
+    // One repetition per start clock, however many processes acknowledge it.
+    repeat_start = !ready && step_ == 0 && ack.sim_time_ns == start_clock_ns_ &&
+                   repeated_start_ns_ != start_clock_ns_;
+    if (ready && barrier_.stalled_warned) {
+      resumed = true;
+      barrier_.stalled_warned = false;
+      waited_s = (Clock::MonotonicNowNs() - barrier_.since_wall_ns) * 1e-9;
+    }
+  }
+  if (repeat_start) return RepeatStartClock();
+  if (!ready) return;
+  if (resumed) Info("lock-step resumed at step {} after {:.1f} s", step_, waited_s);
+  // Commands written before the acknowledgements are in the readers by now, whichever
+  // input the executor would have drained first: apply them before the step.
+  joint_command_in_->Poll();
+  servo_command_in_->Poll();
+  finger_setting_in_->Poll();
+  capture_in_->Poll();
+  Advance();
+}
+
+void MujocoSim::RepeatStartClock() {
+  // At the start a process's acknowledgement can be written before its writer has
+  // matched this reader, and is then lost; a reader of "clock" can also appear. So the
+  // start clock is repeated, 1 ns later each time (nobody's periodic is due before the
+  // first period), once a millisecond, driven by the acknowledgements of those already
+  // there (this process's at least), until every reader of "clock" has acknowledged.
+  repeated_start_ns_ = start_clock_ns_;
+  std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ++start_clock_ns_;
+  {
+    std::lock_guard<std::mutex> lock(barrier_.mu);
+    barrier_.required = std::max(barrier_.required,
+                                 static_cast<size_t>(std::max(0, clock_out_->matched_readers())));
+  }
+  ssg_core_Clock c{};
+  c.sim_time_ns = start_clock_ns_;
+  c.step = 0;
+  clock_out_->Write(c);
+}
+
+void MujocoSim::Watchdog() {
+  std::unique_lock<std::mutex> wlock(watchdog_mu_);
+  while (!watchdog_cv_.wait_for(wlock, std::chrono::milliseconds(100),
+                                [this] { return watchdog_stop_; })) {
+    std::string message;
+    {
+      std::lock_guard<std::mutex> lock(barrier_.mu);
+      const double waited_s = (Clock::MonotonicNowNs() - barrier_.since_wall_ns) * 1e-9;
+      if (barrier_.since_wall_ns == 0 || barrier_.stalled_warned || waited_s < ack_timeout_s_) {
+        continue;
+      }
+      barrier_.stalled_warned = true;
+      std::string who;
+      for (const std::string& a : barrier_.acked) who += (who.empty() ? "" : ", ") + a;
+      if (!barrier_.any_ack) {
+        message = fmt::format(
+            "lock-step: no acknowledgement on 'clock_ack' ever came ({:.1f} s at step {}, {} "
+            "reader(s) of 'clock'): the simulator's own process must run on 'clock: sim' (its "
+            "executor's acknowledgement drives the simulator when it is alone), and every "
+            "reader of 'clock' must be a sim-clock process",
+            waited_s, barrier_.step, barrier_.required);
+      } else if (barrier_.required == 0) {
+        message = fmt::format(
+            "lock-step stalled at step {}: no reader of 'clock' is matched, nobody will "
+            "acknowledge",
+            barrier_.step);
+      } else {
+        message = fmt::format(
+            "lock-step stalled {:.1f} s at step {} (t = {:.3f} s): {} of {} reader(s) of "
+            "'clock' acknowledged ({}); a process on the simulation clock is blocked or gone, "
+            "or a reader of 'clock' that never acknowledges (ssg echo clock, a process on the "
+            "wall clock) is counted, or two processes share a name",
+            waited_s, barrier_.step, barrier_.step * period_ns_ * 1e-9, barrier_.acked.size(),
+            barrier_.required, who.empty() ? "none" : who);
+      }
+    }
+    Warn("{}", message);
+  }
+}
+
+void MujocoSim::Refuse(const std::string& port, Refusals* refusals, const std::string& why) {
+  const uint64_t n = ++refusals->count;
+  // A bad 1 kHz stream must be visible without flooding the log.
+  const bool repeated = why == refusals->last_why;
+  refusals->last_why = why;
+  if (!repeated || n == 10 || n == 100 || n % 1000 == 0) {
+    Warn("{} (topic '{}'): refused: {}; the previous command stays ({} refused so far)", port,
+         FindPort(port)->topic(), why, n);
+  }
+}
+
+void MujocoSim::OnJointCommand(const ssg_msgs_JointState& m) {
+  if (!world_) return;
+  const uint32_t np = Length(m.position_rad), nn = Length(m.name), nv = Length(m.velocity_radps);
+  if (np != arm::kNumJoints) {
+    return Refuse("joint_command", &refused_joint_,
+                  fmt::format("position_rad has {} value(s), expected 7 (iiwa_joint_1..7)", np));
+  }
+  if (nn != 0 && nn != arm::kNumJoints) {
+    return Refuse("joint_command", &refused_joint_,
+                  fmt::format("name has {} entries, expected 7 or none (joint order)", nn));
+  }
+  if (nv != 0 && nv != arm::kNumJoints) {
+    return Refuse("joint_command", &refused_joint_,
+                  fmt::format("velocity_radps has {} value(s), expected 7 or none (no "
+                              "feed-forward)",
+                              nv));
+  }
+  int index[arm::kNumJoints];
+  for (int i = 0; i < arm::kNumJoints; ++i) index[i] = i;
+  if (nn == arm::kNumJoints) {
+    bool seen[arm::kNumJoints] = {};
+    for (int i = 0; i < arm::kNumJoints; ++i) {
+      const std::string name = m.name._buffer[i] != nullptr ? m.name._buffer[i] : "";
+      const auto it = std::find(joint_names_.begin(), joint_names_.end(), name);
+      if (it == joint_names_.end()) {
+        return Refuse("joint_command", &refused_joint_,
+                      fmt::format("name[{}] '{}' is not a joint of the arm (iiwa_joint_1..7)", i,
+                                  name));
+      }
+      const int j = static_cast<int>(it - joint_names_.begin());
+      if (seen[j]) {
+        return Refuse("joint_command", &refused_joint_,
+                      fmt::format("name[{}] '{}' is repeated", i, name));
+      }
+      seen[j] = true;
+      index[i] = j;
+    }
+  }
+  arm::JointVector q, qd = arm::JointVector::Zero();
+  for (int i = 0; i < arm::kNumJoints; ++i) {
+    const double p = m.position_rad._buffer[i];
+    if (!std::isfinite(p)) {
+      return Refuse("joint_command", &refused_joint_,
+                    fmt::format("position_rad[{}] ({}) is {}", i, joint_names_[index[i]],
+                                NumberText(p)));
+    }
+    q[index[i]] = p;
+    if (nv != 0) {
+      const double v = m.velocity_radps._buffer[i];
+      if (!std::isfinite(v)) {
+        return Refuse("joint_command", &refused_joint_,
+                      fmt::format("velocity_radps[{}] ({}) is {}", i, joint_names_[index[i]],
+                                  NumberText(v)));
+      }
+      qd[index[i]] = v;
+    }
+  }
+  try {
+    world_->CommandJoints(q, qd);
+  } catch (const SimError& e) {
+    Refuse("joint_command", &refused_joint_, e.what());
+  }
+}
+
+void MujocoSim::OnServoCommand(const ssg_msgs_ServoCommand& m) {
+  if (!world_) return;
+  const std::pair<const char*, double> fields[] = {
+      {"finger_goal_rad", m.finger_goal_rad},
+      {"finger_torque_limit_nm", m.finger_torque_limit_nm},
+      {"scoop_goal_rad", m.scoop_goal_rad},
+      {"scoop_torque_limit_nm", m.scoop_torque_limit_nm}};
+  for (const auto& [field, value] : fields) {
+    if (!std::isfinite(value)) {
+      return Refuse("servo_command", &refused_servo_,
+                    fmt::format("{} is {}", field, NumberText(value)));
+    }
+  }
+  if (m.finger_torque_limit_nm < 0 || m.scoop_torque_limit_nm < 0) {
+    return Refuse("servo_command", &refused_servo_,
+                  fmt::format("a torque limit is negative (finger {} N*m, scoop {} N*m)",
+                              m.finger_torque_limit_nm, m.scoop_torque_limit_nm));
+  }
+  try {
+    world_->SetServoGoal(gripper::Motor::kFinger, m.finger_goal_rad, m.finger_torque_limit_nm);
+    world_->SetServoGoal(gripper::Motor::kScoop, m.scoop_goal_rad, m.scoop_torque_limit_nm);
+  } catch (const SimError& e) {
+    Refuse("servo_command", &refused_servo_, e.what());
+  }
+}
+
+void MujocoSim::OnFingerSetting(const ssg_msgs_GraspConfiguration& m) {
+  if (!world_) return;
+  if (!std::isfinite(m.theta_left_rad) || !std::isfinite(m.theta_right_rad)) {
+    return Refuse("finger_setting", &refused_finger_,
+                  fmt::format("theta_left_rad {}, theta_right_rad {}: not finite",
+                              NumberText(m.theta_left_rad), NumberText(m.theta_right_rad)));
+  }
+  const hand::FingerSetting now = world_->finger_setting();
+  if (std::abs(now.theta_left_rad - m.theta_left_rad) < 1e-9 &&
+      std::abs(now.theta_right_rad - m.theta_right_rad) < 1e-9) {
+    return;  // the selector repeats its choice; nothing to turn
+  }
+  try {
+    world_->SetFingerSetting(hand::FingerSetting{m.theta_left_rad, m.theta_right_rad});
+    Info("finger setting {} (theta_left {:.4f} rad, theta_right {:.4f} rad)",
+         m.name != nullptr ? m.name : "", m.theta_left_rad, m.theta_right_rad);
+  } catch (const SimError& e) {
+    Refuse("finger_setting", &refused_finger_, e.what());
+  }
+}
+
+}  // namespace ssg::sim
+
+SSG_REGISTER_PLUGINS(registry) { registry.Add<ssg::sim::MujocoSim>("ssg.sim.mujoco"); }
