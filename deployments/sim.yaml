@@ -30,10 +30,15 @@ processes:
         remap: {configuration: plan_request, trajectory: planned_trajectory, status: planner_status}
       - name: controller
         plugin: ssg.controller.hybrid_force_velocity
+        # No tilt of eq. 3.3.9 while sliding: the hand model's C1 closure signature
+        # (29 deg, Table 3.3 says 15) asks for alpha = 0.92 rad, and tilting that far
+        # about the scoop hinge drives the palm into the table (26.8 N, force-limit abort,
+        # measured). docs/sim.md, "End to end".
+        parameters: {tilt_gain: 0, force_limit_n: 40}
         remap: {trajectory: arm_trajectory, command: controller_command, close_gripper: gripper_command}
       - name: gripper
         plugin: ssg.gripper.ssg
-        parameters: {backend: topics}
+        parameters: {backend: topics, finger_closed_rad: 6.0}
         remap: {command: gripper_command, status: gripper_status}
       - name: task
         plugin: ssg.task.scoop_grasp

@@ -56,7 +56,7 @@ HybridForceVelocityComponent::HybridForceVelocityComponent() {
   DeclareOptionalInput<ssg_msgs_ControllerCommand>(
       "command", Qos::Reliable(16),
       [this](const ssg_msgs_ControllerCommand& m, const SampleInfo&) { OnCommand(m); });
-  joint_command_ = &DeclareOutput<ssg_msgs_JointState>("joint_command", Qos::Sensor());
+  joint_command_ = &DeclareOutput<ssg_msgs_JointState>("joint_command", Qos::Reliable(1));
   external_wrench_ = &DeclareOutput<ssg_msgs_Wrench>("external_wrench", Qos::Sensor());
   status_ = &DeclareOutput<ssg_msgs_ControllerStatus>("controller_status", Qos::Reliable(32));
   close_gripper_ = &DeclareOutput<ssg_msgs_GripperCommand>("close_gripper", Qos::Reliable(10));

@@ -6,6 +6,10 @@
 #include "ssg/framework/registry.h"
 
 namespace ssg::planner {
+
+namespace {
+constexpr size_t kDetectionHistory = 64;
+}  // namespace
 namespace {
 
 arm::ObjectBox ToBox(const ssg_msgs_OrientedBox& b) {
@@ -103,8 +107,9 @@ void OmplPlanner::OnObjects(const ssg_msgs_DetectedObjects& msg) {
     Warn("ignoring a detection: {}", e.what());
     return;
   }
-  objects_ = std::move(boxes);
-  object_ids_ = std::move(ids);
+  detections_.push_back({msg.header.stamp_ns, std::move(boxes), std::move(ids)});
+  while (detections_.size() > kDetectionHistory) detections_.pop_front();
+  if (last_target_ < 0) objects_ = detections_.back().objects;
 }
 
 void OmplPlanner::OnJointState(const ssg_msgs_JointState& msg) {
@@ -117,16 +122,26 @@ void OmplPlanner::OnJointState(const ssg_msgs_JointState& msg) {
 }
 
 void OmplPlanner::OnConfiguration(const ssg_msgs_GraspConfiguration& msg) {
-  int target = -1;
-  for (size_t i = 0; i < object_ids_.size(); ++i)
-    if (object_ids_[i] == msg.object_id) target = static_cast<int>(i);
   const std::string config = msg.name ? msg.name : "";
-  if (target < 0) {
+  if (detections_.empty()) {
     Fail("bad_request", "configuration for object " + std::to_string(msg.object_id) +
-                            ", which is not in the last detection (" +
-                            std::to_string(object_ids_.size()) + " objects)");
+                            " before any detection");
     return;
   }
+  // The detection the configuration was selected from; the last one if it is gone.
+  const Detection* d = &detections_.back();
+  for (const auto& e : detections_)
+    if (e.stamp_ns == msg.header.stamp_ns) d = &e;
+  int target = -1;
+  for (size_t i = 0; i < d->ids.size(); ++i)
+    if (d->ids[i] == msg.object_id) target = static_cast<int>(i);
+  if (target < 0) {
+    Fail("bad_request", "configuration for object " + std::to_string(msg.object_id) +
+                            ", which is not in its detection (" + std::to_string(d->ids.size()) +
+                            " objects)");
+    return;
+  }
+  objects_ = d->objects;
   try {
     const arm::GraspPlan plan =
         arm::PlanToPreGrasp(config, objects_, target, arm::HomePosition(), scene_, planner_options_,

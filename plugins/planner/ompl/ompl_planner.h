@@ -1,5 +1,6 @@
 #pragma once
 
+#include <deque>
 #include <memory>
 #include <string>
 #include <vector>
@@ -59,8 +60,16 @@ class OmplPlanner final : public Component {
   arm::JointVector acceleration_limits_;
   arm::JointVector velocity_limits_;
   double sample_period_s_ = 0.02;
-  std::vector<arm::ObjectBox> objects_;
-  std::vector<uint32_t> object_ids_;
+  // The recent detections by stamp: a configuration is planned with the detection it
+  // was selected from (its header stamp), not whichever came last, since box axes can
+  // differ between frames (a near-square box's x and y).
+  struct Detection {
+    int64_t stamp_ns = 0;
+    std::vector<arm::ObjectBox> objects;
+    std::vector<uint32_t> ids;
+  };
+  std::deque<Detection> detections_;
+  std::vector<arm::ObjectBox> objects_;  // of the last planned pre-grasp (or detection)
   std::string frame_id_;
   arm::JointVector current_;
   bool have_current_ = false;

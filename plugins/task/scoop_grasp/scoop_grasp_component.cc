@@ -111,6 +111,8 @@ ScoopGraspComponent::ScoopGraspComponent() {
                 "descend + slide + post-contact slide longer than this -> timeout");
   DeclareDouble("closing_timeout_s", d.closing_timeout_s, 0.1, 600.0, "s",
                 "gripper not READY_TO_BE_EXTENDED this long after the slide -> nothing_grasped");
+  DeclareDouble("scoop_pitch_rad", d.scoop_pitch_rad, 0.0, 0.3, "rad",
+                "at the pre-grasp, turn the scoop edge this much down before the descent");
   DeclareDouble("lift_height_m", d.lift_height_m, 0.01, 0.5, "m", "straight lift after the grasp");
   DeclareDouble("lift_speed_mps", d.lift_speed_mps, 0.01, 0.5, "m/s", "speed of the lift");
   DeclareDouble("verify_timeout_s", d.verify_timeout_s, 0.1, 600.0, "s",
@@ -146,6 +148,7 @@ void ScoopGraspComponent::OnConfigure() {
   p.motion_timeout_margin_s = ps.GetDouble("motion_timeout_margin_s");
   p.scoop_timeout_s = ps.GetDouble("scoop_timeout_s");
   p.closing_timeout_s = ps.GetDouble("closing_timeout_s");
+  p.scoop_pitch_rad = ps.GetDouble("scoop_pitch_rad");
   p.lift_height_m = ps.GetDouble("lift_height_m");
   p.lift_speed_mps = ps.GetDouble("lift_speed_mps");
   p.verify_timeout_s = ps.GetDouble("verify_timeout_s");

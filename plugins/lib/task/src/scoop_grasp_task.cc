@@ -95,6 +95,10 @@ ScoopGraspTask::ScoopGraspTask(const Params& p, const arm::RobotModel& model)
   RequirePositive(p.velocity_scale, "velocity_scale");
   RequirePositive(p.acceleration_radps2, "acceleration_radps2");
   RequirePositive(p.sample_period_s, "sample_period_s");
+  if (!(p.scoop_pitch_rad >= 0 && p.scoop_pitch_rad <= 0.3)) {
+    throw std::invalid_argument("task parameter scoop_pitch_rad = " +
+                                std::to_string(p.scoop_pitch_rad) + ": must be in [0, 0.3] rad");
+  }
   if (!(p.detection_settle_s >= 0) || !(p.finger_settle_s >= 0)) {
     throw std::invalid_argument("task parameters detection_settle_s and finger_settle_s must be >= 0");
   }
@@ -268,6 +272,7 @@ void ScoopGraspTask::OnPlan(double now_s, bool ok, double duration_s,
       Fail(now_s, ParseFailure(failure_word, Failure::kPlanningFailed), detail);
       return;
     }
+    pitched_ = false;
     Enter(now_s, Stage::kApproaching, "to the pre-grasp: " + detail);
     stage_timeout_s_ = duration_s + params_.motion_timeout_margin_s;
     Emit(Action::Kind::kFollowPlan);
@@ -292,6 +297,23 @@ void ScoopGraspTask::OnController(double now_s, ControllerEvent event, const std
   switch (stage_) {
     case Stage::kApproaching:
       if (event == ControllerEvent::kTrajectoryDone) {
+        if (params_.scoop_pitch_rad > 0 && !pitched_) {
+          // Scoop edge a little down, so that the scoop, not the wrist, meets the table
+          // first; the passive hinge levels it when pressed (docs/sim.md).
+          pitched_ = true;
+          auto pitch = PitchTrajectory(params_.scoop_pitch_rad);
+          if (pitch.empty()) {
+            Fail(now_s, Failure::kNoIk, "no joint motion pitching the scoop down at the pre-grasp");
+            break;
+          }
+          stage_start_s_ = now_s;
+          stage_timeout_s_ = pitch.back().time_s + params_.motion_timeout_margin_s;
+          Action a;
+          a.kind = Action::Kind::kFollowTrajectory;
+          a.trajectory = std::move(pitch);
+          pending_.push_back(std::move(a));
+          break;
+        }
         Enter(now_s, Stage::kScooping, "descend, slide and close (" + config_name_ + ")");
         Emit(Action::Kind::kStartGrasp);
       }
@@ -340,46 +362,76 @@ std::vector<arm::TrajectoryPoint> ScoopGraspTask::JointMove(const arm::JointVect
 
 std::vector<arm::TrajectoryPoint> ScoopGraspTask::LiftTrajectory(double height_m,
                                                                  double speed_mps) const {
+  if (!q_) return {};
+  Eigen::Isometry3d X = model_.CalcHandPose(*q_);
+  X.translation().z() += height_m;
+  return StraightMove(X, height_m / speed_mps);
+}
+
+std::vector<arm::TrajectoryPoint> ScoopGraspTask::PitchTrajectory(double pitch_rad) const {
+  if (!q_) return {};
+  // Nose down: a rotation about {H} x by -pitch turns the scoop edge (+y) towards -z.
+  const Eigen::Isometry3d X =
+      model_.CalcHandPose(*q_) * Eigen::AngleAxisd(-pitch_rad, Eigen::Vector3d::UnitX());
+  return StraightMove(X, 0.5);
+}
+
+std::vector<arm::TrajectoryPoint> ScoopGraspTask::StraightMove(const Eigen::Isometry3d& X_goal,
+                                                               double cruise_s) const {
   std::vector<arm::TrajectoryPoint> out;
   if (!q_) return out;
-  // A straight vertical line of {H} with a trapezoidal speed profile: 0.3 s ramps, as an
-  // acceleration step reads as false contact on the wrist sensor (MuJoCo facts note).
-  const double ramp_s = std::min(0.3, height_m / speed_mps);
-  const double accel = speed_mps / ramp_s;
-  const double cruise_s = std::max(0.0, height_m / speed_mps - ramp_s);
-  const double total_s = 2 * ramp_s + cruise_s;
+  // {H} moves on the straight line (and the shortest rotation) to X_goal with a
+  // trapezoidal profile: 0.3 s ramps, as an acceleration step reads as false contact on
+  // the wrist sensor (MuJoCo facts note), cruising for `cruise_s` at the speed that
+  // covers the move. The first point is the present position, exactly, so the controller
+  // takes it up without a jump.
+  const double ramp_s = std::min(0.3, cruise_s);
+  const double total_s = cruise_s + ramp_s;  // s(t) in [0, 1]: ramps of ramp_s each end
+  const double v = 1.0 / cruise_s;           // normalised cruise speed
+  const double a = v / ramp_s;
   auto s_of_t = [&](double t) {
     if (t <= 0) return 0.0;
-    if (t < ramp_s) return 0.5 * accel * t * t;
-    if (t < ramp_s + cruise_s) return 0.5 * accel * ramp_s * ramp_s + speed_mps * (t - ramp_s);
-    if (t < total_s) {
-      double u = total_s - t;
-      return height_m - 0.5 * accel * u * u;
+    if (t >= total_s) return 1.0;
+    if (t < ramp_s) return 0.5 * a * t * t;
+    if (t > total_s - ramp_s) {
+      const double u = total_s - t;
+      return 1.0 - 0.5 * a * u * u;
     }
-    return height_m;
+    return 0.5 * a * ramp_s * ramp_s + v * (t - ramp_s);
   };
   const Eigen::Isometry3d X0 = model_.CalcHandPose(*q_);
+  const Eigen::Quaterniond r0(X0.linear()), r1(X_goal.linear());
   arm::InverseKinematics ik(model_, model_.X_7_hand());
   arm::IkOptions opt;
   opt.refine_iterations = 0;
   opt.posture_gain = 0.0;
+  opt.limit_gain = 0.0;
   arm::JointVector q = *q_;
   const int n = std::max(2, static_cast<int>(std::ceil(total_s / params_.sample_period_s)) + 1);
   for (int i = 0; i < n; ++i) {
     const double t = std::min(total_s, i * params_.sample_period_s);
-    Eigen::Isometry3d X = X0;
-    X.translation().z() += s_of_t(t);
-    arm::IkResult r = ik.SolveFrom(X, q, opt);
-    if (!r.success) return {};  // the caller reports it
-    q = r.q;
+    if (i > 0) {
+      const double s = s_of_t(t);
+      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+      X.linear() = r0.slerp(s, r1).toRotationMatrix();
+      X.translation() = (1 - s) * X0.translation() + s * X_goal.translation();
+      arm::IkResult r = ik.SolveFrom(X, q, opt);
+      if (!r.success) return {};  // the caller reports it
+      q = r.q;
+    }
     arm::TrajectoryPoint p;
     p.time_s = t;
     p.q = q;
     out.push_back(p);
   }
-  for (size_t i = 0; i < out.size(); ++i) {
-    if (i == 0 || i + 1 == out.size()) continue;
+  for (size_t i = 1; i + 1 < out.size(); ++i) {
     out[i].qd = (out[i + 1].q - out[i - 1].q) / (out[i + 1].time_s - out[i - 1].time_s);
+  }
+  // A move the IK could only follow by swinging a joint faster than allowed is refused
+  // here rather than by the controller.
+  const arm::JointVector vmax = model_.velocity_limits();
+  for (const auto& p : out) {
+    if ((p.qd.cwiseAbs() - vmax).maxCoeff() > 0) return {};
   }
   return out;
 }

@@ -35,9 +35,16 @@ const Action* Find(const std::vector<Action>& actions, Kind kind) {
   return nullptr;
 }
 
+/// Parameters of the tests that do not look at the pitch move before the descent.
+Params Base() {
+  Params p;
+  p.scoop_pitch_rad = 0.0;
+  return p;
+}
+
 /// Drives a task through its events with a clock that the test advances.
 struct Harness {
-  explicit Harness(Params p = {}) : task(p, Model()) {
+  explicit Harness(Params p = Base()) : task(p, Model()) {
     task.OnJointState(0.0, p.q_home_rad);
     task.Start(0.0);
     Collect();
@@ -73,7 +80,7 @@ struct Harness {
 };
 
 TEST(ScoopGraspTask, FullTrialSucceedsThroughEveryStage) {
-  Harness h;
+  Harness h(Params{});  // with the default pitch before the descent
   h.ToPlanning("C2");
   auto a = h.Take();
   ASSERT_TRUE(Has(a, Kind::kSetFingers));
@@ -84,6 +91,24 @@ TEST(ScoopGraspTask, FullTrialSucceedsThroughEveryStage) {
   EXPECT_EQ(h.task.stage(), Stage::kApproaching);
   EXPECT_TRUE(Has(h.Take(), Kind::kFollowPlan));
   h.Advance(3.0);
+  h.task.OnController(h.t, ControllerEvent::kTrajectoryDone, "");
+  h.Collect();
+  // At the pre-grasp the scoop edge first turns 0.04 rad down, about the scoop hinge.
+  EXPECT_EQ(h.task.stage(), Stage::kApproaching);
+  a = h.Take();
+  const Action* pitch = Find(a, Kind::kFollowTrajectory);
+  ASSERT_NE(pitch, nullptr);
+  EXPECT_FALSE(Has(a, Kind::kStartGrasp));
+  {
+    const auto Xa = Model().CalcHandPose(pitch->trajectory.front().q);
+    const auto Xb = Model().CalcHandPose(pitch->trajectory.back().q);
+    const Eigen::Vector3d edge(0, 0.07, 0);  // scoop edge in {H}
+    // In the hand frame before the move (z normal to the scoop, towards the fingers).
+    EXPECT_NEAR((Xa.inverse() * Xb * edge).z(), -0.07 * std::sin(0.04), 2e-5);
+    EXPECT_NEAR((Xb.translation() - Xa.translation()).norm(), 0.0, 1e-4);
+    EXPECT_EQ(pitch->trajectory.front().q, Params{}.q_home_rad);  // starts where the arm is
+  }
+  h.Advance(1.0);
   h.task.OnController(h.t, ControllerEvent::kTrajectoryDone, "");
   h.Collect();
   EXPECT_EQ(h.task.stage(), Stage::kScooping);
@@ -141,11 +166,11 @@ TEST(ScoopGraspTask, FullTrialSucceedsThroughEveryStage) {
   EXPECT_EQ(o.attempts, 1);
   EXPECT_NEAR(o.perception_s + o.selection_s + o.planning_s + o.execution_s, h.t, 1e-9);
   EXPECT_NEAR(o.planning_s, 0.0, 1e-9);  // the plan came at once
-  EXPECT_NEAR(o.execution_s, 3.0 + 5.0 + 1.3 + 4.0, 1e-9);
+  EXPECT_NEAR(o.execution_s, 3.0 + 1.0 + 5.0 + 1.3 + 4.0, 1e-9);
 }
 
 TEST(ScoopGraspTask, UnreachableObjectFailsWithTypedReasonAfterTheRetries) {
-  Params p;
+  Params p = Base();
   p.max_attempts = 2;
   Harness h(p);
   for (int attempt = 1; attempt <= 2; ++attempt) {
@@ -163,7 +188,7 @@ TEST(ScoopGraspTask, UnreachableObjectFailsWithTypedReasonAfterTheRetries) {
 }
 
 TEST(ScoopGraspTask, NoObjectTimesOut) {
-  Params p;
+  Params p = Base();
   p.max_attempts = 1;
   Harness h(p);
   h.Advance(1.0);
@@ -177,7 +202,7 @@ TEST(ScoopGraspTask, NoObjectTimesOut) {
 }
 
 TEST(ScoopGraspTask, ChoosesTheBoxNearestTheHint) {
-  Params p;
+  Params p = Base();
   p.target_x_m = 0.5;
   p.target_y_m = -0.2;
   Harness h(p);
@@ -194,7 +219,7 @@ TEST(ScoopGraspTask, ChoosesTheBoxNearestTheHint) {
 }
 
 TEST(ScoopGraspTask, ScoopFailureRecoversByLiftingAndGoingHome) {
-  Params p;
+  Params p = Base();
   p.max_attempts = 2;
   Harness h(p);
   h.ToPlanning();
@@ -235,7 +260,7 @@ TEST(ScoopGraspTask, ScoopFailureRecoversByLiftingAndGoingHome) {
 }
 
 TEST(ScoopGraspTask, ObjectLeftOnTheTableIsLost) {
-  Params p;
+  Params p = Base();
   p.max_attempts = 1;
   Harness h(p);
   h.ToPlanning();
@@ -258,7 +283,7 @@ TEST(ScoopGraspTask, ObjectLeftOnTheTableIsLost) {
 }
 
 TEST(ScoopGraspTask, FingersClosingOnNothing) {
-  Params p;
+  Params p = Base();
   p.max_attempts = 1;
   Harness h(p);
   h.ToPlanning();
@@ -276,7 +301,7 @@ TEST(ScoopGraspTask, FingersClosingOnNothing) {
 TEST(ScoopGraspTask, EveryWaitEnds) {
   // Planner silent, controller silent, operator absent: each ends in its typed failure.
   {
-    Params p;
+    Params p = Base();
     p.max_attempts = 1;
     Harness h(p);
     h.ToPlanning();
@@ -286,7 +311,7 @@ TEST(ScoopGraspTask, EveryWaitEnds) {
     EXPECT_EQ(h.task.stage(), Stage::kFailed);
   }
   {
-    Params p;
+    Params p = Base();
     p.max_attempts = 1;
     Harness h(p);
     h.ToPlanning();
@@ -296,7 +321,7 @@ TEST(ScoopGraspTask, EveryWaitEnds) {
     EXPECT_EQ(h.task.outcome().failure, Failure::kTimeout);
   }
   {
-    Params p;
+    Params p = Base();
     p.max_attempts = 1;
     p.operator_sets_fingers = true;
     p.operator_timeout_s = 10.0;
@@ -313,7 +338,7 @@ TEST(ScoopGraspTask, EveryWaitEnds) {
 }
 
 TEST(ScoopGraspTask, ZeroFingerSettleGoesStraightToPlanning) {
-  Params p;
+  Params p = Base();
   p.finger_settle_s = 0.0;
   Harness h(p);
   h.Advance(0.2);
@@ -325,7 +350,7 @@ TEST(ScoopGraspTask, ZeroFingerSettleGoesStraightToPlanning) {
 }
 
 TEST(ScoopGraspTask, OperatorConfirmationStartsPlanning) {
-  Params p;
+  Params p = Base();
   p.operator_sets_fingers = true;
   Harness h(p);
   h.Advance(0.2);
@@ -340,7 +365,7 @@ TEST(ScoopGraspTask, OperatorConfirmationStartsPlanning) {
 }
 
 TEST(ScoopGraspTask, ControllerAbortIsTyped) {
-  Params p;
+  Params p = Base();
   p.max_attempts = 1;
   Harness h(p);
   h.ToPlanning();
@@ -353,7 +378,7 @@ TEST(ScoopGraspTask, ControllerAbortIsTyped) {
 }
 
 TEST(ScoopGraspTask, BadParametersAreRefusedByName) {
-  Params p;
+  Params p = Base();
   p.max_attempts = 0;
   try {
     ScoopGraspTask t(p, Model());

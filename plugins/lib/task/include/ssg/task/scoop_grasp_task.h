@@ -86,6 +86,10 @@ struct Params {
   double motion_timeout_margin_s = 5.0;   ///< [s] beyond a trajectory's duration
   double scoop_timeout_s = 40.0;          ///< [s] descend + slide + post-contact slide
   double closing_timeout_s = 6.0;         ///< [s] gripper to READY_TO_BE_EXTENDED
+  /// [rad] at the pre-grasp, the scoop edge is turned this much down before the descent,
+  /// so that the scoop, not the wrist, meets the table first (docs/sim.md: the iiwa's
+  /// wrist housing is as wide as the SSG's wrist is high); 0 = level.
+  double scoop_pitch_rad = 0.04;
   double lift_height_m = 0.10;            ///< [m] straight up after the grasp
   double lift_speed_mps = 0.10;           ///< [m/s] issue 7: "about 10 cm/s"
   double verify_timeout_s = 5.0;          ///< [s]
@@ -193,6 +197,11 @@ class ScoopGraspTask {
   /// Joint trajectory from the current q moving {H} straight up by `height_m`.
   std::vector<arm::TrajectoryPoint> LiftTrajectory(double height_m, double speed_mps) const;
   std::vector<arm::TrajectoryPoint> JointMove(const arm::JointVector& goal) const;
+  /// Turns {H} about its x axis so that the scoop edge goes down by `pitch_rad`.
+  std::vector<arm::TrajectoryPoint> PitchTrajectory(double pitch_rad) const;
+  /// {H} on a straight line to X_goal, cruising `cruise_s`; empty if IK cannot follow.
+  std::vector<arm::TrajectoryPoint> StraightMove(const Eigen::Isometry3d& X_goal,
+                                                 double cruise_s) const;
   void Account(double now_s);
   double StageTimeout() const;
 
@@ -213,6 +222,7 @@ class ScoopGraspTask {
   Failure last_failure_ = Failure::kNone;
   std::string last_failure_detail_;
   int recover_step_ = 0;
+  bool pitched_ = false;
   Outcome outcome_;
   std::vector<Action> pending_;
 };
