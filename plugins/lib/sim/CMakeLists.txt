@@ -10,7 +10,8 @@ set(_ssg_sim_sources
   src/mjcf_builder.cc
   src/tendon_servo.cc
   src/mujoco_ray_caster.cc
-  src/box_box_guard.cc)
+  src/box_box_guard.cc
+  src/closure_tracking.cc)
 # Offscreen rendering (World::RenderRgb) and PNG output come with their own sources.
 set(_ssg_sim_render OFF)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/render.cc AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/png.cc)

@@ -1,10 +1,14 @@
 // ssg sim --objects FILE [--scene FILE] [--duration S] [--seed S] [--json] [--view PNG]
 //         [--mjcf FILE]
+// ssg sim --closure-signature [--fingers-only] [--samples N] [--json]
 // Runs the MuJoCo cell alone (the arm holding q_home, the hand open in C1) and reports
 // how fast it ran and where the objects ended up; optionally a rendered picture of the
 // final scene and the MJCF. Without --scene every catalog object is laid out on the
-// table (ssg::sim::DefaultLayout).
+// table (ssg::sim::DefaultLayout). With --closure-signature it closes the hand in free
+// space for C1-C3 instead and prints the closure signature of the simulated closing
+// beside the kinematic model's and Table 3.3 (thesis section 3.2).
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -14,12 +18,15 @@
 #include <string>
 #include <vector>
 
+#include "ssg/hand/closure_signature.h"
 #include "ssg/perception/object_catalog.h"
+#include "ssg/sim/closure_tracking.h"
 #include "ssg/sim/default_layout.h"
 #include "ssg/sim/world.h"
 
 namespace {
 
+namespace sh = ssg::hand;
 namespace sp = ssg::perception;
 namespace ss = ssg::sim;
 using Json = nlohmann::ordered_json;
@@ -48,6 +55,131 @@ std::string Fmt(const Eigen::Vector3d& p) {
   return buf;
 }
 
+Json SignatureJson(const sh::ClosureSignature& cs) {
+  return Json{{"v_cs", Xyz(cs.direction)},
+              {"o_h", Xyz(cs.application_point_m)},
+              {"stretches", Xyz(cs.stretches)},
+              {"fit_rank", cs.fit.rank},
+              {"underdetermined", cs.fit.underdetermined}};
+}
+
+double Deg(double rad) { return rad * 180.0 / M_PI; }
+
+// [m] the largest distance a tracked point travels from open to closed.
+double MaxTravel(const sh::ClosureTracks& tracks) {
+  double d = 0;
+  for (const auto& t : tracks.points_m) d = std::max(d, (t.back() - t.front()).norm());
+  return d;
+}
+
+// Section 3.2 steps 1-5 in the simulated hand for C1-C3 (ssg::sim::SimulateClosureSignature),
+// beside the kinematic model (ssg cs) and the thesis's Table 3.3 (hand::ThesisTable33).
+int RunClosureSignature(bool fingers_only, int samples, double finger_closed_rad, bool json) {
+  ss::ClosureTrackingOptions options;
+  options.gripper.finger_closed_rad = finger_closed_rad;
+  options.drive = fingers_only ? ss::ClosingDrive::kFingersOnly : ss::ClosingDrive::kStateMachine;
+  options.samples = samples;
+  const ss::WorldSpec spec = ss::FreeSpaceWorldSpec();
+  const sh::HandModel model(spec.hand);
+  const char* drive = fingers_only ? "fingers_only" : "state_machine";
+  const auto t0 = std::chrono::steady_clock::now();
+
+  Json rows = Json::array();
+  std::vector<sh::ClosureSignature> simulated, kinematic;
+  if (!json) {
+    std::printf(
+        "closure signature by simulation (MuJoCo, hand in free space, drive %s to %.2f rad, %d "
+        "samples; vectors in {H}, o_h in m)\n",
+        drive, finger_closed_rad, samples);
+    std::printf("%-4s %-10s %-27s %-27s %9s %9s %9s %9s\n", "cfg", "source", "v_CS", "o_h [m]",
+                "d_sim[deg]", "d_sim[mm]", "d_th[deg]", "d_th[mm]");
+  }
+  for (const auto& thesis : sh::ThesisTable33()) {
+    const sh::NamedConfiguration c = *sh::FindConfiguration(thesis.name);
+    const ss::SimulatedClosureSignature sim = ss::SimulateClosureSignature(spec, c, options);
+    const sh::ClosureSignature kin =
+        sh::ComputeClosureSignature(model.TrackClosure(c.setting, c.reference_points, samples));
+    simulated.push_back(sim.signature);
+    kinematic.push_back(kin);
+    const Eigen::Vector3d& v_sim = sim.signature.direction;
+    const Eigen::Vector3d& o_sim = sim.signature.application_point_m;
+    const double kin_deg = Deg(sh::AxisAngle(v_sim, kin.direction));
+    const double kin_m = (o_sim - kin.application_point_m).norm();
+    if (json) {
+      Json names = Json::array();
+      for (const auto& n : sim.closure.tracks.names) names.push_back(n);
+      Json s = SignatureJson(sim.signature);
+      s["settle_time_s"] = sim.closure.settle_time_s;
+      s["gripper_state"] = ssg::gripper::ToString(sim.closure.final_state);
+      s["contact_detected"] = sim.closure.contact_detected;
+      s["finger_position_rad"] = sim.closure.finger.position_rad;
+      s["finger_load_nm"] = sim.closure.finger.load_nm;
+      s["scoop_position_rad"] = sim.closure.scoop.position_rad;
+      s["max_travel_m"] = MaxTravel(sim.closure.tracks);
+      Json k = SignatureJson(kin);
+      k["direction_error_deg"] = Deg(sh::AxisAngle(kin.direction, thesis.v_cs));
+      k["o_h_error_m"] = (kin.application_point_m - thesis.o_h_m).norm();
+      rows.push_back(Json{{"config", c.name},
+                          {"theta_left_rad", c.setting.theta_left_rad},
+                          {"theta_right_rad", c.setting.theta_right_rad},
+                          {"reference_points", names},
+                          {"simulated", s},
+                          {"kinematic", k},
+                          {"thesis", Json{{"v_cs", Xyz(thesis.v_cs)}, {"o_h", Xyz(thesis.o_h_m)}}},
+                          {"simulated_vs_kinematic_deg", kin_deg},
+                          {"simulated_vs_kinematic_o_h_m", kin_m},
+                          {"simulated_vs_thesis_deg", Deg(sh::AxisAngle(v_sim, thesis.v_cs))},
+                          {"simulated_vs_thesis_o_h_m", (o_sim - thesis.o_h_m).norm()}});
+      continue;
+    }
+    std::printf("%-4s %-10s %s %s %9s %9s %9.1f %9.1f\n", c.name.c_str(), "simulated",
+                Fmt(v_sim).c_str(), Fmt(o_sim).c_str(), "", "",
+                Deg(sh::AxisAngle(v_sim, thesis.v_cs)), (o_sim - thesis.o_h_m).norm() * 1e3);
+    std::printf("%-4s %-10s %s %s %9.1f %9.1f %9.1f %9.1f\n", "", "kinematic",
+                Fmt(kin.direction).c_str(), Fmt(kin.application_point_m).c_str(), kin_deg,
+                kin_m * 1e3, Deg(sh::AxisAngle(kin.direction, thesis.v_cs)),
+                (kin.application_point_m - thesis.o_h_m).norm() * 1e3);
+    std::printf("%-4s %-10s %s %s\n", "", "Table 3.3", Fmt(thesis.v_cs).c_str(),
+                Fmt(thesis.o_h_m).c_str());
+    std::printf(
+        "     closing: %.3f s to settled, gripper %s%s, finger servo %.2f rad at %.2f N*m, "
+        "scoop servo %.2f rad; stretches %s%s\n",
+        sim.closure.settle_time_s, ssg::gripper::ToString(sim.closure.final_state),
+        sim.closure.contact_detected ? " (stall taken for a contact)" : "",
+        sim.closure.finger.position_rad, sim.closure.finger.load_nm, sim.closure.scoop.position_rad,
+        Fmt(sim.signature.stretches).c_str(),
+        sim.signature.fit.underdetermined ? ", fit underdetermined (< 4 non-coplanar points)" : "");
+  }
+  const sh::Thresholds th_sim = sh::DeriveThresholds(simulated[1], simulated[2]);
+  const sh::Thresholds th_kin = sh::DeriveThresholds(kinematic[1], kinematic[2]);
+  const sh::Thresholds th_thesis;
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (json) {
+    std::cout
+        << Json{{"drive", drive},
+                {"finger_closed_rad", finger_closed_rad},
+                {"samples", samples},
+                {"rows", rows},
+                {"thresholds",
+                 {{"simulated", {{"h_thold_m", th_sim.h_thold_m}, {"l_thold_m", th_sim.l_thold_m}}},
+                  {"kinematic", {{"h_thold_m", th_kin.h_thold_m}, {"l_thold_m", th_kin.l_thold_m}}},
+                  {"thesis",
+                   {{"h_thold_m", th_thesis.h_thold_m}, {"l_thold_m", th_thesis.l_thold_m}}}}},
+                {"wall_s", wall_s}}
+               .dump(2)
+        << "\n";
+    return 0;
+  }
+  std::printf(
+      "thresholds: h_thold %.4f m simulated, %.4f kinematic, %.3f thesis; l_thold %.4f m "
+      "simulated, %.4f kinematic, %.3f thesis\n",
+      th_sim.h_thold_m, th_kin.h_thold_m, th_thesis.h_thold_m, th_sim.l_thold_m, th_kin.l_thold_m,
+      th_thesis.l_thold_m);
+  std::printf("(d_sim: simulated vs kinematic; d_th: vs Table 3.3; %.2f s wall)\n", wall_s);
+  return 0;
+}
+
 int Run(int argc, char** argv) {
   CLI::App app{
       "Runs the MuJoCo cell alone (iiwa 7 holding q_home, Soft ScoopGripper open in C1, "
@@ -57,7 +189,10 @@ int Run(int argc, char** argv) {
   double duration_s = 2.0;
   int64_t seed = 1;
   bool json = false;
-  app.add_option("--objects", objects, "object catalog (YAML, docs/formats.md)")->required();
+  bool closure_signature = false, fingers_only = false;
+  int samples = 41;
+  double finger_closed_rad = ssg::gripper::GripperStateMachine::Params{}.finger_closed_rad;
+  app.add_option("--objects", objects, "object catalog (YAML, docs/formats.md)");
   app.add_option("--scene", scene,
                  "scene file (YAML); default: every catalog object on the table, separated");
   app.add_option("--duration", duration_s, "simulated time [s], in (0, 3600]")
@@ -66,12 +201,43 @@ int Run(int argc, char** argv) {
   app.add_flag("--json", json, "JSON on stdout");
   app.add_option("--view", view, "write a rendered picture of the final scene to this PNG");
   app.add_option("--mjcf", mjcf, "write the MJCF the world was compiled from to this file");
+  app.add_flag("--closure-signature", closure_signature,
+               "close the hand in free space for C1-C3 and print the closure signature beside "
+               "the kinematic model's and Table 3.3 (no --objects needed)");
+  app.add_flag("--fingers-only", fingers_only,
+               "with --closure-signature: close with the finger servo alone (no scoop winding) "
+               "instead of the gripper state machine");
+  app.add_option("--samples", samples,
+                 "with --closure-signature: samples per track, open to closed, in [2, 10000]")
+      ->capture_default_str();
+  app.add_option("--finger-closed-rad", finger_closed_rad,
+                 "with --closure-signature: the finger servo's closing position [rad], in (0, 6] "
+                 "(default: the gripper state machine's)")
+      ->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help
     throw UsageError(std::string(e.what()) + " (ssg sim --help lists the options)");
   }
+  if (closure_signature) {
+    if (!objects.empty() || !scene.empty() || !view.empty() || !mjcf.empty()) {
+      throw UsageError(
+          "--closure-signature closes the hand in free space: it takes no --objects, --scene, "
+          "--view or --mjcf");
+    }
+    if (samples < 2 || samples > 10000) {
+      throw UsageError("--samples " + std::to_string(samples) + ": expected a count in [2, 10000]");
+    }
+    if (!std::isfinite(finger_closed_rad) || finger_closed_rad <= 0 || finger_closed_rad > 6) {
+      throw UsageError("--finger-closed-rad " + std::to_string(finger_closed_rad) +
+                       ": expected a shaft angle in (0, 6] rad (the servo's winding range)");
+    }
+    return RunClosureSignature(fingers_only, samples, finger_closed_rad, json);
+  }
+  if (fingers_only || app.count("--samples") > 0 || app.count("--finger-closed-rad") > 0)
+    throw UsageError("--fingers-only, --samples and --finger-closed-rad need --closure-signature");
+  if (objects.empty()) throw UsageError("--objects is required (or --closure-signature)");
   if (!std::isfinite(duration_s) || duration_s <= 0 || duration_s > 3600) {
     throw UsageError("--duration " + std::to_string(duration_s) +
                      ": expected simulated seconds in (0, 3600]");
