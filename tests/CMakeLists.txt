@@ -25,7 +25,7 @@ add_test(NAME network_two_hosts
 set_tests_properties(network_two_hosts PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 
 # Every shipped deployment validates (plugins, parameters, producers, QoS).
-foreach(file demo_two_process perception_demo two_hosts)
+foreach(file demo_two_process perception_demo two_hosts sim sim_world)
   add_test(NAME deployment_valid_${file}
     COMMAND ssg validate ${PROJECT_SOURCE_DIR}/deployments/${file}.yaml
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

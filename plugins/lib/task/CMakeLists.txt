@@ -30,3 +30,14 @@ if(TARGET ssg_perception AND TARGET ssg_hand)
   install(TARGETS ssg-grasp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   install(FILES ${SSG_SIM_DEPLOYMENT_SOURCE} DESTINATION ${CMAKE_INSTALL_DATADIR}/ssg/deployments)
 endif()
+
+if(TARGET ssg-grasp AND SSG_BUILD_TESTS)
+  add_test(NAME task_grasp_cli
+    COMMAND ${CMAKE_COMMAND} -DGRASP=$<TARGET_FILE:ssg-grasp>
+      -DOBJECTS=${PROJECT_SOURCE_DIR}/data/objects/thesis.yaml
+      -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DDOMAIN=173
+      -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/grasp_cli_test.cmake)
+  # The trial loads the plugins the deployment names (simulator, segmenter, ...).
+  set_tests_properties(task_grasp_cli PROPERTIES TIMEOUT 120 LABELS sim)
+endif()

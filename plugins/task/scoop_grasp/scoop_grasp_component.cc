@@ -124,6 +124,10 @@ ScoopGraspComponent::ScoopGraspComponent() {
                 "share of the joint velocity limits for the task's own moves (lift, home)");
   DeclareDouble("acceleration_radps2", d.acceleration_radps2, 0.1, 20.0, "rad/s^2",
                 "joint acceleration of the task's own moves");
+  DeclareDouble("max_tracking_error_rad", 0.05, 0.001, 3.0, "rad",
+                "a trajectory that ends farther than this from its last point was blocked");
+  DeclareDouble("recovery_lift_m", d.recovery_lift_m, 0.0, 0.5, "m",
+                "after a failure near the table, lift this much before the joint move home");
   DeclareString("urdf_file", "", {}, "robot model; empty = the installed iiwa7_ssg.urdf");
   DeclareString("frame_id", "base", {}, "frame of the published headers");
   DeclareBool("exit_when_done", false,
@@ -156,6 +160,8 @@ void ScoopGraspComponent::OnConfigure() {
   p.table_top_z_m = ps.GetDouble("table_top_z_m");
   p.velocity_scale = ps.GetDouble("velocity_scale");
   p.acceleration_radps2 = ps.GetDouble("acceleration_radps2");
+  p.recovery_lift_m = ps.GetDouble("recovery_lift_m");
+  max_tracking_error_rad_ = ps.GetDouble("max_tracking_error_rad");
   const std::string urdf = ps.GetString("urdf_file");
   try {
     model_ = std::make_unique<arm::RobotModel>(
@@ -421,7 +427,16 @@ void ScoopGraspComponent::OnControllerStatus(const ssg_msgs_ControllerStatus& m)
   } else if (awaiting_ != Awaiting::kNothing && m.command_stamp_ns == awaited_stamp_ns_) {
     if (awaiting_ == Awaiting::kTrajectory && m.phase == ssg_msgs_CONTROLLER_HOLD) {
       awaiting_ = Awaiting::kNothing;
-      task_->OnController(Now(), ControllerEvent::kTrajectoryDone, detail);
+      if (m.tracking_error_rad > max_tracking_error_rad_) {
+        // Held, but not where the trajectory ended: something stopped the arm.
+        task_->OnController(
+            Now(), ControllerEvent::kAborted,
+            fmt::format("blocked: the arm ended {:.3f} rad from the trajectory's end (at most "
+                        "{:.3f}, max_tracking_error_rad)",
+                        m.tracking_error_rad, max_tracking_error_rad_));
+      } else {
+        task_->OnController(Now(), ControllerEvent::kTrajectoryDone, detail);
+      }
     } else if (awaiting_ == Awaiting::kGrasp && m.phase == ssg_msgs_CONTROLLER_DONE) {
       awaiting_ = Awaiting::kNothing;
       task_->OnController(Now(), ControllerEvent::kGraspDone, detail);

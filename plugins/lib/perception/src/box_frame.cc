@@ -49,6 +49,12 @@ OrientedBox MakeBoxFrame(const Eigen::Vector3d& center, const Eigen::Matrix3d& a
   box.w_m = sides_m[ix];
   box.l_m = sides_m[iy];
   box.h_m = sides_m[iz];
+  if (box.w_m > box.l_m) {
+    // Only with the fixed choice above: a near-square box whose axis closest to the
+    // reference is the longer one by less than the threshold. Its sides are equal to
+    // within the noise; reporting them equal keeps w <= l (ssg::msgs::OrientedBox).
+    box.w_m = box.l_m = 0.5 * (box.w_m + box.l_m);
+  }
   return box;
 }
 

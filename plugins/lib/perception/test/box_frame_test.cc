@@ -40,6 +40,10 @@ TEST(BoxFrameTest, NearlySquareBoxesKeepFixedAxes) {
     const OrientedBox b = MakeBoxFrame({0, 0, 0}, YawAxes(1.4), sides, Eigen::Vector3d::UnitZ(),
                                        Eigen::Vector3d::UnitX(), 0.01);
     EXPECT_NEAR(b.yaw_rad(), 1.4 - M_PI / 2, 1e-12);
+    // w <= l whichever side the fixed x falls on: here both are reported as the mean.
+    EXPECT_LE(b.w_m, b.l_m);
+    EXPECT_NEAR(b.w_m + b.l_m, 0.132, 1e-12);
+    EXPECT_NEAR(b.h_m, 0.05, 1e-12);
   }
 }
 

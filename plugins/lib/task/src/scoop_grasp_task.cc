@@ -99,6 +99,10 @@ ScoopGraspTask::ScoopGraspTask(const Params& p, const arm::RobotModel& model)
     throw std::invalid_argument("task parameter scoop_pitch_rad = " +
                                 std::to_string(p.scoop_pitch_rad) + ": must be in [0, 0.3] rad");
   }
+  if (!(p.recovery_lift_m >= 0 && p.recovery_lift_m <= 0.5)) {
+    throw std::invalid_argument("task parameter recovery_lift_m = " +
+                                std::to_string(p.recovery_lift_m) + ": must be in [0, 0.5] m");
+  }
   if (!(p.detection_settle_s >= 0) || !(p.finger_settle_s >= 0)) {
     throw std::invalid_argument("task parameters detection_settle_s and finger_settle_s must be >= 0");
   }
@@ -498,8 +502,9 @@ std::vector<Action> ScoopGraspTask::Step(double now_s) {
       if (stage_timeout_s_ > 0) break;  // a recovery motion is running
       std::vector<arm::TrajectoryPoint> move;
       if (recover_step_ == 0) {
-        if (q_ && model_.CalcHandPose(*q_).translation().z() < params_.table_top_z_m + 0.08) {
-          move = LiftTrajectory(0.08, params_.lift_speed_mps);
+        if (q_ && params_.recovery_lift_m > 0 &&
+            model_.CalcHandPose(*q_).translation().z() < params_.table_top_z_m + 0.2) {
+          move = LiftTrajectory(params_.recovery_lift_m, params_.lift_speed_mps);
         }
         if (move.empty()) recover_step_ = 1;
       }

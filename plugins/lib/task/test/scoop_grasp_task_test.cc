@@ -243,7 +243,7 @@ TEST(ScoopGraspTask, ScoopFailureRecoversByLiftingAndGoingHome) {
   EXPECT_TRUE(Has(a, Kind::kOpenGripper));
   const Action* up = Find(a, Kind::kFollowTrajectory);
   ASSERT_NE(up, nullptr);
-  EXPECT_NEAR(Model().CalcHandPose(up->trajectory.back().q).translation().z(), 0.08, 1e-4);
+  EXPECT_NEAR(Model().CalcHandPose(up->trajectory.back().q).translation().z(), 0.15, 1e-4);
   h.task.OnJointState(h.t, up->trajectory.back().q);
   h.Advance(up->trajectory.back().time_s);
   h.task.OnController(h.t, ControllerEvent::kTrajectoryDone, "");

@@ -63,13 +63,30 @@ struct Evaluation {
   Eigen::Quaterniond object_q = Eigen::Quaterniond::Identity();
   std::optional<ssg::arm::JointVector> q;
   int64_t sim_time_ns = 0;
+  double max_finger_load_nm = 0;  ///< over the whole run
+  double object_max_lift_m = 0;   ///< highest rise of the object above its start
+  /// Per attempt, when the grasp motion ended (the task lifts or recovers): the object's
+  /// centre in {H} and the task's status detail.
+  std::vector<std::pair<Eigen::Vector3d, std::string>> at_grasp_end;
 };
 
 /// Reads the task's outcome, the ground-truth object pose and the joint state; stops the
 /// process when the outcome arrives.
 class Evaluator final : public ssg::Component {
  public:
-  explicit Evaluator(Evaluation* out) : out_(out) {
+  explicit Evaluator(Evaluation* out)
+      : out_(out), model_(ssg::arm::RobotModel::LoadDefault()) {
+    DeclareInput<ssg_msgs_TaskStatus>(
+        "task_status", ssg::Qos::Reliable(50),
+        [this](const ssg_msgs_TaskStatus& m, const ssg::SampleInfo&) {
+          const std::string detail = m.detail ? m.detail : "";
+          const bool grasp_ended =
+              m.state == ssg_msgs_TASK_LIFTING ||
+              (m.state == ssg_msgs_TASK_IDLE && detail.rfind("recovering", 0) == 0);
+          if (!grasp_ended || !out_->q || !out_->have_object) return;
+          out_->at_grasp_end.push_back(
+              {model_.CalcHandPose(*out_->q).inverse() * out_->object_final, detail});
+        });
     DeclareInput<ssg_msgs_TaskOutcome>(
         "outcome", ssg::Qos::Latched(), [this](const ssg_msgs_TaskOutcome& m, const ssg::SampleInfo&) {
           out_->have_outcome = true;
@@ -94,8 +111,16 @@ class Evaluator final : public ssg::Component {
           if (!out_->have_object) out_->object_initial = pos;
           out_->have_object = true;
           out_->object_final = pos;
+          out_->object_max_lift_m =
+              std::max(out_->object_max_lift_m, pos.z() - out_->object_initial.z());
           out_->object_q = Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y,
                                               p.orientation.z);
+        });
+    DeclareInput<ssg_msgs_GripperMotorStatus>(
+        "gripper_status", ssg::Qos::Reliable(10),
+        [this](const ssg_msgs_GripperMotorStatus& m, const ssg::SampleInfo&) {
+          if (std::isfinite(m.finger_torque_nm))
+            out_->max_finger_load_nm = std::max(out_->max_finger_load_nm, m.finger_torque_nm);
         });
     DeclareInput<ssg_msgs_JointState>(
         "joint_states", ssg::Qos::Sensor(), [this](const ssg_msgs_JointState& m, const ssg::SampleInfo&) {
@@ -108,6 +133,7 @@ class Evaluator final : public ssg::Component {
 
  private:
   Evaluation* out_;
+  ssg::arm::RobotModel model_;
 };
 
 ssg::RawParam Scalar(const std::string& v, bool quoted) {
@@ -230,9 +256,11 @@ int Run(const Args& a) {
 
   bool scoop = false;
   double gap_m = NAN;
+  Eigen::Vector3d object_in_hand = Eigen::Vector3d::Constant(NAN);
   if (e.have_object && e.q) {
     const auto model = ssg::arm::RobotModel::LoadDefault();
     scoop = e.success && OnScoop(model, *e.q, spec, e, &gap_m);
+    object_in_hand = model.CalcHandPose(*e.q).inverse() * e.object_final;
   }
   if (!e.have_outcome) {
     e.failure = code != 0 ? "error" : "timeout";
@@ -255,6 +283,19 @@ int Run(const Args& a) {
     j["object"] = a.object;
     j["object_lifted_m"] = std::isfinite(lifted_m) ? nlohmann::json(lifted_m) : nlohmann::json(nullptr);
     j["scoop_gap_m"] = std::isfinite(gap_m) ? nlohmann::json(gap_m) : nlohmann::json(nullptr);
+    // Diagnostics for failed trials: where the object ended up in {H}, how high it ever
+    // rose, and the largest finger motor load the gripper reported.
+    j["object_in_hand_m"] = object_in_hand.allFinite()
+                                ? nlohmann::json({object_in_hand.x(), object_in_hand.y(),
+                                                  object_in_hand.z()})
+                                : nlohmann::json(nullptr);
+    j["object_max_lift_m"] = e.object_max_lift_m;
+    j["max_finger_load_nm"] = e.max_finger_load_nm;
+    nlohmann::json ends = nlohmann::json::array();
+    for (const auto& [p, d] : e.at_grasp_end) {
+      ends.push_back({{"object_in_hand_m", {p.x(), p.y(), p.z()}}, {"status", d}});
+    }
+    j["grasp_ends"] = ends;
     j["sim_time_s"] = sim_s;
     j["wall_time_s"] = wall_s;
     j["real_time_factor"] = wall_s > 0 ? sim_s / wall_s : 0.0;

@@ -20,7 +20,9 @@ struct OrientedBox {
 /// (signed to point along it), x along the shorter of the two other sides (w), y along
 /// the longer (l), y = z x x. When the two in-plane sides differ by less than
 /// `square_threshold_m` the choice between them is fixed instead: x is the in-plane axis
-/// closest to `reference_x` (the base x), so the frame does not flip between frames.
+/// closest to `reference_x` (the base x), so the frame does not flip between frames;
+/// if that makes the side along x the longer one, both sides are reported as their
+/// mean (equal within the threshold), so that w <= l always holds.
 /// x is signed to have a non-negative dot with reference_x.
 OrientedBox MakeBoxFrame(const Eigen::Vector3d& center, const Eigen::Matrix3d& axes,
                          const Eigen::Vector3d& sides_m, const Eigen::Vector3d& table_normal,

@@ -101,6 +101,10 @@ struct Params {
   double on_table_tolerance_m = 0.03;
   double table_top_z_m = -0.02;  ///< [m] table top in {base}
   /// Joint limits of the moves the task computes itself (lift, home).
+  /// [m] after a failure with the hand less than 0.2 m above the table, it first goes
+  /// straight up this much, so that the joint move home does not sweep it through the
+  /// table or the objects.
+  double recovery_lift_m = 0.15;
   double velocity_scale = 0.3;
   double acceleration_radps2 = 1.0;
   double sample_period_s = 0.02;

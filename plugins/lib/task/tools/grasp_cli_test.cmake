@@ -1,0 +1,48 @@
+# ssg-grasp end to end: bad arguments exit 2 with a message; a trial in simulation on an
+# object the arm cannot reach (too close to the base for a C1 pre-grasp) ends, after
+# every attempt, in a typed planner failure with exit code 3 and the JSON keys.
+function(expect_bad_args what)
+  execute_process(COMMAND ${GRASP} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 2)
+    message(FATAL_ERROR "${what}: exit code ${rc}, expected 2 (${out}${err})")
+  endif()
+  if(err STREQUAL "")
+    message(FATAL_ERROR "${what}: no message on stderr")
+  endif()
+endfunction()
+
+expect_bad_args("missing --objects" --object cbox)
+expect_bad_args("unknown object" --objects ${OBJECTS} --object no_such_thing)
+expect_bad_args("missing catalog" --objects ${OUT_DIR}/none.yaml --object cbox)
+expect_bad_args("non-numeric x" --objects ${OBJECTS} --object cbox --x abc)
+expect_bad_args("negative seed" --objects ${OBJECTS} --object cbox --seed -1)
+
+execute_process(COMMAND ${GRASP} --objects ${OBJECTS} --object cbox --x 0.3 --y 0.0
+                        --seed 2 --json --domain ${DOMAIN}
+                WORKING_DIRECTORY ${SOURCE_DIR}
+                RESULT_VARIABLE rc OUTPUT_VARIABLE json ERROR_VARIABLE err)
+if(NOT rc EQUAL 3)
+  message(FATAL_ERROR "unreachable trial: exit code ${rc}, expected 3: ${json} ${err}")
+endif()
+foreach(key success scoop config failure attempts stage_times_s)
+  string(JSON type ERROR_VARIABLE jerr TYPE "${json}" ${key})
+  if(jerr)
+    message(FATAL_ERROR "unreachable trial: no key '${key}' in ${json}")
+  endif()
+endforeach()
+string(JSON success GET "${json}" success)
+string(JSON failure GET "${json}" failure)
+string(JSON attempts GET "${json}" attempts)
+string(JSON config GET "${json}" config)
+if(success OR NOT failure MATCHES "^(unreachable|no_ik|in_collision)$")
+  message(FATAL_ERROR "unreachable trial: success ${success}, failure '${failure}': ${json}")
+endif()
+if(NOT attempts EQUAL 3 OR NOT config STREQUAL "C1")
+  message(FATAL_ERROR "unreachable trial: ${attempts} attempts (3 expected), config '${config}' (C1): ${json}")
+endif()
+foreach(stage perception selection planning execution)
+  string(JSON t GET "${json}" stage_times_s ${stage})
+  if(t LESS 0)
+    message(FATAL_ERROR "stage time ${stage} = ${t} < 0: ${json}")
+  endif()
+endforeach()
