@@ -20,13 +20,16 @@ test: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 300
 
 # Every benchmark, each with the command of its README: pub/sub vs raw Cyclone
-# (bench/run.sh), then hand, perception (medians of 5) and arm (its own pose statistics).
+# (bench/run.sh), then hand, perception (medians of 5), arm (its own pose statistics) and
+# the simulator's depth camera (medians of 5, one core).
 bench: build
 	@bash bench/run.sh $(BUILD_DIR)
 	@echo "== ssg_hand_bench" && $(BUILD_DIR)/bin/ssg_hand_bench --benchmark_min_time=0.2
 	@echo "== ssg_perception_bench" && $(BUILD_DIR)/bin/ssg_perception_bench \
 	  --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 	@echo "== ssg_arm_planning_bench" && $(BUILD_DIR)/bin/ssg_arm_planning_bench
+	@echo "== ssg_sim_bench" && taskset -c 0 $(BUILD_DIR)/bin/ssg_sim_bench \
+	  --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
 clean:
 	rm -rf $(BUILD_DIR)
