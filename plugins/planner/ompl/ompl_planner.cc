@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "ssg/arm/arm_error.h"
+#include "ssg/arm_msgs/joint_trajectory_msg.h"
 #include "ssg/framework/registry.h"
 
 namespace ssg::planner {
@@ -203,30 +204,10 @@ void OmplPlanner::Fail(const std::string& failure, const std::string& detail) {
 }
 
 void OmplPlanner::PublishTrajectory(const std::vector<arm::JointVector>& path) {
-  const auto traj =
-      arm::TimeParameterize(path, velocity_limits_, acceleration_limits_, sample_period_s_);
-  // The message borrows these buffers; they live until Publish returns.
-  std::vector<double> values(traj.size() * 3 * arm::kNumJoints);
-  std::vector<ssg_msgs_JointTrajectoryPoint> points(traj.size());
-  for (size_t k = 0; k < traj.size(); ++k) {
-    double* q = &values[k * 3 * arm::kNumJoints];
-    for (int i = 0; i < arm::kNumJoints; ++i) {
-      q[i] = traj[k].q[i];
-      q[arm::kNumJoints + i] = traj[k].qd[i];
-      q[2 * arm::kNumJoints + i] = traj[k].qdd[i];
-    }
-    points[k].time_from_start_ns = static_cast<int64_t>(std::llround(traj[k].time_s * 1e9));
-    dds::Borrow(points[k].position_rad, q, arm::kNumJoints);
-    dds::Borrow(points[k].velocity_radps, q + arm::kNumJoints, arm::kNumJoints);
-    dds::Borrow(points[k].acceleration_radps2, q + 2 * arm::kNumJoints, arm::kNumJoints);
-  }
-  std::vector<char*> names;
-  for (const auto& n : joint_names_) names.push_back(const_cast<char*>(n.c_str()));
-  ssg_msgs_JointTrajectory msg{};
-  dds::Borrow(msg.header.frame_id, frame_id_);
-  dds::Borrow(msg.joint_names, names);
-  dds::Borrow(msg.points, points);
-  trajectory_->Publish(msg);
+  arm_msgs::JointTrajectoryMsg m(
+      arm::TimeParameterize(path, velocity_limits_, acceleration_limits_, sample_period_s_),
+      joint_names_, frame_id_);
+  trajectory_->Publish(m.msg());
 }
 
 }  // namespace ssg::planner

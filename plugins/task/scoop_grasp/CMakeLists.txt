@@ -1,4 +1,4 @@
-ssg_add_plugin(task_scoop_grasp SOURCES scoop_grasp_component.cc LIBRARIES ssg::msgs ssg::task)
+ssg_add_plugin(task_scoop_grasp SOURCES scoop_grasp_component.cc LIBRARIES ssg::msgs ssg::task ssg::arm_msgs)
 # ssg::task and ssg::arm are static: keep their symbols inside the .so.
 target_link_options(ssg_plugin_task_scoop_grasp PRIVATE -Wl,--exclude-libs,ALL)
 if(SSG_BUILD_TESTS)

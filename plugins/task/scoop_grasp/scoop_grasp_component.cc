@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "ssg/arm_msgs/joint_trajectory_msg.h"
 #include "ssg/framework/registry.h"
 
 namespace ssg::task {
@@ -301,30 +302,10 @@ void ScoopGraspComponent::Apply(const Action& a) {
 }
 
 void ScoopGraspComponent::PublishTrajectory(const std::vector<arm::TrajectoryPoint>& traj) {
-  std::vector<double> values(traj.size() * 3 * arm::kNumJoints);
-  std::vector<ssg_msgs_JointTrajectoryPoint> points(traj.size());
-  for (size_t k = 0; k < traj.size(); ++k) {
-    double* q = &values[k * 3 * arm::kNumJoints];
-    for (int i = 0; i < arm::kNumJoints; ++i) {
-      q[i] = traj[k].q[i];
-      q[arm::kNumJoints + i] = traj[k].qd[i];
-      q[2 * arm::kNumJoints + i] = traj[k].qdd[i];
-    }
-    points[k].time_from_start_ns = static_cast<int64_t>(std::llround(traj[k].time_s * 1e9));
-    dds::Borrow(points[k].position_rad, q, arm::kNumJoints);
-    dds::Borrow(points[k].velocity_radps, q + arm::kNumJoints, arm::kNumJoints);
-    dds::Borrow(points[k].acceleration_radps2, q + 2 * arm::kNumJoints, arm::kNumJoints);
-  }
-  std::vector<char*> names;
-  for (const auto& n : joint_names_) names.push_back(const_cast<char*>(n.c_str()));
-  ssg_msgs_JointTrajectory msg{};
-  dds::Borrow(msg.header.frame_id, frame_id_);
-  msg.header.stamp_ns = NowNs();
-  dds::Borrow(msg.joint_names, names);
-  dds::Borrow(msg.points, points);
-  awaited_stamp_ns_ = msg.header.stamp_ns;
+  arm_msgs::JointTrajectoryMsg m(traj, joint_names_, frame_id_, NowNs());
+  awaited_stamp_ns_ = m.msg().header.stamp_ns;
   awaiting_ = Awaiting::kTrajectory;
-  arm_trajectory_->Publish(msg);
+  arm_trajectory_->Publish(m.msg());
 }
 
 void ScoopGraspComponent::OnObjects(const ssg_msgs_DetectedObjects& msg) {
