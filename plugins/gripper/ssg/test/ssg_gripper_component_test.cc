@@ -116,61 +116,76 @@ TEST(SsgGripperPluginTest, UnknownCommandIsIgnoredWithoutCrashing) {
   EXPECT_EQ(in->received(), 2u);
 }
 
-// Tests the plugin over DDS, in an executor as a deployment runs it: CLOSE on an object (ideal
-// backend with an obstacle), then OPEN. The status goes FULL_EXTENDED -> FLEXING -> CONTACT ->
-// READY_TO_BE_EXTENDED -> FULL_EXTENDED.
-TEST(SsgGripperPluginTest, ClosesOnAnObjectAndOpensOverDds) {
+// Runs `plugin` (its command and status ports on `tag`-ed topics) in an executor as a
+// deployment runs it, with a source sending CLOSE at 0.1 s and OPEN at 2.5 s, and
+// `extra` (a stand-in peer, may be null); returns the statuses the sink collected.
+std::vector<Status> RunCloseThenOpen(std::unique_ptr<Component> plugin, const std::string& tag,
+                                     std::unique_ptr<Component> extra = nullptr) {
   Executor::Options o;
   o.process_name = "test";
   o.domain_id = TestDomain();
   o.run_for_s = 10.0;
   Executor ex(o);
-  auto plugin = Make();
-  plugin->mutable_parameters().Set("ideal_obstacle_rad", 1.5);
   plugin->mutable_parameters().Set("status_rate_hz", 100.0);
-  plugin->FindPort("command")->set_topic(UniqueTopic("cmd_gripper"));
-  plugin->FindPort("status")->set_topic(UniqueTopic("motor_status"));
+  plugin->FindPort("command")->set_topic(UniqueTopic("cmd_gripper" + tag));
+  plugin->FindPort("status")->set_topic(UniqueTopic("motor_status" + tag));
   auto src = std::make_unique<CommandSource>(
       std::vector<double>{0.1, 2.5},
       std::vector<int>{ssg_msgs_GRIPPER_CLOSE, ssg_msgs_GRIPPER_OPEN});
-  src->FindPort("out")->set_topic(UniqueTopic("cmd_gripper"));
+  src->FindPort("out")->set_topic(UniqueTopic("cmd_gripper" + tag));
   auto sink = std::make_unique<StatusSink>();
-  sink->FindPort("in")->set_topic(UniqueTopic("motor_status"));
+  sink->FindPort("in")->set_topic(UniqueTopic("motor_status" + tag));
   StatusSink* s = sink.get();
+  if (extra) ex.Add(std::move(extra), "peer", "test.peer");
   ex.Add(std::move(src), "source", "test.command_source");
   ex.Add(std::move(plugin), "gripper", "ssg.gripper.ssg");
   ex.Add(std::move(sink), "sink", "test.status_sink");
-  ASSERT_EQ(ex.Run(), 0);
+  EXPECT_EQ(ex.Run(), 0);
   for (const auto& st : ex.stats()) EXPECT_FALSE(st.failed) << st.name << ": " << st.failure;
+  return s->got;
+}
 
-  // The distinct states in the order they were published.
+// The distinct states in the order they were published.
+std::vector<ssg_msgs_GripperState> States(const std::vector<Status>& got) {
   std::vector<ssg_msgs_GripperState> seq;
-  for (const auto& st : s->got)
+  for (const auto& st : got)
     if (seq.empty() || seq.back() != st.state) seq.push_back(st.state);
-  const std::vector<ssg_msgs_GripperState> want = {
-      ssg_msgs_GRIPPER_FULL_EXTENDED, ssg_msgs_GRIPPER_FLEXING, ssg_msgs_GRIPPER_CONTACT,
-      ssg_msgs_GRIPPER_READY_TO_BE_EXTENDED, ssg_msgs_GRIPPER_FULL_EXTENDED};
-  EXPECT_EQ(seq, want);
+  return seq;
+}
+
+const std::vector<ssg_msgs_GripperState> kCloseOnObjectThenOpen = {
+    ssg_msgs_GRIPPER_FULL_EXTENDED, ssg_msgs_GRIPPER_FLEXING, ssg_msgs_GRIPPER_CONTACT,
+    ssg_msgs_GRIPPER_READY_TO_BE_EXTENDED, ssg_msgs_GRIPPER_FULL_EXTENDED};
+
+// Tests the plugin over DDS, in an executor as a deployment runs it: CLOSE on an object (ideal
+// backend with an obstacle), then OPEN. The status goes FULL_EXTENDED -> FLEXING -> CONTACT ->
+// READY_TO_BE_EXTENDED -> FULL_EXTENDED.
+TEST(SsgGripperPluginTest, ClosesOnAnObjectAndOpensOverDds) {
+  auto plugin = Make();
+  plugin->mutable_parameters().Set("ideal_obstacle_rad", 1.5);
+  const std::vector<Status> got = RunCloseThenOpen(std::move(plugin), "");
+  EXPECT_EQ(States(got), kCloseOnObjectThenOpen);
   double max_finger_nm = 0, max_scoop_rad = 0;
-  for (const auto& st : s->got) {
+  for (const auto& st : got) {
     max_finger_nm = std::max(max_finger_nm, st.finger_nm);
     max_scoop_rad = std::max(max_scoop_rad, st.scoop_rad);
     if (st.state == ssg_msgs_GRIPPER_CONTACT) EXPECT_GT(st.finger_nm, 1.4);
   }
   EXPECT_NEAR(max_finger_nm, 2.6, 0.06);  // closed on the maximum torque
   EXPECT_NEAR(max_scoop_rad, 2.5, 0.06);  // the scoop wound before the OPEN at 2.5 s
-  EXPECT_LT(s->got.back().finger_rad, 0.05);
+  ASSERT_FALSE(got.empty());
+  EXPECT_LT(got.back().finger_rad, 0.05);
 }
 
 // Servos on the bus: reads ServoCommand, runs an IdealServoBackend with an object at
 // 1.5 rad on the finger, publishes ServoStatus. Stands in for the simulator.
 class BusServos final : public Component {
  public:
-  BusServos() {
+  explicit BusServos(int* commands) : commands_(commands) {
     servos_.set_obstacle(Motor::kFinger, IdealServoBackend::Obstacle{1.5, 2.0});
     DeclareInput<ssg_msgs_ServoCommand>(
         "command", Qos::Reliable(10), [this](const ssg_msgs_ServoCommand& c, const SampleInfo&) {
-          ++commands;
+          ++*commands_;
           servos_.SetGoalPosition(Motor::kFinger, c.finger_goal_rad);
           servos_.SetTorqueLimit(Motor::kFinger, c.finger_torque_limit_nm);
           servos_.SetGoalPosition(Motor::kScoop, c.scoop_goal_rad);
@@ -188,9 +203,8 @@ class BusServos final : public Component {
       out_->Publish(s);
     });
   }
-  int commands = 0;
-
  private:
+  int* commands_;  // outlives the component (the executor destroys it)
   IdealServoBackend servos_;
   Output<ssg_msgs_ServoStatus>* out_;
   std::string frame_;
@@ -198,45 +212,19 @@ class BusServos final : public Component {
 
 // The `topics` backend: the same close-on-an-object sequence with the servos on the bus.
 TEST(SsgGripperPluginTest, TopicsBackendDrivesServosOnTheBus) {
-  Executor::Options o;
-  o.process_name = "test";
-  o.domain_id = TestDomain();
-  o.run_for_s = 10.0;
-  Executor ex(o);
   auto plugin = Make();
   plugin->mutable_parameters().Set("backend", std::string("topics"));
-  plugin->mutable_parameters().Set("status_rate_hz", 100.0);
-  plugin->FindPort("command")->set_topic(UniqueTopic("cmd_gripper_t"));
-  plugin->FindPort("status")->set_topic(UniqueTopic("motor_status_t"));
   plugin->FindPort("servo_command")->set_topic(UniqueTopic("servo_command_t"));
   plugin->FindPort("servo_status")->set_topic(UniqueTopic("servo_status_t"));
-  auto servos = std::make_unique<BusServos>();
+  int commands = 0;
+  auto servos = std::make_unique<BusServos>(&commands);
   servos->FindPort("command")->set_topic(UniqueTopic("servo_command_t"));
   servos->FindPort("status")->set_topic(UniqueTopic("servo_status_t"));
-  BusServos* bus = servos.get();
-  auto src = std::make_unique<CommandSource>(
-      std::vector<double>{0.1, 2.5},
-      std::vector<int>{ssg_msgs_GRIPPER_CLOSE, ssg_msgs_GRIPPER_OPEN});
-  src->FindPort("out")->set_topic(UniqueTopic("cmd_gripper_t"));
-  auto sink = std::make_unique<StatusSink>();
-  sink->FindPort("in")->set_topic(UniqueTopic("motor_status_t"));
-  StatusSink* s = sink.get();
-  ex.Add(std::move(servos), "servos", "test.bus_servos");
-  ex.Add(std::move(src), "source", "test.command_source");
-  ex.Add(std::move(plugin), "gripper", "ssg.gripper.ssg");
-  ex.Add(std::move(sink), "sink", "test.status_sink");
-  ASSERT_EQ(ex.Run(), 0);
-  for (const auto& st : ex.stats()) EXPECT_FALSE(st.failed) << st.name << ": " << st.failure;
-  std::vector<ssg_msgs_GripperState> seq;
-  for (const auto& st : s->got)
-    if (seq.empty() || seq.back() != st.state) seq.push_back(st.state);
-  const std::vector<ssg_msgs_GripperState> want = {
-      ssg_msgs_GRIPPER_FULL_EXTENDED, ssg_msgs_GRIPPER_FLEXING, ssg_msgs_GRIPPER_CONTACT,
-      ssg_msgs_GRIPPER_READY_TO_BE_EXTENDED, ssg_msgs_GRIPPER_FULL_EXTENDED};
-  EXPECT_EQ(seq, want);
-  EXPECT_GT(bus->commands, 100);  // one per control cycle
+  const std::vector<Status> got = RunCloseThenOpen(std::move(plugin), "_t", std::move(servos));
+  EXPECT_EQ(States(got), kCloseOnObjectThenOpen);
+  EXPECT_GT(commands, 100);  // one per control cycle
   double max_finger_nm = 0;
-  for (const auto& st : s->got) max_finger_nm = std::max(max_finger_nm, st.finger_nm);
+  for (const auto& st : got) max_finger_nm = std::max(max_finger_nm, st.finger_nm);
   EXPECT_NEAR(max_finger_nm, 2.6, 0.06);
 }
 
