@@ -19,7 +19,7 @@ processes:
           scene_file: data/scenes/one_object.yaml
           mode: lockstep
           control_rate_hz: 1000
-          camera_rate_hz: 2
+          camera_rate_hz: 0   # frames only on request: the task asks while it looks
           seed: 1
       - name: segmenter
         plugin: ssg.segmenter.tabletop
@@ -42,4 +42,4 @@ processes:
         remap: {command: gripper_command, status: gripper_status}
       - name: task
         plugin: ssg.task.scoop_grasp
-        parameters: {exit_when_done: true}
+        parameters: {exit_when_done: true, capture_period_s: 0.25}

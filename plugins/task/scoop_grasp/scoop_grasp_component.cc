@@ -83,8 +83,12 @@ ScoopGraspComponent::ScoopGraspComponent() {
   gripper_command_ = &DeclareOutput<ssg_msgs_GripperCommand>("gripper_command", Qos::Reliable(10));
   controller_command_ =
       &DeclareOutput<ssg_msgs_ControllerCommand>("controller_command", Qos::Reliable(10));
+  capture_ = &DeclareOutput<ssg_core_Blob>("capture", Qos::Reliable(10));
 
   DeclareDouble("rate_hz", 100.0, 1.0, 1000.0, "Hz", "rate of the state machine's timeouts");
+  DeclareDouble("capture_period_s", 0.0, 0.0, 10.0, "s",
+                "while detecting or verifying, ask for a depth frame on `capture` this often "
+                "(a camera that renders on request, as the simulator's); 0 = never ask");
   DeclareDouble("start_delay_s", 0.5, 0.0, 60.0, "s",
                 "time on the framework clock before the procedure starts (peers discover)");
   DeclareInt("max_attempts", d.max_attempts, 1, 100, "-", "attempts, the first included");
@@ -175,6 +179,7 @@ void ScoopGraspComponent::OnConfigure() {
   joint_names_.clear();
   for (const auto& j : model_->joints()) joint_names_.push_back(j.name);
   start_delay_s_ = ps.GetDouble("start_delay_s");
+  capture_period_s_ = ps.GetDouble("capture_period_s");
   DeclarePeriodic("task", ps.GetDouble("rate_hz"), [this] { Run(); });
 }
 
@@ -191,6 +196,14 @@ void ScoopGraspComponent::Run() {
     task_->Start(now);
   }
   for (const Action& a : task_->Step(now)) Apply(a);
+  const Stage stage = task_->stage();
+  if (capture_period_s_ > 0 && (stage == Stage::kDetecting || stage == Stage::kVerifying) &&
+      now >= next_capture_s_) {
+    ssg_core_Blob b{};
+    dds::Borrow(b.header.frame_id, frame_id_);
+    capture_->Publish(b);
+    next_capture_s_ = now + capture_period_s_;
+  }
   if (task_->outcome().finished && !reported_) {
     reported_ = true;
     PublishOutcome();

@@ -51,6 +51,9 @@ class ScoopGraspComponent final : public Component {
   Output<ssg_msgs_JointTrajectory>* arm_trajectory_ = nullptr;
   Output<ssg_msgs_GripperCommand>* gripper_command_ = nullptr;
   Output<ssg_msgs_ControllerCommand>* controller_command_ = nullptr;
+  Output<ssg_core_Blob>* capture_ = nullptr;
+  double capture_period_s_ = 0.0;
+  double next_capture_s_ = 0.0;
 
   std::unique_ptr<arm::RobotModel> model_;
   std::unique_ptr<ScoopGraspTask> task_;

@@ -342,9 +342,16 @@ void ScoopGraspTask::OnController(double now_s, ControllerEvent event, const std
       }
       break;
     case Stage::kRecovering:
-      if (event == ControllerEvent::kTrajectoryDone || event == ControllerEvent::kAborted) {
+      if (event == ControllerEvent::kTrajectoryDone) {
         stage_timeout_s_ = 0.0;  // the next recovery step (Step) sets its own
         ++recover_step_;
+      } else if (event == ControllerEvent::kAborted) {
+        // The arm did not get home: the next attempt would plan from where it is not.
+        Account(now_s);
+        stage_ = Stage::kFailed;
+        outcome_.finished = true;
+        outcome_.detail = last_failure_detail_ + "; then the way home failed (" + detail + ")";
+        EmitStatus(outcome_.detail);
       }
       break;
     default: break;

@@ -259,6 +259,27 @@ TEST(ScoopGraspTask, ScoopFailureRecoversByLiftingAndGoingHome) {
   EXPECT_EQ(h.task.attempt(), 2);
 }
 
+TEST(ScoopGraspTask, BlockedWayHomeEndsTheRunKeepingTheFirstReason) {
+  Params p = Base();
+  p.max_attempts = 3;
+  Harness h(p);
+  h.ToPlanning();
+  h.task.OnPlan(h.t, true, 1.0, "", "");
+  h.task.OnController(h.t, ControllerEvent::kTrajectoryDone, "");
+  arm::JointVector q = p.q_home_rad;
+  q(0) += 0.5;  // away from home: the recovery moves
+  h.task.OnJointState(h.t, q);
+  h.task.OnController(h.t, ControllerEvent::kGraspFailed, "object_not_found");
+  h.Collect();
+  ASSERT_EQ(h.task.stage(), Stage::kRecovering);
+  h.task.OnController(h.t, ControllerEvent::kAborted, "blocked: 0.37 rad from the end");
+  h.Collect();
+  EXPECT_EQ(h.task.stage(), Stage::kFailed);
+  EXPECT_EQ(h.task.outcome().failure, Failure::kObjectNotFound);
+  EXPECT_EQ(h.task.outcome().attempts, 1);
+  EXPECT_NE(h.task.outcome().detail.find("way home failed"), std::string::npos);
+}
+
 TEST(ScoopGraspTask, ObjectLeftOnTheTableIsLost) {
   Params p = Base();
   p.max_attempts = 1;
