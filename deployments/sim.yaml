@@ -21,12 +21,19 @@ processes:
           control_rate_hz: 1000
           camera_rate_hz: 0   # frames only on request: the task asks while it looks
           seed: 1
+          # A bevelled knife-edge scoop with its own friction, the change that gets it
+          # under boxes (docs/sim.md, "Getting under boxes").
+          scoop_bevel_length_m: 0.02
+          scoop_friction: 0.3
       - name: segmenter
         plugin: ssg.segmenter.tabletop
       - name: selector
         plugin: ssg.selector.thesis
       - name: planner
         plugin: ssg.planner.ompl
+        # 20 % of the joint speed limits: faster carries of a held object ended blocked
+        # (0.56 rad tracking error) in the simulation.
+        parameters: {velocity_scale: 0.2}
         remap: {configuration: plan_request, trajectory: planned_trajectory, status: planner_status}
       - name: controller
         plugin: ssg.controller.hybrid_force_velocity
@@ -38,8 +45,12 @@ processes:
         remap: {trajectory: arm_trajectory, command: controller_command, close_gripper: gripper_command}
       - name: gripper
         plugin: ssg.gripper.ssg
-        parameters: {backend: topics, finger_closed_rad: 6.0}
+        # Thresholds of Fig. 3.20 scaled to the simulated hand, whose fingers bend with far
+        # less tendon force than the TPU modules (0.16 N*m on a cube where the real hand
+        # reads above 1.4 N*m; docs/sim.md): contact at 0.5 N*m, closing at 0.8, up to 1.0.
+        parameters: {backend: topics, finger_closed_rad: 6.0, contact_torque_nm: 0.5,
+                     flexing_torque_limit_nm: 0.8, max_torque_nm: 1.0, torque_ramp_nm_per_s: 1.0}
         remap: {command: gripper_command, status: gripper_status}
       - name: task
         plugin: ssg.task.scoop_grasp
-        parameters: {exit_when_done: true, capture_period_s: 0.25}
+        parameters: {exit_when_done: true, capture_period_s: 0.25, held_torque_nm: 0.4}

@@ -390,6 +390,7 @@ TEST(MsgsJsonTest, ObjectStates) {
     objects[i].pose = MakePose();
     objects[i].linear_velocity_mps = {0.01 * (i + 1), 0.0, -0.02};
     objects[i].angular_velocity_radps = {0.0, 0.5, 0.0};
+    objects[i].touches_scoop = i == 1;
   }
   ObjectStates m{};
   m.header = MakeHeader();
@@ -405,6 +406,8 @@ TEST(MsgsJsonTest, ObjectStates) {
     ExpectPose(a[i].at("pose"));
     ExpectVector3(a[i].at("linear_velocity_mps"), 0.01 * (i + 1), 0.0, -0.02);
     ExpectVector3(a[i].at("angular_velocity_radps"), 0.0, 0.5, 0.0);
+    EXPECT_EQ(a[i].at("touches_scoop"), i == 1);
+    EXPECT_EQ(a[i].at("touches_table"), false);
   }
 }
 

@@ -207,7 +207,10 @@ Json ToJson(const ObjectState& o) {
   return Json{{"name", Str(o.name)},
               {"pose", ToJson(o.pose)},
               {"linear_velocity_mps", ToJson(o.linear_velocity_mps)},
-              {"angular_velocity_radps", ToJson(o.angular_velocity_radps)}};
+              {"angular_velocity_radps", ToJson(o.angular_velocity_radps)},
+              {"touches_scoop", o.touches_scoop},
+              {"touches_fingers", o.touches_fingers},
+              {"touches_table", o.touches_table}};
 }
 
 Json ToJson(const ObjectStates& m, bool) {

@@ -119,6 +119,11 @@ MujocoSim::MujocoSim() {
   DeclareParameter(ListParam("x_base_camera", sp::PoseToVector(sp::ThesisCameraPose()), 7, "m",
                              "camera pose in the base frame: x, y, z [m], qx, qy, qz, qw; "
                              "default: thesis calibration"));
+  DeclareDouble("scoop_bevel_length_m", 0.0, 0.0, 0.06, "m",
+                "bevel of the scoop's leading edge (docs/sim.md, Getting under boxes); 0 = square edge");
+  DeclareDouble("scoop_tip_thickness_m", 0.0, 0.0, 0.003, "m", "edge at the tip of the bevel");
+  DeclareDouble("scoop_friction", 0.0, 0.0, 2.0, "-",
+                "friction of the bevelled scoop against everything; 0 = the object's");
   DeclareString("frame_id", "camera_depth_optical_frame", {}, "frame of the cloud");
   DeclareString("base_frame_id", "base", {}, "frame of camera_pose and object_states");
   DeclareString("ft_frame_id", "ft_sensor", {}, "frame of the wrench");
@@ -264,6 +269,9 @@ void MujocoSim::ConfigureWorld() {
   }
   spec.seed = static_cast<uint64_t>(p.GetInt("seed"));
   spec.ft_noise_n = p.GetBool("noise") ? p.GetDouble("ft_noise_n") : 0.0;
+  spec.hand_physics.scoop_bevel_length_m = p.GetDouble("scoop_bevel_length_m");
+  spec.hand_physics.scoop_tip_thickness_m = p.GetDouble("scoop_tip_thickness_m");
+  spec.hand_physics.scoop_friction = p.GetDouble("scoop_friction");
   try {
     world_ = std::make_unique<World>(spec);
   } catch (const std::exception& e) {
@@ -443,6 +451,9 @@ void MujocoSim::PublishSensors(int64_t stamp_ns) {
       m.pose.orientation = {r.x(), r.y(), r.z(), r.w()};
       m.linear_velocity_mps = {o.v_base_mps.x(), o.v_base_mps.y(), o.v_base_mps.z()};
       m.angular_velocity_radps = {o.w_base_radps.x(), o.w_base_radps.y(), o.w_base_radps.z()};
+      m.touches_scoop = o.touches_scoop;
+      m.touches_fingers = o.touches_fingers;
+      m.touches_table = o.touches_table;
     }
     ssg_msgs_ObjectStates os{};
     os.header.stamp_ns = stamp_ns;

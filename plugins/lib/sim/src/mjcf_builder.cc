@@ -214,6 +214,28 @@ ObjectGeom GeomOf(const perception::ObjectSpec& o) {
   return g;
 }
 
+// The bevelled scoop as a convex mesh in the scoop body's frame: a prism across the
+// plate's width whose section is the plate, its top falling from the full thickness at
+// y = L - bevel to the tip's thickness at y = L, the underside flat.
+std::string ScoopBevelAsset(const hand::HandGeometry& g, const HandPhysics& p) {
+  if (!(p.scoop_bevel_length_m > 0)) return {};
+  const double L = g.scoop_length_m, y0 = L - p.scoop_bevel_length_m, t = p.scoop_thickness_m;
+  std::vector<Eigen::Vector2d> section = {{0.0, -t}, {0.0, 0.0}, {y0, 0.0}, {L, -t}};
+  if (p.scoop_tip_thickness_m > 0) section.push_back({L, -t + p.scoop_tip_thickness_m});
+  std::string vertices;
+  for (double x : {g.mid_plane_x_m - g.scoop_width_m / 2, g.mid_plane_x_m + g.scoop_width_m / 2})
+    for (const auto& yz : section) vertices += (vertices.empty() ? "" : "  ") + V({x, yz.x(), yz.y()});
+  return "  <asset>\n    <mesh name=\"" + std::string(names::kScoopBevel) + "\" vertex=\"" +
+         vertices + "\"/>\n  </asset>\n";
+}
+
+// The scoop's own friction for every pair it is in (priority above the objects'), or
+// nothing: the object's.
+std::string ScoopFrictionXml(const HandPhysics& p) {
+  if (!(p.scoop_friction > 0)) return {};
+  return " priority=\"2\" friction=\"" + F(p.scoop_friction) + " 0.005 0.0001\"";
+}
+
 // Text that may stand in an XML comment (no "--").
 std::string CommentText(std::string s) {
   for (size_t i = s.find("--"); i != std::string::npos; i = s.find("--", i)) s[i + 1] = '_';
@@ -242,7 +264,7 @@ HandMasses ComputeHandMasses(const hand::HandGeometry& g, const HandPhysics& p,
   HandMasses m;
   m.rigid_kg = p.rigid_density_kgpm3 * g.rigid_length_m * g.finger_width_m * g.rigid_height_m;
   m.flex_kg = p.flex_density_kgpm3 * g.flex_length_m * g.finger_width_m * g.flex_height_m;
-  m.scoop_kg = p.rigid_density_kgpm3 * g.scoop_width_m * g.scoop_length_m * p.scoop_thickness_m;
+  m.scoop_kg = ComputeScoopInertia(g, p).mass_kg;
   const double fingers = 2 * (g.rigid_modules * m.rigid_kg + (g.rigid_modules - 1) * m.flex_kg);
   m.wrist_kg = gripper_mass_kg - fingers - m.scoop_kg - 2 * kShaftMassKg;
   m.total_kg = gripper_mass_kg;
@@ -254,6 +276,38 @@ HandMasses ComputeHandMasses(const hand::HandGeometry& g, const HandPhysics& p,
     throw SimError(os.str());
   }
   return m;
+}
+
+ScoopInertia ComputeScoopInertia(const hand::HandGeometry& g, const HandPhysics& p) {
+  const double rho = p.rigid_density_kgpm3, w = g.scoop_width_m, L = g.scoop_length_m;
+  const double t = p.scoop_thickness_m, lb = p.scoop_bevel_length_m, e = p.scoop_tip_thickness_m;
+  const double x = g.mid_plane_x_m;
+  std::vector<Inertial> parts;
+  // The flat plate, top face at z = 0.
+  Inertial plate;
+  plate.mass = rho * w * (L - lb) * t;
+  plate.com = {x, (L - lb) / 2, -t / 2};
+  plate.I = BoxInertia(plate.mass, {w, L - lb, t});
+  parts.push_back(plate);
+  if (lb > 0) {
+    // The bevel: a slab as thick as the tip under a right-angled wedge that runs from
+    // the plate's top at y = L - lb down to the tip's top at y = L.
+    Inertial slab;
+    slab.mass = rho * w * lb * e;
+    slab.com = {x, L - lb / 2, -t + e / 2};
+    slab.I = BoxInertia(slab.mass, {w, lb, e});
+    parts.push_back(slab);
+    const double a = lb, b = t - e;  // legs along +y and +z from the right angle
+    Inertial wedge;
+    wedge.mass = rho * w * a * b / 2;
+    wedge.com = {x, L - lb + a / 3, -t + e + b / 3};
+    const double yy = a * a / 18, zz = b * b / 18, yz = -a * b / 36;  // about the centroid
+    wedge.I << wedge.mass * (yy + zz), 0, 0, 0, wedge.mass * (w * w / 12 + zz),
+        -wedge.mass * yz, 0, -wedge.mass * yz, wedge.mass * (w * w / 12 + yy);
+    parts.push_back(wedge);
+  }
+  const Inertial all = Merge(parts);
+  return {all.mass, all.com, all.I};
 }
 
 Eigen::Quaterniond FingerBaseRotation(double theta_rad) {
@@ -274,9 +328,11 @@ std::vector<double> FingerSpringRefs(const hand::HandGeometry& g, const HandPhys
 }
 
 double ScoopSpringRef(const hand::HandGeometry& g, const HandPhysics& p) {
-  const HandMasses m = ComputeHandMasses(g, p, 1e9);
-  // Positive rotation about x lifts the tip; gravity pulls it down with m g (L/2) cos psi.
-  const double tau = -m.scoop_kg * kGravity * (g.scoop_length_m / 2) * std::cos(p.scoop_rest_rad);
+  const ScoopInertia s = ComputeScoopInertia(g, p);
+  // Positive rotation about x lifts the tip; gravity pulls it down with m g times the
+  // CoM's horizontal distance from the hinge (y cos psi, the plate's own thickness left
+  // out as before: 0.2 mrad).
+  const double tau = -s.mass_kg * kGravity * s.com.y() * std::cos(p.scoop_rest_rad);
   return p.scoop_rest_rad - tau / p.scoop_hinge_stiffness_nm_per_rad;
 }
 
@@ -382,6 +438,14 @@ void ValidateSpec(const WorldSpec& spec, const arm::RobotModel& robot) {
           "world spec: hand_physics.tendon_offset_m must lie inside the phalanx (< " +
               F(spec.hand.rigid_height_m / 2) + " m)");
   RequirePositive("hand_physics.scoop_thickness_m", p.scoop_thickness_m, "m");
+  RequireNonNegative("hand_physics.scoop_bevel_length_m", p.scoop_bevel_length_m, "m");
+  RequireNonNegative("hand_physics.scoop_tip_thickness_m", p.scoop_tip_thickness_m, "m");
+  RequireNonNegative("hand_physics.scoop_friction", p.scoop_friction, "");
+  Require(p.scoop_bevel_length_m < spec.hand.scoop_length_m,
+          "world spec: hand_physics.scoop_bevel_length_m must be shorter than the scoop (" +
+              F(spec.hand.scoop_length_m) + " m)");
+  Require(p.scoop_tip_thickness_m < p.scoop_thickness_m,
+          "world spec: hand_physics.scoop_tip_thickness_m must be less than scoop_thickness_m");
   RequirePositive("hand_physics.scoop_hinge_stiffness_nm_per_rad",
                   p.scoop_hinge_stiffness_nm_per_rad, "N*m/rad");
   RequireNonNegative("hand_physics.scoop_hinge_damping_nms_per_rad",
@@ -460,9 +524,10 @@ std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
     << " 0.005 0.0001\"/>\n"
     << "    <joint solreflimit=\"0.002 1\" solimplimit=\"0.99 0.999 0.001\"/>\n"
     << "    <site size=\"0.002\" rgba=\"0.9 0.1 0.1 1\" group=\"4\"/>\n"
-    // Collision bits: 1 = the world (table, objects); arm 2, collides with the world
-    // only (the planner keeps the arm off itself); hand 4, collides with the world and
-    // with itself (fingers on the scoop, on each other).
+    // Collision bits: 1 = objects; 8 = the table, which takes every contact type but
+    // the bevelled scoop's (32, below); arm 2, collides with objects and table only (the
+    // planner keeps the arm off itself); hand 4, collides with the world and with itself
+    // (fingers on the scoop, on each other); 16 = the scoop's underside, table only.
     << "    <default class=\"arm\"><geom contype=\"2\" conaffinity=\"1\" "
        "rgba=\"0.93 0.45 0.1 1\"/></default>\n"
     << "    <default class=\"hand\"><geom contype=\"4\" conaffinity=\"5\" "
@@ -472,7 +537,7 @@ std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
     << "    <default class=\"object\"><geom contype=\"1\" conaffinity=\"1\" priority=\"1\"/>"
        "</default>\n"
     << "  </default>\n"
-    << "  <worldbody>\n"
+    << ScoopBevelAsset(g, hp) << "  <worldbody>\n"
     << "    <light name=\"top\" pos=\"0.6 0 2.5\" dir=\"0 0 -1\" directional=\"true\" "
        "castshadow=\"true\"/>\n";
 
@@ -485,8 +550,8 @@ std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
     << "pos=\"" << F(t.center_xy_m.x()) << " " << F(t.center_xy_m.y()) << " "
     << F(t.top_z_m - t.thickness_m / 2) << "\" size=\"" << F(t.size_xy_m.x() / 2) << " "
     << F(t.size_xy_m.y() / 2) << " " << F(t.thickness_m / 2) << "\" rgba=\"0.75 0.7 0.6 1\"/>\n";
-  x << "    <geom name=\"" << names::kTableTop << "\" type=\"plane\" contype=\"1\" "
-    << "conaffinity=\"1\" group=\"" << kCollisionOnlyGroup << "\" pos=\"" << F(t.center_xy_m.x())
+  x << "    <geom name=\"" << names::kTableTop << "\" type=\"plane\" contype=\"8\" "
+    << "conaffinity=\"23\" group=\"" << kCollisionOnlyGroup << "\" pos=\"" << F(t.center_xy_m.x())
     << " " << F(t.center_xy_m.y()) << " " << F(t.top_z_m) << "\" size=\"" << F(t.size_xy_m.x() / 2)
     << " " << F(t.size_xy_m.y() / 2) << " 0.01\"/>\n";
 
@@ -564,10 +629,8 @@ std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
       moment += finger_kg * hand_model.FingerBase(side) + Eigen::Vector3d(0, y_moment, 0);
     }
     const double psi = hp.scoop_rest_rad;
-    const double half_l = g.scoop_length_m / 2, half_t = hp.scoop_thickness_m / 2;
-    moment += masses.scoop_kg * Eigen::Vector3d(g.mid_plane_x_m,
-                                                half_l * std::cos(psi) + half_t * std::sin(psi),
-                                                half_l * std::sin(psi) - half_t * std::cos(psi));
+    const ScoopInertia scoop = ComputeScoopInertia(g, hp);
+    moment += scoop.mass_kg * (Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitX()) * scoop.com);
     moment += kShaftMassKg * Eigen::Vector3d(g.mid_plane_x_m, kShaftY, g.finger_base_z_m);
     moment += kShaftMassKg * Eigen::Vector3d(g.mid_plane_x_m, kShaftY, kScoopGuideZ);
     Inertial w;
@@ -628,10 +691,31 @@ std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
     << "\" springref=\"" << F(ScoopSpringRef(g, hp)) << "\" damping=\""
     << F(hp.scoop_hinge_damping_nms_per_rad) << "\" armature=\"1e-5\" range=\""
     << F(hp.scoop_hinge_min_rad) << " " << F(hp.scoop_hinge_max_rad) << "\"/>\n";
+  {
+    const ScoopInertia scoop = ComputeScoopInertia(g, hp);
+    Inertial in;
+    in.mass = scoop.mass_kg;
+    in.com = scoop.com;
+    in.I = scoop.I_com;
+    x << indent << "    " << InertialXml(in) << "\n";
+  }
+  // With a bevel the scoop is two geoms of one shape: the plate's box touches the table
+  // only (box-plane: exact, as without a bevel), the bevelled plate, one convex mesh
+  // without internal edges, touches objects and fingers (a plate box and a separate
+  // wedge would meet in an edge that catches an object's bottom edge riding up).
+  const bool bevel = hp.scoop_bevel_length_m > 0;
   x << indent << "    <geom class=\"hand\" name=\"scoop_plate\" type=\"box\" size=\""
     << V({g.scoop_width_m / 2, g.scoop_length_m / 2, hp.scoop_thickness_m / 2}) << "\" pos=\""
-    << V({mid, g.scoop_length_m / 2, -hp.scoop_thickness_m / 2}) << "\" mass=\""
-    << F(masses.scoop_kg) << "\" rgba=\"0.35 0.35 0.4 1\"/>\n";
+    << V({mid, g.scoop_length_m / 2, -hp.scoop_thickness_m / 2})
+    << (bevel ? "\" contype=\"16\" conaffinity=\"0\" group=\"" +
+                    std::to_string(kCollisionOnlyGroup)
+              : std::string())
+    << "\" rgba=\"0.35 0.35 0.4 1\"/>\n";
+  if (bevel) {
+    x << indent << "    <geom class=\"hand\" name=\"" << names::kScoopBevel
+      << "\" type=\"mesh\" mesh=\"" << names::kScoopBevel << "\" contype=\"32\""
+      << ScoopFrictionXml(hp) << " rgba=\"0.35 0.35 0.4 1\"/>\n";
+  }
   x << indent << "    <site name=\"scoop_anchor\" pos=\"" << V({mid, g.scoop_length_m / 2, 0})
     << "\"/>\n";
   x << indent << "  </body>\n";

@@ -23,6 +23,7 @@ inline constexpr const char* kFtSite = "ft_sensor";
 inline constexpr const char* kFtForce = "ft_force";
 inline constexpr const char* kFtTorque = "ft_torque";
 inline constexpr const char* kScoop = "scoop";
+inline constexpr const char* kScoopBevel = "scoop_bevel";  // the mesh and its geom
 inline constexpr const char* kScoopHinge = "scoop_hinge";
 inline constexpr const char* kScoopHeave = "scoop_heave";  // the flexure's give along {H} z
 inline constexpr const char* kFingerTendon = "finger_tendon";
@@ -66,6 +67,15 @@ struct HandMasses {
 };
 HandMasses ComputeHandMasses(const hand::HandGeometry& g, const HandPhysics& p,
                              double gripper_mass_kg);
+
+/// Mass properties of the scoop (the plate and its bevelled edge, rigid density) in the
+/// scoop body's frame ({H} at the hinge angle 0).
+struct ScoopInertia {
+  double mass_kg = 0;
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d I_com = Eigen::Matrix3d::Zero();
+};
+ScoopInertia ComputeScoopInertia(const hand::HandGeometry& g, const HandPhysics& p);
 
 /// Rotation of a finger's dovetail body in {H} at dovetail angle theta: about the
 /// dovetail axis -y, so that the body's -z is HandModel::BendDirection(theta).

@@ -450,6 +450,22 @@ std::vector<ObjectState> World::Objects() const {
     s.v_base_mps = Eigen::Vector3d(vel[3], vel[4], vel[5]);
     out.push_back(s);
   }
+  // Contacts: which hand parts (or the table) each object touches.
+  const int scoop = mj_name2id(w.m, mjOBJ_BODY, internal::names::kScoop);
+  for (int c = 0; c < w.d->ncon; ++c) {
+    const mjContact& k = w.d->contact[c];
+    const int b1 = w.m->geom_bodyid[k.geom1], b2 = w.m->geom_bodyid[k.geom2];
+    for (size_t i = 0; i < w.object_body.size(); ++i) {
+      const int ob = w.object_body[i];
+      if (b1 != ob && b2 != ob) continue;
+      const int other = b1 == ob ? b2 : b1;
+      const char* name = mj_id2name(w.m, mjOBJ_BODY, other);
+      const std::string n = name != nullptr ? name : "";
+      if (other == scoop) out[i].touches_scoop = true;
+      if (n.rfind("finger_", 0) == 0) out[i].touches_fingers = true;
+      if (other == 0) out[i].touches_table = true;  // the table's plane is on the world body
+    }
+  }
   return out;
 }
 

@@ -1,4 +1,4 @@
-foreach(t world physics closure_tracking)
+foreach(t world physics closure_tracking scoop_under_box)
   add_executable(sim_${t}_test ${t}_test.cc)
   # The tests read MuJoCo's state through World::raw_model()/raw_data().
   target_link_libraries(sim_${t}_test PRIVATE ssg::sim mujoco::mujoco GTest::gtest_main)

@@ -61,6 +61,7 @@ struct Evaluation {
   Eigen::Vector3d object_initial = Eigen::Vector3d::Constant(NAN);
   Eigen::Vector3d object_final = Eigen::Vector3d::Constant(NAN);
   Eigen::Quaterniond object_q = Eigen::Quaterniond::Identity();
+  bool touches_scoop = false, touches_fingers = false, touches_table = false;  // at the end
   std::optional<ssg::arm::JointVector> q;
   int64_t sim_time_ns = 0;
   double max_finger_load_nm = 0;  ///< over the whole run
@@ -115,6 +116,9 @@ class Evaluator final : public ssg::Component {
               std::max(out_->object_max_lift_m, pos.z() - out_->object_initial.z());
           out_->object_q = Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y,
                                               p.orientation.z);
+          out_->touches_scoop = m.objects._buffer[0].touches_scoop;
+          out_->touches_fingers = m.objects._buffer[0].touches_fingers;
+          out_->touches_table = m.objects._buffer[0].touches_table;
         });
     DeclareInput<ssg_msgs_GripperMotorStatus>(
         "gripper_status", ssg::Qos::Reliable(10),
@@ -151,8 +155,9 @@ std::string Num(double v) {
   return b;
 }
 
-/// The scoop was used if the object rests on it: its lowest point (along {H} z) within
-/// a few millimetres of the scoop plate and its centre above the plate's footprint.
+/// Geometry only, a diagnostic: the object's lowest point (along {H} z) above the
+/// unwound scoop plate, and whether its centre is over the plate's footprint. The scoop
+/// rate uses the simulator's contacts instead (the wound scoop is not at {H} z = 0).
 bool OnScoop(const ssg::arm::RobotModel& model, const ssg::arm::JointVector& q,
              const sp::ObjectSpec& spec, const Evaluation& e, double* gap_m) {
   const ssg::hand::HandGeometry g;
@@ -259,7 +264,10 @@ int Run(const Args& a) {
   Eigen::Vector3d object_in_hand = Eigen::Vector3d::Constant(NAN);
   if (e.have_object && e.q) {
     const auto model = ssg::arm::RobotModel::LoadDefault();
-    scoop = e.success && OnScoop(model, *e.q, spec, e, &gap_m);
+    OnScoop(model, *e.q, spec, e, &gap_m);
+    // Thesis eq. 4.2.1: the scoop was used if the held object rests on it at the end,
+    // i.e. touches the scoop plate (the simulator's contacts).
+    scoop = e.success && e.touches_scoop;
     object_in_hand = model.CalcHandPose(*e.q).inverse() * e.object_final;
   }
   if (!e.have_outcome) {
@@ -290,6 +298,9 @@ int Run(const Args& a) {
                                                   object_in_hand.z()})
                                 : nlohmann::json(nullptr);
     j["object_max_lift_m"] = e.object_max_lift_m;
+    j["object_touches"] = {{"scoop", e.touches_scoop},
+                           {"fingers", e.touches_fingers},
+                           {"table", e.touches_table}};
     j["max_finger_load_nm"] = e.max_finger_load_nm;
     nlohmann::json ends = nlohmann::json::array();
     for (const auto& [p, d] : e.at_grasp_end) {

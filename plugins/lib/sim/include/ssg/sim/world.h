@@ -71,6 +71,19 @@ struct HandPhysics {
   /// [m] tendon below the phalanx axis, on the bending side (the moment arm at rest).
   double tendon_offset_m = 0.0055;
   double scoop_thickness_m = 0.003;  ///< [m] the printed plate
+  /// [m] the scoop's leading edge is bevelled over this length (its last part, from the
+  /// plate's full thickness down to scoop_tip_thickness_m, the underside flush with the
+  /// plate's): the thin edge gets under an object's bottom edge instead of meeting its
+  /// face (docs/sim.md, "Getting under boxes"; 0.020 there). 0: a square 3 mm edge, the
+  /// default until the grasp tests pass with the bevel (docs/sim.md).
+  double scoop_bevel_length_m = 0.0;
+  /// [m] the edge at the tip of the bevel. 0, a knife edge: a 0.3 mm edge, higher than
+  /// the contacts' 0.05 mm sink, meets a rigid box's sharp bottom edge face on.
+  double scoop_tip_thickness_m = 0.0;
+  /// Sliding friction of the bevelled scoop against everything it touches (objects
+  /// included: its priority is above theirs; 0.3 in "Getting under boxes"); 0: the
+  /// object's, as the other hand parts.
+  double scoop_friction = 0.0;
   /// [N*m/rad] passive flexible hinge: soft enough that 1 N levels the scoop with the
   /// hand pitched a few degrees (the notes' 0.5 leaves it on its tip edge; docs/sim.md).
   double scoop_hinge_stiffness_nm_per_rad = 0.25;
@@ -151,6 +164,12 @@ struct ObjectState {
   Eigen::Isometry3d X_base_object = Eigen::Isometry3d::Identity();  ///< box centre, {base}
   Eigen::Vector3d v_base_mps = Eigen::Vector3d::Zero();
   Eigen::Vector3d w_base_radps = Eigen::Vector3d::Zero();
+  /// What it touches now (MuJoCo's active contacts): the scoop plate (or its bevel),
+  /// any finger phalanx, the table. "The scoop was used" (thesis eq. 4.2.1) is
+  /// touches_scoop at the end of a successful grasp.
+  bool touches_scoop = false;
+  bool touches_fingers = false;
+  bool touches_table = false;
 };
 
 /// The cell in MuJoCo: the iiwa 7 R800 with a 6-axis F/T sensor at the flange, the
