@@ -2,7 +2,7 @@
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: run test build deps configure bench clean
+.PHONY: run demo test build deps configure bench clean
 
 deps:
 	@bash scripts/setup-deps.sh
@@ -13,7 +13,14 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
+# The main job: one scoop-grasp trial in simulation (deployments/sim.yaml through
+# `ssg grasp`): every stage's progress, then the result and the time of each stage.
 run: build
+	@$(BUILD_DIR)/bin/ssg grasp --objects data/objects/thesis.yaml --object cbox \
+	  --x 0.6 --y 0.0 --yaw 0.6
+
+# The perception demo of the first issues: simulated Kinect -> segmenter -> logger.
+demo: build
 	@$(BUILD_DIR)/bin/ssg run deployments/perception_demo.yaml
 
 test: build
