@@ -41,7 +41,17 @@ processes:
         # (29 deg, Table 3.3 says 15) asks for alpha = 0.92 rad, and tilting that far
         # about the scoop hinge drives the palm into the table (26.8 N, force-limit abort,
         # measured). docs/sim.md, "End to end".
-        parameters: {tilt_gain: 0, force_limit_n: 40}
+        # Object contact at a 0.15 N rise of the force against the slide (default 0.6): a
+        # pushed object resists with its sliding friction, 0.31 N for the 63 g box at
+        # mu 0.5 (red_box 0.30 N, the apple 0.35 N), which the default never saw (the box
+        # was pushed 24 cm, object_not_found); the baseline-tracked friction of the free
+        # slide varies far less than 0.15 N, and the 300 g cube is still met after 31 mm.
+        # Force limit 60 N: when the fingers close on an object on the plate they squeeze
+        # it against the table through the plate, a transient the force loop relieves in
+        # ~0.1 s by raising the hand: 23 N on the cube, 34-41 N on the lying water bottle
+        # (which aborted at 40 N, then succeeded with the limit out of the way). It is the
+        # grip, not a collision; collisions on the way home were seen at 59 N and more.
+        parameters: {tilt_gain: 0, force_limit_n: 60, object_force_n: 0.15}
         remap: {trajectory: arm_trajectory, command: controller_command, close_gripper: gripper_command}
       - name: gripper
         plugin: ssg.gripper.ssg

@@ -293,6 +293,13 @@ void ScoopGraspComponent::Apply(const Action& a) {
     case Action::Kind::kStartGrasp: {
       if (!chosen_) break;
       auto m = config_msg(*chosen_);
+      if (!planned_.empty()) {
+        // The pre-grasp may be on the object's other side (the planner's fallback).
+        const Eigen::Vector3d axis = ApproachAxisAtPreGrasp(
+            *model_, planned_.back().q,
+            Eigen::Vector3d(m.approach_axis.x, m.approach_axis.y, m.approach_axis.z));
+        m.approach_axis = ssg_msgs_Vector3{axis.x(), axis.y(), axis.z()};
+      }
       m.header.stamp_ns = NowNs();
       awaited_stamp_ns_ = m.header.stamp_ns;
       awaiting_ = Awaiting::kGrasp;

@@ -60,6 +60,15 @@ Failure ParseFailure(const std::string& word, Failure fallback) {
   return fallback;
 }
 
+Eigen::Vector3d ApproachAxisAtPreGrasp(const arm::RobotModel& model,
+                                       const arm::JointVector& q_pre_grasp_rad,
+                                       const Eigen::Vector3d& approach_axis) {
+  const Eigen::Vector3d y_hand = model.CalcHandPose(q_pre_grasp_rad).linear().col(1);
+  const Eigen::Vector2d y_table = y_hand.head<2>();
+  return y_table.dot(approach_axis.head<2>()) < 0 ? Eigen::Vector3d(-approach_axis)
+                                                  : approach_axis;
+}
+
 namespace {
 
 void RequirePositive(double v, const char* name) {

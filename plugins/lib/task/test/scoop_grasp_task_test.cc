@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "ssg/arm/inverse_kinematics.h"
+#include "ssg/arm/pre_grasp.h"
 
 namespace ssg::task {
 namespace {
@@ -421,6 +422,40 @@ TEST(ScoopGraspTask, FailureWordsRoundTrip) {
     EXPECT_EQ(ParseFailure(ToString(f), Failure::kNone), f);
   }
   EXPECT_EQ(ParseFailure("bad_request", Failure::kPlanningFailed), Failure::kPlanningFailed);
+}
+
+// Tests that the grasp goal follows the side the planner reached: the selector's
+// approach axis at a primary-side pre-grasp, its reverse at an opposite-side one (the
+// controller refused the selector's axis there as 180 deg from the hand's).
+TEST(ScoopGraspTask, ApproachAxisFollowsThePreGraspSide) {
+  struct Case {
+    arm::ApproachSide side;
+    arm::ApproachAxis axis;
+    Eigen::Vector3d centre, size;
+    double yaw;
+  };
+  // The sides the planner takes in `ssg grasp`: cbox at (0.6, 0, yaw 0.6) with C1 from
+  // its -x side; red_box at (0.7, 0, yaw 0.4) with C3 from its +y side (the primary
+  // wrist is beyond reach).
+  const Case cases[] = {
+      {arm::ApproachSide::kPrimary, arm::ApproachAxis::kObjectX, {0.6, 0.0, 0.0085},
+       {0.065, 0.065, 0.057}, 0.6},
+      {arm::ApproachSide::kOpposite, arm::ApproachAxis::kObjectY, {0.7, 0.0, 0.0595},
+       {0.057, 0.126, 0.159}, 0.4}};
+  for (const Case& c : cases) {
+    arm::ObjectBox box;
+    box.X_base_object.translation() = c.centre;
+    box.X_base_object.linear() = Eigen::AngleAxisd(c.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    box.size_m = c.size;
+    const Eigen::Vector3d axis =
+        box.X_base_object.linear().col(c.axis == arm::ApproachAxis::kObjectX ? 0 : 1);
+    const auto r = arm::SolvePreGrasp(Model(), c.axis, box, nullptr);
+    ASSERT_TRUE(r.success) << r.detail;
+    ASSERT_EQ(r.side, c.side) << r.detail;
+    const double sign = c.side == arm::ApproachSide::kPrimary ? 1.0 : -1.0;
+    const Eigen::Vector3d got = ApproachAxisAtPreGrasp(Model(), r.q, axis);
+    EXPECT_LT((got - sign * axis).norm(), 1e-12) << arm::ToString(c.side);
+  }
 }
 
 }  // namespace

@@ -158,6 +158,17 @@ struct Outcome {
   double perception_s = 0, selection_s = 0, planning_s = 0, execution_s = 0;
 };
 
+/// The direction the scoop slides along from the planned pre-grasp `q_pre_grasp_rad`:
+/// the selector's `approach_axis`, or its reverse when the planner took the thesis's
+/// fallback (section 3.3.2: the pre-grasp on the object's opposite side, the hand turned
+/// by pi about the table normal, `ssg::arm::ApproachSide::kOpposite`), i.e. whichever of
+/// the two is nearer to the hand's {H} y there, in the table plane (normal {base} z).
+/// The selector sees only the object; which side the arm reaches is the planner's
+/// choice, so the grasp goal must follow the plan.
+Eigen::Vector3d ApproachAxisAtPreGrasp(const arm::RobotModel& model,
+                                       const arm::JointVector& q_pre_grasp_rad,
+                                       const Eigen::Vector3d& approach_axis);
+
 /// The scoop grasp of one object as an explicit state machine, with no transport in
 /// it: events in (On*), actions out (Step). Time is the framework clock in seconds,
 /// passed to every call; Step() also runs the timeouts. Used by the plugin
