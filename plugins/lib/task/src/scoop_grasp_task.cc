@@ -193,6 +193,25 @@ void ScoopGraspTask::Fail(double now_s, Failure failure, const std::string& deta
   Emit(Action::Kind::kOpenGripper);
 }
 
+void ScoopGraspTask::GiveUp(double now_s, const std::string& detail) {
+  Account(now_s);
+  stage_ = Stage::kFailed;
+  outcome_.finished = true;
+  outcome_.detail = detail;
+  EmitStatus(detail);
+}
+
+void ScoopGraspTask::FollowMove(double now_s, std::vector<arm::TrajectoryPoint> move) {
+  // The stage's clock restarts with each move: its timeout is the move's duration plus
+  // the margin.
+  stage_start_s_ = now_s;
+  stage_timeout_s_ = move.back().time_s + params_.motion_timeout_margin_s;
+  Action a;
+  a.kind = Action::Kind::kFollowTrajectory;
+  a.trajectory = std::move(move);
+  pending_.push_back(std::move(a));
+}
+
 void ScoopGraspTask::OnJointState(double /*now_s*/, const arm::JointVector& q) {
   if (q.allFinite()) q_ = q;
 }
@@ -319,12 +338,7 @@ void ScoopGraspTask::OnController(double now_s, ControllerEvent event, const std
             Fail(now_s, Failure::kNoIk, "no joint motion pitching the scoop down at the pre-grasp");
             break;
           }
-          stage_start_s_ = now_s;
-          stage_timeout_s_ = pitch.back().time_s + params_.motion_timeout_margin_s;
-          Action a;
-          a.kind = Action::Kind::kFollowTrajectory;
-          a.trajectory = std::move(pitch);
-          pending_.push_back(std::move(a));
+          FollowMove(now_s, std::move(pitch));
           break;
         }
         Enter(now_s, Stage::kScooping, "descend, slide and close (" + config_name_ + ")");
@@ -356,11 +370,7 @@ void ScoopGraspTask::OnController(double now_s, ControllerEvent event, const std
         ++recover_step_;
       } else if (event == ControllerEvent::kAborted) {
         // The arm did not get home: the next attempt would plan from where it is not.
-        Account(now_s);
-        stage_ = Stage::kFailed;
-        outcome_.finished = true;
-        outcome_.detail = last_failure_detail_ + "; then the way home failed (" + detail + ")";
-        EmitStatus(outcome_.detail);
+        GiveUp(now_s, last_failure_detail_ + "; then the way home failed (" + detail + ")");
       }
       break;
     default: break;
@@ -493,11 +503,7 @@ std::vector<Action> ScoopGraspTask::Step(double now_s) {
           break;
         }
         Enter(now_s, Stage::kLifting, "lifting");
-        stage_timeout_s_ = lift.back().time_s + params_.motion_timeout_margin_s;
-        Action a;
-        a.kind = Action::Kind::kFollowTrajectory;
-        a.trajectory = std::move(lift);
-        pending_.push_back(std::move(a));
+        FollowMove(now_s, std::move(lift));
       } else if (gripper_ == GripperPhase::kFault) {
         Fail(now_s, Failure::kControllerAbort, "gripper fault");
       } else if (timed_out) {
@@ -508,11 +514,7 @@ std::vector<Action> ScoopGraspTask::Step(double now_s) {
     case Stage::kRecovering: {
       // Step 0: lift if the hand is low; step 1: joint move home; step 2: done.
       if (stage_timeout_s_ > 0 && timed_out) {
-        Account(now_s);
-        stage_ = Stage::kFailed;
-        outcome_.finished = true;
-        outcome_.detail = last_failure_detail_ + " (recovery motion timed out)";
-        EmitStatus(outcome_.detail);
+        GiveUp(now_s, last_failure_detail_ + " (recovery motion timed out)");
         break;
       }
       if (stage_timeout_s_ > 0) break;  // a recovery motion is running
@@ -536,20 +538,11 @@ std::vector<Action> ScoopGraspTask::Step(double now_s) {
           Enter(now_s, Stage::kDetecting,
                 "attempt " + std::to_string(attempt_) + ": looking for objects");
         } else {
-          Account(now_s);
-          stage_ = Stage::kFailed;
-          outcome_.finished = true;
-          outcome_.detail = last_failure_detail_;
-          EmitStatus(outcome_.detail);
+          GiveUp(now_s, last_failure_detail_);
         }
         break;
       }
-      stage_start_s_ = now_s;
-      stage_timeout_s_ = move.back().time_s + params_.motion_timeout_margin_s;
-      Action a;
-      a.kind = Action::Kind::kFollowTrajectory;
-      a.trajectory = std::move(move);
-      pending_.push_back(std::move(a));
+      FollowMove(now_s, std::move(move));
       break;
     }
     case Stage::kApproaching:

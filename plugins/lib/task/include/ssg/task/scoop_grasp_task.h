@@ -207,6 +207,10 @@ class ScoopGraspTask {
  private:
   void Enter(double now_s, Stage stage, const std::string& detail);
   void Fail(double now_s, Failure failure, const std::string& detail);
+  /// Ends the run as failed (no more attempts), keeping the failure already recorded.
+  void GiveUp(double now_s, const std::string& detail);
+  /// Sends `move` (not empty) to the controller and times it.
+  void FollowMove(double now_s, std::vector<arm::TrajectoryPoint> move);
   void Emit(Action::Kind kind);
   void EmitStatus(const std::string& detail);
   /// Joint trajectory from the current q moving {H} straight up by `height_m`.
