@@ -142,6 +142,19 @@ void Component::DeclareString(const std::string& name, const std::string& def,
   params_.Declare(std::move(s));
 }
 
+void Component::DeclareDoubleList(const std::string& name, std::vector<double> def,
+                                  std::optional<size_t> size, const std::string& unit,
+                                  const std::string& description) {
+  ParamSpec s;
+  s.name = name;
+  s.type = ParamType::kDoubleList;
+  s.default_value = std::move(def);
+  s.list_size = size;
+  s.unit = unit;
+  s.description = description;
+  params_.Declare(std::move(s));
+}
+
 void Component::DeclarePeriodic(const std::string& name, double rate_hz,
                                 std::function<void()> fn) {
   if (!(rate_hz > 0.0) || rate_hz > 100000.0) {

@@ -11,20 +11,6 @@ namespace ssg::segmenter {
 
 namespace sp = ssg::perception;
 
-namespace {
-ParamSpec ListParam(const std::string& name, std::vector<double> def, std::optional<size_t> size,
-                    const std::string& unit, const std::string& description) {
-  ParamSpec s;
-  s.name = name;
-  s.type = ParamType::kDoubleList;
-  s.default_value = std::move(def);
-  s.list_size = size;
-  s.unit = unit;
-  s.description = description;
-  return s;
-}
-}  // namespace
-
 TabletopSegmenterComponent::TabletopSegmenterComponent() {
   out_ = &DeclareOutput<ssg_msgs_DetectedObjects>("objects", Qos::Reliable(10));
   DeclareInput<ssg_msgs_PointCloud>(
@@ -43,9 +29,9 @@ TabletopSegmenterComponent::TabletopSegmenterComponent() {
       "joint_states", Qos::Sensor(),
       [this](const ssg_msgs_JointState& m, const SampleInfo& info) { OnJointState(m, info); });
   const sp::TabletopSegmenterParams d;
-  DeclareParameter(ListParam("x_base_camera", sp::PoseToVector(sp::ThesisCameraPose()), 7, "m",
-                             "camera pose in the base frame until camera_pose arrives: x, y, z "
-                             "[m], qx, qy, qz, qw; default: thesis calibration"));
+  DeclareDoubleList("x_base_camera", sp::PoseToVector(sp::ThesisCameraPose()), 7, "m",
+                    "camera pose in the base frame until camera_pose arrives: x, y, z "
+                    "[m], qx, qy, qz, qw; default: thesis calibration");
   DeclareString("base_frame_id", "base", {}, "frame of the published boxes");
   DeclareDouble("plane_threshold_m", d.plane_threshold_m, 0.001, 0.1, "m",
                 "RANSAC inlier distance");
@@ -65,12 +51,12 @@ TabletopSegmenterComponent::TabletopSegmenterComponent() {
   DeclareBool("keep_border_clusters", d.keep_border_clusters,
               "also box clusters cut by the image border");
   DeclareDouble("self_filter_padding_m", 0.01, 0.0, 0.2, "m", "inflation of the robot shapes");
-  DeclareParameter(ListParam("self_filter_capsules", {}, std::nullopt, "m",
-                             "robot capsules in the base frame, 7 numbers each: ax, ay, az, bx, "
-                             "by, bz, radius"));
-  DeclareParameter(ListParam("self_filter_boxes", {}, std::nullopt, "m",
-                             "robot boxes in the base frame, 10 numbers each: x, y, z, qx, qy, "
-                             "qz, qw, half sides hx, hy, hz"));
+  DeclareDoubleList("self_filter_capsules", {}, std::nullopt, "m",
+                    "robot capsules in the base frame, 7 numbers each: ax, ay, az, bx, "
+                    "by, bz, radius");
+  DeclareDoubleList("self_filter_boxes", {}, std::nullopt, "m",
+                    "robot boxes in the base frame, 10 numbers each: x, y, z, qx, qy, "
+                    "qz, qw, half sides hx, hy, hz");
   DeclareDouble("joint_state_timeout_s", 0.2, 0.001, 10.0, "s",
                 "a joint state farther than this from a cloud's stamp is stale: the static "
                 "self-filter shapes are used instead");

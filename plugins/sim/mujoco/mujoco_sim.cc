@@ -28,18 +28,6 @@ constexpr int64_t kWallClockFloorNs = 100'000'000'000'000'000;  // 1973
 // [ns] simulated time of the first clock of the start barrier (step 0).
 constexpr int64_t kStartClockNs = 1;
 
-ParamSpec ListParam(const std::string& name, std::vector<double> def, size_t size,
-                    const std::string& unit, const std::string& description) {
-  ParamSpec s;
-  s.name = name;
-  s.type = ParamType::kDoubleList;
-  s.default_value = std::move(def);
-  s.list_size = size;
-  s.unit = unit;
-  s.description = description;
-  return s;
-}
-
 // A sequence with a length but no buffer is malformed: treat it as empty.
 template <typename Seq>
 uint32_t Length(const Seq& s) {
@@ -85,11 +73,11 @@ MujocoSim::MujocoSim() {
                 "in the default separated layout");
   DeclareString("fingers", "C1", {"C1", "C2", "C3", "custom"},
                 "finger configuration at start (thesis section 3.1); custom = finger_angles_rad");
-  DeclareParameter(ListParam("finger_angles_rad", {0.0, 0.0}, 2, "rad",
-                             "dovetail angles theta_left, theta_right when fingers is custom"));
-  DeclareParameter(ListParam("q_initial_rad", {0.0, 0.0, 0.0, -1.69, 0.0, 1.46, 0.76}, 7, "rad",
-                             "arm joint positions at start, held until a joint_command; "
-                             "default q_home (docs/arm.md)"));
+  DeclareDoubleList("finger_angles_rad", {0.0, 0.0}, 2, "rad",
+                    "dovetail angles theta_left, theta_right when fingers is custom");
+  DeclareDoubleList("q_initial_rad", {0.0, 0.0, 0.0, -1.69, 0.0, 1.46, 0.76}, 7, "rad",
+                    "arm joint positions at start, held until a joint_command; "
+                    "default q_home (docs/arm.md)");
   DeclareInt("seed", 1, 0, std::nullopt, "",
              "seeds the sensor noise: the same seed gives the same run in lock-step");
   DeclareString("mode", "lockstep", {"lockstep", "realtime"},
@@ -105,7 +93,8 @@ MujocoSim::MujocoSim() {
                 "closed-form shape (~5x faster), mujoco = mj_ray per pixel");
   DeclareDouble("ground_truth_rate_hz", 100.0, 0.0, 10000.0, "Hz",
                 "object_states per simulated second; 0 = none");
-  DeclareBool("noise", true, "time-of-flight noise on the depth frames and ft_noise_n on the wrench");
+  DeclareBool("noise", true,
+              "time-of-flight noise on the depth frames and ft_noise_n on the wrench");
   DeclareDouble("ft_noise_n", 0.02, 0.0, 10.0, "N",
                 "standard deviation of the wrist sensor's force noise (torque: x 0.01 m) when "
                 "noise is on");
@@ -116,11 +105,12 @@ MujocoSim::MujocoSim() {
   DeclareDouble("fy", k.fy, 1.0, 10000.0, "px", "focal length along y");
   DeclareDouble("cx", k.cx, -10000.0, 10000.0, "px", "principal point x");
   DeclareDouble("cy", k.cy, -10000.0, 10000.0, "px", "principal point y");
-  DeclareParameter(ListParam("x_base_camera", sp::PoseToVector(sp::ThesisCameraPose()), 7, "m",
-                             "camera pose in the base frame: x, y, z [m], qx, qy, qz, qw; "
-                             "default: thesis calibration"));
-  DeclareDouble("scoop_bevel_length_m", 0.0, 0.0, 0.06, "m",
-                "bevel of the scoop's leading edge (docs/sim.md, Getting under boxes); 0 = square edge");
+  DeclareDoubleList("x_base_camera", sp::PoseToVector(sp::ThesisCameraPose()), 7, "m",
+                    "camera pose in the base frame: x, y, z [m], qx, qy, qz, qw; "
+                    "default: thesis calibration");
+  DeclareDouble(
+      "scoop_bevel_length_m", 0.0, 0.0, 0.06, "m",
+      "bevel of the scoop's leading edge (docs/sim.md, Getting under boxes); 0 = square edge");
   DeclareDouble("scoop_tip_thickness_m", 0.0, 0.0, 0.003, "m", "edge at the tip of the bevel");
   DeclareDouble("scoop_friction", 0.0, 0.0, 2.0, "-",
                 "friction of the bevelled scoop against everything; 0 = the object's");
@@ -160,10 +150,10 @@ void MujocoSim::OnConfigure() {
         kPlugin));
   }
   if (!lockstep_ && !WallClockProcess()) {
-    throw Error(fmt::format(
-        "{}: mode 'realtime' steps on the wall clock: set 'clock: wall' on its process "
-        "(processes on 'clock: sim' still follow the simulator's 'clock')",
-        kPlugin));
+    throw Error(
+        fmt::format("{}: mode 'realtime' steps on the wall clock: set 'clock: wall' on its process "
+                    "(processes on 'clock: sim' still follow the simulator's 'clock')",
+                    kPlugin));
   }
   if (clock_out_->topic() != kClockTopic) {
     throw ParameterError(fmt::format(
@@ -206,7 +196,8 @@ void MujocoSim::OnConfigure() {
   base_frame_id_ = p.GetString("base_frame_id");
   ft_frame_id_ = p.GetString("ft_frame_id");
   joint_names_.clear();
-  for (int i = 1; i <= arm::kNumJoints; ++i) joint_names_.push_back(fmt::format("iiwa_joint_{}", i));
+  for (int i = 1; i <= arm::kNumJoints; ++i)
+    joint_names_.push_back(fmt::format("iiwa_joint_{}", i));
   joint_name_ptrs_.clear();
   for (std::string& n : joint_names_) joint_name_ptrs_.push_back(n.data());
   q_.assign(arm::kNumJoints, 0.0);
@@ -215,22 +206,23 @@ void MujocoSim::OnConfigure() {
 
   if (!lockstep_) DeclarePeriodic("step", rate_hz, [this] { Advance(); });
   const double camera_hz = p.GetDouble("camera_rate_hz");
-  Info("{} objects, fingers {}, {} mode, {} Hz control ({} physics step(s) of {} ms), camera {} "
-       "({} caster)",
-       world_->Objects().size(), p.GetString("fingers"), lockstep_ ? "lock-step" : "real-time",
-       rate_hz, steps_per_period_, dt_s * 1e3,
-       camera_hz > 0 ? fmt::format("{} Hz and on request", camera_hz) : std::string("on request"),
-       p.GetString("camera_caster"));
+  Info(
+      "{} objects, fingers {}, {} mode, {} Hz control ({} physics step(s) of {} ms), camera {} "
+      "({} caster)",
+      world_->Objects().size(), p.GetString("fingers"), lockstep_ ? "lock-step" : "real-time",
+      rate_hz, steps_per_period_, dt_s * 1e3,
+      camera_hz > 0 ? fmt::format("{} Hz and on request", camera_hz) : std::string("on request"),
+      p.GetString("camera_caster"));
 }
 
 void MujocoSim::ConfigureWorld() {
   const ParameterSet& p = parameters();
   const std::string objects_file = p.GetString("objects_file");
   if (objects_file.empty()) {
-    throw ParameterError(fmt::format(
-        "{}: parameter 'objects_file' is required (an object catalog, e.g. "
-        "data/objects/thesis.yaml)",
-        kPlugin));
+    throw ParameterError(
+        fmt::format("{}: parameter 'objects_file' is required (an object catalog, e.g. "
+                    "data/objects/thesis.yaml)",
+                    kPlugin));
   }
   WorldSpec spec;
   // FormatError from these names the file, the entry and the field.
@@ -275,11 +267,10 @@ void MujocoSim::ConfigureWorld() {
   try {
     world_ = std::make_unique<World>(spec);
   } catch (const std::exception& e) {
-    throw Error(fmt::format("{}: cannot build the world from objects_file '{}'{}: {}", kPlugin,
-                            objects_file,
-                            scene_file.empty() ? " (default layout)"
-                                               : fmt::format(" and scene_file '{}'", scene_file),
-                            e.what()));
+    throw Error(fmt::format(
+        "{}: cannot build the world from objects_file '{}'{}: {}", kPlugin, objects_file,
+        scene_file.empty() ? " (default layout)" : fmt::format(" and scene_file '{}'", scene_file),
+        e.what()));
   }
   // The names World reports (catalog names, "#k" for repeats), kept for the messages.
   object_names_.clear();
@@ -374,10 +365,11 @@ void MujocoSim::OnDeactivate() {
   }
   const double wall_s = (Clock::MonotonicNowNs() - started_wall_ns_) * 1e-9;
   const double sim_s = static_cast<double>(step_) * period_ns_ * 1e-9;
-  Info("{} steps, {:.3f} s simulated in {:.3f} s: {:.0f} steps/s, real-time factor {:.2f} "
-       "(physics {:.3f} s, {} depth frames {:.3f} s, {} capture request(s))",
-       step_, sim_s, wall_s, wall_s > 0 ? step_ / wall_s : 0.0, wall_s > 0 ? sim_s / wall_s : 0.0,
-       physics_wall_s_, frames_, camera_wall_s_, capture_requests_);
+  Info(
+      "{} steps, {:.3f} s simulated in {:.3f} s: {:.0f} steps/s, real-time factor {:.2f} "
+      "(physics {:.3f} s, {} depth frames {:.3f} s, {} capture request(s))",
+      step_, sim_s, wall_s, wall_s > 0 ? step_ / wall_s : 0.0, wall_s > 0 ? sim_s / wall_s : 0.0,
+      physics_wall_s_, frames_, camera_wall_s_, capture_requests_);
 }
 
 void MujocoSim::OnShutdown() { world_.reset(); }
@@ -633,9 +625,9 @@ void MujocoSim::OnJointCommand(const ssg_msgs_JointState& m) {
       const std::string name = m.name._buffer[i] != nullptr ? m.name._buffer[i] : "";
       const auto it = std::find(joint_names_.begin(), joint_names_.end(), name);
       if (it == joint_names_.end()) {
-        return Refuse("joint_command", &refused_joint_,
-                      fmt::format("name[{}] '{}' is not a joint of the arm (iiwa_joint_1..7)", i,
-                                  name));
+        return Refuse(
+            "joint_command", &refused_joint_,
+            fmt::format("name[{}] '{}' is not a joint of the arm (iiwa_joint_1..7)", i, name));
       }
       const int j = static_cast<int>(it - joint_names_.begin());
       if (seen[j]) {
@@ -650,17 +642,17 @@ void MujocoSim::OnJointCommand(const ssg_msgs_JointState& m) {
   for (int i = 0; i < arm::kNumJoints; ++i) {
     const double p = m.position_rad._buffer[i];
     if (!std::isfinite(p)) {
-      return Refuse("joint_command", &refused_joint_,
-                    fmt::format("position_rad[{}] ({}) is {}", i, joint_names_[index[i]],
-                                NumberText(p)));
+      return Refuse(
+          "joint_command", &refused_joint_,
+          fmt::format("position_rad[{}] ({}) is {}", i, joint_names_[index[i]], NumberText(p)));
     }
     q[index[i]] = p;
     if (nv != 0) {
       const double v = m.velocity_radps._buffer[i];
       if (!std::isfinite(v)) {
-        return Refuse("joint_command", &refused_joint_,
-                      fmt::format("velocity_radps[{}] ({}) is {}", i, joint_names_[index[i]],
-                                  NumberText(v)));
+        return Refuse(
+            "joint_command", &refused_joint_,
+            fmt::format("velocity_radps[{}] ({}) is {}", i, joint_names_[index[i]], NumberText(v)));
       }
       qd[index[i]] = v;
     }

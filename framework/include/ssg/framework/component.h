@@ -242,6 +242,10 @@ class Component {
   void DeclareBool(const std::string& name, bool def, const std::string& description);
   void DeclareString(const std::string& name, const std::string& def,
                      std::vector<std::string> choices, const std::string& description);
+  /// A list of numbers; `size` fixes its length (a pose: 7), nullopt allows any.
+  void DeclareDoubleList(const std::string& name, std::vector<double> def,
+                         std::optional<size_t> size, const std::string& unit,
+                         const std::string& description);
 
   /// Runs `fn` at `rate_hz` on the framework clock. Call from the constructor or
   /// OnConfigure. A call that overruns its period is counted as a missed deadline.
