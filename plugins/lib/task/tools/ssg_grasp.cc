@@ -32,7 +32,8 @@ namespace sp = ssg::perception;
 
 struct Args {
   std::string objects, object, deployment;
-  double x = 0.6, y = 0.0, yaw = 0.0;
+  // A placement every C1 object of the thesis catalog is grasped at (docs/sim.md).
+  double x = 0.7, y = 0.0, yaw = 0.3;
   int64_t seed = 1;
   double timeout_s = 120.0;
   int domain = -1;
