@@ -12,6 +12,7 @@
 #include "ssg/arm/arm_error.h"
 #include "ssg/arm/gripper_geometry.h"
 #include "ssg/framework/registry.h"
+#include "ssg/msgs/eigen.h"
 
 namespace ssg::controller {
 namespace {
@@ -28,8 +29,8 @@ Eigen::Matrix<double, 6, arm::kNumJoints> LinearFirst(const arm::Jacobian& J) {
   return out;
 }
 
-Eigen::Vector3d ToEigen(const ssg_msgs_Vector3& v) { return {v.x, v.y, v.z}; }
-ssg_msgs_Vector3 ToMsg(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+using msgs::ToEigen;
+using msgs::ToMsg;
 
 Eigen::Vector3d Vector3Param(const ParameterSet& p, const std::string& name) {
   const auto& v = p.GetDoubleList(name);

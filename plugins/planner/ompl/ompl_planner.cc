@@ -5,6 +5,7 @@
 #include "ssg/arm/arm_error.h"
 #include "ssg/arm_msgs/joint_trajectory_msg.h"
 #include "ssg/framework/registry.h"
+#include "ssg/msgs/eigen.h"
 
 namespace ssg::planner {
 
@@ -15,13 +16,11 @@ namespace {
 
 arm::ObjectBox ToBox(const ssg_msgs_OrientedBox& b) {
   arm::ObjectBox box;
-  const auto& q = b.pose.orientation;
-  const Eigen::Quaterniond quat(q.w, q.x, q.y, q.z);
+  const Eigen::Quaterniond quat = msgs::ToEigen(b.pose.orientation);
   if (!(std::abs(quat.norm() - 1.0) < 1e-3))
     throw arm::ArmError("object " + std::to_string(b.id) + " has a non-unit orientation");
   box.X_base_object.linear() = quat.normalized().toRotationMatrix();
-  box.X_base_object.translation() =
-      Eigen::Vector3d(b.pose.position_m.x, b.pose.position_m.y, b.pose.position_m.z);
+  box.X_base_object.translation() = msgs::ToEigen(b.pose.position_m);
   box.size_m = Eigen::Vector3d(b.w_m, b.l_m, b.h_m);
   arm::ValidateObjectBox(box, "object " + std::to_string(b.id));
   return box;

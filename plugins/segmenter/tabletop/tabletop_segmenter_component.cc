@@ -6,6 +6,7 @@
 
 #include "arm_robot_shapes.h"
 #include "ssg/framework/registry.h"
+#include "ssg/msgs/eigen.h"
 
 namespace ssg::segmenter {
 
@@ -221,9 +222,7 @@ void TabletopSegmenterComponent::OnCloud(const ssg_msgs_PointCloud& msg) {
     const auto& o = r.objects[i];
     ssg_msgs_OrientedBox b{};
     b.id = static_cast<uint32_t>(i);
-    const std::vector<double> v = sp::PoseToVector(o.box.pose);
-    b.pose.position_m = {v[0], v[1], v[2]};
-    b.pose.orientation = {v[3], v[4], v[5], v[6]};
+    b.pose = msgs::ToMsg(o.box.pose);
     b.w_m = o.box.w_m;
     b.l_m = o.box.l_m;
     b.h_m = o.box.h_m;

@@ -3,10 +3,10 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "ssg/msgs/eigen.h"
+
 namespace ssg::selector {
 namespace {
-
-ssg_msgs_Vector3 ToMsg(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 }  // namespace
 
@@ -33,10 +33,8 @@ void SelectorComponent::OnObjects(const ssg_msgs_DetectedObjects& msg) {
   const std::string frame = msg.header.frame_id != nullptr ? msg.header.frame_id : "";
   for (uint32_t k = 0; k < msg.objects._length; ++k) {
     const ssg_msgs_OrientedBox& obj = msg.objects._buffer[k];
-    const auto& q = obj.pose.orientation;
-    const auto& p = obj.pose.position_m;
-    const Eigen::Quaterniond quat(q.w, q.x, q.y, q.z);
-    const Eigen::Vector3d centre(p.x, p.y, p.z);
+    const Eigen::Quaterniond quat = msgs::ToEigen(obj.pose.orientation);
+    const Eigen::Vector3d centre = msgs::ToEigen(obj.pose.position_m);
     if (!centre.allFinite() || !quat.coeffs().allFinite() || quat.norm() < 1e-6) {
       Warn("object {} of detection seq {}: pose is not finite or its quaternion is zero; skipped",
            obj.id, msg.header.seq);
@@ -66,9 +64,9 @@ void SelectorComponent::OnObjects(const ssg_msgs_DetectedObjects& msg) {
     dds::Borrow(out.name, name);
     out.theta_left_rad = s.setting.theta_left_rad;
     out.theta_right_rad = s.setting.theta_right_rad;
-    out.closure_direction = ToMsg(R_hand * s.closure_direction);
-    out.closure_point_m = ToMsg(origin + R_hand * s.closure_point_m);
-    out.approach_axis = ToMsg(y);
+    out.closure_direction = msgs::ToMsg(R_hand * s.closure_direction);
+    out.closure_point_m = msgs::ToMsg(origin + R_hand * s.closure_point_m);
+    out.approach_axis = msgs::ToMsg(y);
     out.alignment_angle_rad = s.alpha_rad;
     out_->Publish(out);
   }

@@ -1,6 +1,7 @@
 #include "sim_depth_camera.h"
 
 #include "ssg/framework/registry.h"
+#include "ssg/msgs/eigen.h"
 
 namespace ssg::sensor {
 
@@ -87,9 +88,7 @@ void SimDepthCamera::OnActivate() {
   ssg_msgs_PoseStamped msg{};
   dds::Borrow(msg.header.frame_id, base_frame_id_);
   dds::Borrow(msg.child_frame_id, frame_id_);
-  const std::vector<double> v = perception::PoseToVector(X_base_camera_);
-  msg.pose.position_m = {v[0], v[1], v[2]};
-  msg.pose.orientation = {v[3], v[4], v[5], v[6]};
+  msg.pose = msgs::ToMsg(X_base_camera_);
   pose_out_->Publish(msg);
 }
 

@@ -13,6 +13,7 @@
 #include "ssg/hand/hand_model.h"
 #include "ssg/perception/object_catalog.h"
 #include "ssg/sim/default_layout.h"
+#include "ssg/msgs/eigen.h"
 
 namespace ssg::sim {
 namespace {
@@ -306,9 +307,7 @@ void MujocoSim::OnActivate() {
   ssg_msgs_PoseStamped pose{};
   dds::Borrow(pose.header.frame_id, base_frame_id_);
   dds::Borrow(pose.child_frame_id, cloud_frame_id_);
-  const std::vector<double> v = sp::PoseToVector(X_base_camera_);
-  pose.pose.position_m = {v[0], v[1], v[2]};
-  pose.pose.orientation = {v[3], v[4], v[5], v[6]};
+  pose.pose = msgs::ToMsg(X_base_camera_);
   camera_pose_out_->Publish(pose);
 
   step_ = 0;
@@ -437,12 +436,9 @@ void MujocoSim::PublishSensors(int64_t stamp_ns) {
       const ObjectState& o = objects[i];
       ssg_msgs_ObjectState& m = object_msgs_[i];
       dds::Borrow(m.name, object_names_[i]);
-      const Eigen::Vector3d p = o.X_base_object.translation();
-      const Eigen::Quaterniond r(o.X_base_object.linear());
-      m.pose.position_m = {p.x(), p.y(), p.z()};
-      m.pose.orientation = {r.x(), r.y(), r.z(), r.w()};
-      m.linear_velocity_mps = {o.v_base_mps.x(), o.v_base_mps.y(), o.v_base_mps.z()};
-      m.angular_velocity_radps = {o.w_base_radps.x(), o.w_base_radps.y(), o.w_base_radps.z()};
+      m.pose = msgs::ToMsg(o.X_base_object);
+      m.linear_velocity_mps = msgs::ToMsg(o.v_base_mps);
+      m.angular_velocity_radps = msgs::ToMsg(o.w_base_radps);
       m.touches_scoop = o.touches_scoop;
       m.touches_fingers = o.touches_fingers;
       m.touches_table = o.touches_table;

@@ -7,6 +7,7 @@
 
 #include "ssg/arm_msgs/joint_trajectory_msg.h"
 #include "ssg/framework/registry.h"
+#include "ssg/msgs/eigen.h"
 
 namespace ssg::task {
 namespace {
@@ -295,10 +296,8 @@ void ScoopGraspComponent::Apply(const Action& a) {
       auto m = config_msg(*chosen_);
       if (!planned_.empty()) {
         // The pre-grasp may be on the object's other side (the planner's fallback).
-        const Eigen::Vector3d axis = ApproachAxisAtPreGrasp(
-            *model_, planned_.back().q,
-            Eigen::Vector3d(m.approach_axis.x, m.approach_axis.y, m.approach_axis.z));
-        m.approach_axis = ssg_msgs_Vector3{axis.x(), axis.y(), axis.z()};
+        m.approach_axis = msgs::ToMsg(
+            ApproachAxisAtPreGrasp(*model_, planned_.back().q, msgs::ToEigen(m.approach_axis)));
       }
       m.header.stamp_ns = NowNs();
       awaited_stamp_ns_ = m.header.stamp_ns;
@@ -335,9 +334,8 @@ void ScoopGraspComponent::OnObjects(const ssg_msgs_DetectedObjects& msg) {
     const auto& o = msg.objects._buffer[k];
     DetectedBox b;
     b.id = o.id;
-    const auto& q = o.pose.orientation;
-    const Eigen::Quaterniond quat(q.w, q.x, q.y, q.z);
-    const Eigen::Vector3d p(o.pose.position_m.x, o.pose.position_m.y, o.pose.position_m.z);
+    const Eigen::Quaterniond quat = msgs::ToEigen(o.pose.orientation);
+    const Eigen::Vector3d p = msgs::ToEigen(o.pose.position_m);
     b.size_m = Eigen::Vector3d(o.w_m, o.l_m, o.h_m);
     if (!p.allFinite() || !quat.coeffs().allFinite() || quat.norm() < 1e-6 ||
         !b.size_m.allFinite()) {
@@ -391,7 +389,6 @@ void ScoopGraspComponent::OnPlannedTrajectory(const ssg_msgs_JointTrajectory& m)
     }
     planned_.push_back(t);
   }
-  planned_duration_s_ = planned_.empty() ? 0.0 : planned_.back().time_s;
 }
 
 void ScoopGraspComponent::OnPlannerStatus(const ssg_msgs_TaskStatus& m) {
@@ -402,7 +399,7 @@ void ScoopGraspComponent::OnPlannerStatus(const ssg_msgs_TaskStatus& m) {
     if (planned_.empty()) {
       task_->OnPlan(Now(), false, 0, "planning_failed", "status without a trajectory: " + detail);
     } else {
-      task_->OnPlan(Now(), true, planned_duration_s_, "", detail);
+      task_->OnPlan(Now(), true, planned_.back().time_s, "", detail);
     }
   } else if (m.state == ssg_msgs_TASK_FAILED) {
     // "<failure>: <why>": the word types the failure, the rest explains it.

@@ -75,7 +75,6 @@ class ScoopGraspComponent final : public Component {
   };
   std::optional<Config> chosen_;
   std::vector<arm::TrajectoryPoint> planned_;  // the planner's last trajectory
-  double planned_duration_s_ = 0;
   // Which command the controller's status must report as finished.
   int64_t awaited_stamp_ns_ = -1;
   enum class Awaiting { kNothing, kTrajectory, kGrasp } awaiting_ = Awaiting::kNothing;

@@ -76,8 +76,7 @@ struct Evaluation {
 /// process when the outcome arrives.
 class Evaluator final : public ssg::Component {
  public:
-  explicit Evaluator(Evaluation* out)
-      : out_(out), model_(ssg::arm::RobotModel::LoadDefault()) {
+  Evaluator(Evaluation* out, const ssg::arm::RobotModel& model) : out_(out), model_(model) {
     DeclareInput<ssg_msgs_TaskStatus>(
         "task_status", ssg::Qos::Reliable(50),
         [this](const ssg_msgs_TaskStatus& m, const ssg::SampleInfo&) {
@@ -138,7 +137,7 @@ class Evaluator final : public ssg::Component {
 
  private:
   Evaluation* out_;
-  ssg::arm::RobotModel model_;
+  const ssg::arm::RobotModel& model_;
 };
 
 ssg::RawParam Scalar(const std::string& v, bool quoted) {
@@ -156,24 +155,17 @@ std::string Num(double v) {
   return b;
 }
 
-/// Geometry only, a diagnostic: the object's lowest point (along {H} z) above the
-/// unwound scoop plate, and whether its centre is over the plate's footprint. The scoop
-/// rate uses the simulator's contacts instead (the wound scoop is not at {H} z = 0).
-bool OnScoop(const ssg::arm::RobotModel& model, const ssg::arm::JointVector& q,
-             const sp::ObjectSpec& spec, const Evaluation& e, double* gap_m) {
-  const ssg::hand::HandGeometry g;
-  const Eigen::Isometry3d X_base_hand = model.CalcHandPose(q);
+/// A diagnostic: the height of the object's lowest point (of its box, along {H} z) above
+/// the unwound scoop plate at the end. The scoop rate uses the simulator's contacts
+/// instead (the wound scoop is not at {H} z = 0).
+double ScoopGap(const Eigen::Isometry3d& X_base_hand, const sp::ObjectSpec& spec,
+                const Evaluation& e) {
   const Eigen::Vector3d c_H = X_base_hand.inverse() * e.object_final;
   const Eigen::Matrix3d R_H_obj =
       X_base_hand.linear().transpose() * e.object_q.normalized().toRotationMatrix();
   double half_extent_z = 0;
   for (int i = 0; i < 3; ++i) half_extent_z += std::abs(R_H_obj(2, i)) * 0.5 * spec.size_m[i];
-  // Ellipsoids, spheres and cylinders are not boxes: their lowest point is within the
-  // box extent; use the box (an over-estimate of the gap for round objects).
-  *gap_m = c_H.z() - half_extent_z;
-  const bool over_plate = std::abs(c_H.x() - g.mid_plane_x_m) < 0.5 * g.scoop_width_m &&
-                          c_H.y() > -0.01 && c_H.y() < g.scoop_length_m + 0.02;
-  return over_plate && *gap_m > -0.01 && *gap_m < 0.015;
+  return c_H.z() - half_extent_z;
 }
 
 int Run(const Args& a) {
@@ -250,7 +242,8 @@ int Run(const Args& a) {
     executor.Add(ssg::Instantiate(d, cs, loader), cs.name, cs.plugin, cs.on_error);
   }
   Evaluation e;
-  executor.Add(std::make_unique<Evaluator>(&e), "evaluator", "ssg-grasp.evaluator");
+  const ssg::arm::RobotModel model = ssg::arm::RobotModel::LoadDefault();
+  executor.Add(std::make_unique<Evaluator>(&e, model), "evaluator", "ssg-grasp.evaluator");
   ssg::Executor::InstallSignalHandlers();
   const auto t0 = std::chrono::steady_clock::now();
   const int code = executor.Run();
@@ -264,12 +257,12 @@ int Run(const Args& a) {
   double gap_m = NAN;
   Eigen::Vector3d object_in_hand = Eigen::Vector3d::Constant(NAN);
   if (e.have_object && e.q) {
-    const auto model = ssg::arm::RobotModel::LoadDefault();
-    OnScoop(model, *e.q, spec, e, &gap_m);
+    const Eigen::Isometry3d X_base_hand = model.CalcHandPose(*e.q);
+    gap_m = ScoopGap(X_base_hand, spec, e);
     // Thesis eq. 4.2.1: the scoop was used if the held object rests on it at the end,
     // i.e. touches the scoop plate (the simulator's contacts).
     scoop = e.success && e.touches_scoop;
-    object_in_hand = model.CalcHandPose(*e.q).inverse() * e.object_final;
+    object_in_hand = X_base_hand.inverse() * e.object_final;
   }
   if (!e.have_outcome) {
     e.failure = code != 0 ? "error" : "timeout";

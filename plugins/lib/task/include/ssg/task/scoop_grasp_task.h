@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "ssg/arm/robot_model.h"
+#include "ssg/arm/scene.h"
 #include "ssg/arm/time_parameterization.h"
 
 namespace ssg::task {
@@ -108,8 +109,7 @@ struct Params {
   double velocity_scale = 0.3;
   double acceleration_radps2 = 1.0;
   double sample_period_s = 0.02;
-  arm::JointVector q_home_rad =
-      (arm::JointVector() << 0, 0, 0, -1.69, 0, 1.46, 0.76).finished();
+  arm::JointVector q_home_rad = arm::HomePosition();
 };
 
 /// The gripper's state as the task sees it (ssg::gripper::GripperState).
