@@ -270,9 +270,35 @@ int Run(const Args& a) {
                          : "no outcome within --timeout " + Num(a.timeout_s) + " s of simulated time";
   }
   const double lifted_m = e.object_final.z() - e.object_initial.z();
+  // The verdict is the simulator's, not the task's: the task judges from its camera and
+  // finger load, which a knocked-over object and fingertips pressed on each other can
+  // fool. A trial succeeds when the task says so and, at its end, the object is off the
+  // table, held by the hand (touching the scoop or the fingers) and at least
+  // kMinLiftM above where it started.
+  constexpr double kMinLiftM = 0.05;
+  const bool task_success = e.success;
+  if (e.success) {
+    std::string why;
+    if (!e.have_object) {
+      why = "no ground truth of the object";
+    } else if (!(lifted_m >= kMinLiftM)) {
+      why = "the object rose only " + Num(std::round(lifted_m * 1e4) / 10) + " mm";
+    } else if (e.touches_table) {
+      why = "the object still touches the table";
+    } else if (!e.touches_scoop && !e.touches_fingers) {
+      why = "the object does not touch the hand";
+    }
+    if (!why.empty()) {
+      e.success = false;
+      e.failure = "false_success";
+      e.detail = "the task reported success (" + e.detail + ") but " + why;
+    }
+  }
+  scoop = scoop && e.success;
   if (a.json) {
     nlohmann::json j;
     j["success"] = e.success;
+    j["task_success"] = task_success;
     j["scoop"] = scoop;
     j["config"] = e.config;
     j["failure"] = e.success ? nlohmann::json(nullptr) : nlohmann::json(e.failure);
