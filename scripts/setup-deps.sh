@@ -12,6 +12,7 @@ PACKAGES=(
   libegl-dev libgl-dev libpng-dev libegl-mesa0 libgl1-mesa-dri
   libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
   iproute2 procps
+  chromium
 )
 
 missing=()

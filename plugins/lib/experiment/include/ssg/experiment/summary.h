@@ -1,0 +1,88 @@
+#pragma once
+
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ssg/perception/object_catalog.h"
+
+namespace ssg::experiment {
+
+/// Counts of a group of trials and the thesis's two metrics.
+struct Rates {
+  int trials = 0, successes = 0, scoops = 0;
+  /// successes / trials; nullopt without trials.
+  std::optional<double> success_rate() const;
+  /// Eq. 4.2.1: SR = n_scoop / n_succ (a fraction here; the thesis multiplies by 100).
+  /// nullopt without successes.
+  std::optional<double> scoop_rate() const;
+  void Add(bool success, bool scoop);
+};
+
+/// Mean and standard deviation of a set of values (population std); n = 0: both NaN.
+struct Stat {
+  int n = 0;
+  double mean = NAN, std = NAN, max = NAN;
+};
+Stat StatOf(const std::vector<double>& values);
+
+/// One object-pose with the configuration it was grasped with.
+struct ObjectSummary {
+  std::string name;
+  std::string config;  ///< the configuration used (forced, else the selector's)
+  bool forced = false;
+  double mass_kg = 0;
+  double w_m = 0, l_m = 0, h_m = 0;
+  /// The side along the approach (section 4.2): w for C1, l for C2 and C3.
+  double approached_side_m = 0;
+  Rates rates;
+  std::map<std::string, int> failures;  ///< failure reason -> count
+};
+
+/// Motor torques per configuration (Fig. 4.6): over the trials that held the object,
+/// each trial's mean while holding, and its largest over the trial.
+struct TorqueSummary {
+  std::string config;
+  Stat finger_mean_holding_nm, scoop_mean_holding_nm;  ///< over the per-trial means
+  Stat finger_std_holding_nm, scoop_std_holding_nm;    ///< over the per-trial stds
+  Stat finger_max_nm, scoop_max_nm;                    ///< over the per-trial maxima
+};
+
+/// Table 5.1's row: one C2/C3 object-pose grasped with both configurations.
+struct SwapRow {
+  std::string name;
+  double l_m = 0;
+  std::string selected_config;  ///< what the thesis rule picks
+  Rates c2, c3;
+};
+
+struct Summary {
+  Rates overall;  ///< the default experiment: the selector's configuration
+  std::vector<ObjectSummary> per_object;  ///< catalog order; forced ones after
+  std::map<std::string, Rates> per_config;  ///< default experiment only
+  std::vector<TorqueSummary> torques;        ///< C1, C2, C3 (those with trials)
+  std::vector<SwapRow> swap;                 ///< sorted by l
+  /// The empirical l-threshold (section 5.1): the l of the first object, by ascending
+  /// l, from which on C3's scoop rate is at least C2's for it and every longer object,
+  /// with C3 ahead for at least one of them. nullopt if there is none.
+  std::optional<double> l_threshold_m;
+  std::map<std::string, int> failures;  ///< default experiment
+};
+
+/// Summarises records (ssg experiment's trials.jsonl lines) against the catalog. A
+/// record whose object is not in the catalog throws ExperimentError.
+Summary Summarize(const std::vector<nlohmann::json>& records,
+                  const perception::ObjectCatalog& catalog);
+
+/// Section 5.1's threshold rule on (l, scoop rate C2, scoop rate C3) rows sorted by l; an
+/// undefined scoop rate (no success) counts as 0.
+std::optional<double> EmpiricalLThreshold(const std::vector<SwapRow>& rows_sorted_by_l);
+
+/// The `--json` summary: trials, success_rate, scoop_rate, per_object[{name, config,
+/// trials, success_rate, scoop_rate, ...}], per_config, torques, swap, l_threshold_m,
+/// thesis (the headline figures). Undefined rates are null.
+nlohmann::json SummaryJson(const Summary& s);
+
+}  // namespace ssg::experiment

@@ -1,0 +1,524 @@
+#include "ssg/experiment/report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "ssg/experiment/placement_sampler.h"
+#include "ssg/experiment/thesis_results.h"
+
+namespace ssg::experiment {
+
+namespace {
+
+constexpr const char* kSuccessColor = "#1f77b4";
+constexpr const char* kScoopColor = "#ff7f0e";
+constexpr const char* kThesisSuccessColor = "#0b3d66";
+constexpr const char* kThesisScoopColor = "#8c3d00";
+constexpr const char* kFingerColor = "#2ca02c";
+constexpr const char* kScoopMotorColor = "#9467bd";
+
+std::string Fmt(double v, int digits = 1) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
+
+std::string Pct(const std::optional<double>& v) { return v ? Fmt(*v * 100, 0) + " %" : "–"; }
+
+std::string PctNum(const std::optional<double>& v) { return v ? Fmt(*v, 0) + " %" : "–"; }
+
+std::string RatioText(int num, int den) {
+  return std::to_string(num) + "/" + std::to_string(den);
+}
+
+std::optional<double> FromPercent(const std::optional<double>& v) {
+  if (!v) return std::nullopt;
+  return *v / 100.0;
+}
+
+std::string Pretty(const std::string& catalog_name) {
+  if (const ThesisObject* t = FindThesisObject(catalog_name)) {
+    if (catalog_name.find("upright") != std::string::npos) return t->thesis_name + " (upright)";
+    if (catalog_name == "box" || catalog_name == "water_bottle") return t->thesis_name + " (lying)";
+    return t->thesis_name;
+  }
+  return catalog_name;
+}
+
+}  // namespace
+
+std::string HtmlEscape(const std::string& text) {
+  std::string o;
+  for (char c : text) {
+    switch (c) {
+      case '&': o += "&amp;"; break;
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '"': o += "&quot;"; break;
+      default: o += c;
+    }
+  }
+  return o;
+}
+
+std::string Base64(const std::string& in) {
+  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  size_t i = 0;
+  for (; i + 2 < in.size(); i += 3) {
+    const uint32_t n = (uint8_t(in[i]) << 16) | (uint8_t(in[i + 1]) << 8) | uint8_t(in[i + 2]);
+    out += k[n >> 18];
+    out += k[(n >> 12) & 63];
+    out += k[(n >> 6) & 63];
+    out += k[n & 63];
+  }
+  if (i + 1 == in.size()) {
+    const uint32_t n = uint8_t(in[i]) << 16;
+    out += k[n >> 18];
+    out += k[(n >> 12) & 63];
+    out += "==";
+  } else if (i + 2 == in.size()) {
+    const uint32_t n = (uint8_t(in[i]) << 16) | (uint8_t(in[i + 1]) << 8);
+    out += k[n >> 18];
+    out += k[(n >> 12) & 63];
+    out += k[(n >> 6) & 63];
+    out += '=';
+  }
+  return out;
+}
+
+std::string RenderSvg(const BarChart& c) {
+  const double left = 56, right = 12, top = 34, bottom = 92;
+  const double pw = c.width - left - right, ph = c.height - top - bottom;
+  auto Y = [&](double v) {
+    const double t = (std::clamp(v, c.y_min, c.y_max) - c.y_min) / (c.y_max - c.y_min);
+    return top + ph * (1 - t);
+  };
+  std::ostringstream s;
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << c.width << "\" height=\""
+    << c.height << "\" viewBox=\"0 0 " << c.width << " " << c.height
+    << "\" font-family=\"sans-serif\" font-size=\"11\">\n";
+  s << "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
+  s << "<text x=\"" << c.width / 2 << "\" y=\"18\" text-anchor=\"middle\" font-size=\"13\" "
+       "font-weight=\"bold\">"
+    << HtmlEscape(c.title) << "</text>\n";
+  // Grid and y axis.
+  for (double v = c.y_min; v <= c.y_max + 1e-9; v += c.y_tick) {
+    const double y = Y(v);
+    s << "<line x1=\"" << left << "\" y1=\"" << Fmt(y) << "\" x2=\"" << left + pw << "\" y2=\""
+      << Fmt(y) << "\" stroke=\"#dddddd\"/>\n";
+    s << "<text x=\"" << left - 4 << "\" y=\"" << Fmt(y + 4) << "\" text-anchor=\"end\">"
+      << (c.percent ? Fmt(v * 100, 0) + "%" : Fmt(v, 2)) << "</text>\n";
+  }
+  s << "<text transform=\"translate(14," << top + ph / 2 << ") rotate(-90)\" "
+       "text-anchor=\"middle\">"
+    << HtmlEscape(c.y_label) << "</text>\n";
+  const double zero_y = Y(std::max(c.y_min, 0.0));
+  s << "<line x1=\"" << left << "\" y1=\"" << Fmt(zero_y) << "\" x2=\"" << left + pw << "\" y2=\""
+    << Fmt(zero_y) << "\" stroke=\"#333333\"/>\n";
+  const size_t n = std::max<size_t>(1, c.categories.size());
+  const double group = pw / n;
+  size_t bar_series = 0;
+  for (const Series& se : c.series) bar_series += se.markers ? 0 : 1;
+  const double bw = group * 0.8 / std::max<size_t>(1, bar_series);
+  for (size_t i = 0; i < c.categories.size(); ++i) {
+    const double gx = left + group * i + group * 0.1;
+    size_t b = 0;
+    for (const Series& se : c.series) {
+      const double x = gx + bw * (se.markers ? 0 : b);
+      std::optional<double> v = i < se.values.size() ? se.values[i] : std::nullopt;
+      if (!se.markers) {
+        if (v) {
+          const double y0 = Y(0), y1 = Y(*v);
+          s << "<rect class=\"bar\" x=\"" << Fmt(x) << "\" y=\"" << Fmt(std::min(y0, y1))
+            << "\" width=\"" << Fmt(bw * 0.92) << "\" height=\""
+            << Fmt(std::max(0.8, std::abs(y1 - y0))) << "\" fill=\"" << se.color << "\"><title>"
+            << HtmlEscape(se.name + " " + c.categories[i] + ": " +
+                          (c.percent ? Fmt(*v * 100, 0) + "%" : Fmt(*v, 3)))
+            << "</title></rect>\n";
+          if (i < se.errors.size() && se.errors[i]) {
+            const double cx = x + bw * 0.46;
+            s << "<line x1=\"" << Fmt(cx) << "\" y1=\"" << Fmt(Y(*v - *se.errors[i])) << "\" x2=\""
+              << Fmt(cx) << "\" y2=\"" << Fmt(Y(*v + *se.errors[i]))
+              << "\" stroke=\"#000000\" stroke-width=\"1.2\"/>\n";
+          }
+        } else {
+          s << "<text x=\"" << Fmt(x + bw * 0.46) << "\" y=\"" << Fmt(zero_y - 3)
+            << "\" text-anchor=\"middle\" font-size=\"8\" fill=\"#999999\">n/a</text>\n";
+        }
+        ++b;
+      } else if (v) {
+        // Thesis markers: a diamond over the bar of the same index among the bars.
+        size_t slot = 0;
+        for (const Series& o : c.series) {
+          if (&o == &se) break;
+          if (!o.markers) ++slot;
+        }
+        // The k-th marker series sits on the k-th bar series.
+        size_t k = 0;
+        for (const Series& o : c.series) {
+          if (&o == &se) break;
+          if (o.markers) ++k;
+        }
+        const double cx = gx + bw * std::min(k, bar_series ? bar_series - 1 : 0) + bw * 0.46;
+        const double cy = Y(*v);
+        (void)slot;
+        s << "<path class=\"marker\" d=\"M" << Fmt(cx) << " " << Fmt(cy - 5) << " L" << Fmt(cx + 5)
+          << " " << Fmt(cy) << " L" << Fmt(cx) << " " << Fmt(cy + 5) << " L" << Fmt(cx - 5) << " "
+          << Fmt(cy) << " Z\" fill=\"#ffffff\" stroke=\"" << se.color
+          << "\" stroke-width=\"2\"><title>"
+          << HtmlEscape(se.name + " " + c.categories[i] + ": " +
+                        (c.percent ? Fmt(*v * 100, 0) + "%" : Fmt(*v, 3)))
+          << "</title></path>\n";
+      }
+    }
+    const double lx = left + group * (i + 0.5);
+    s << "<text transform=\"translate(" << Fmt(lx) << "," << Fmt(top + ph + 10)
+      << ") rotate(35)\" text-anchor=\"start\">" << HtmlEscape(c.categories[i]) << "</text>\n";
+  }
+  // Legend.
+  double lx = left;
+  const double ly = c.height - 12;
+  for (const Series& se : c.series) {
+    if (se.markers) {
+      s << "<path d=\"M" << lx + 5 << " " << ly - 9 << " l5 5 l-5 5 l-5 -5 Z\" fill=\"#ffffff\" "
+        << "stroke=\"" << se.color << "\" stroke-width=\"2\"/>\n";
+    } else {
+      s << "<rect x=\"" << lx << "\" y=\"" << ly - 9 << "\" width=\"10\" height=\"10\" fill=\""
+        << se.color << "\"/>\n";
+    }
+    s << "<text x=\"" << lx + 14 << "\" y=\"" << ly << "\">" << HtmlEscape(se.name) << "</text>\n";
+    lx += 20 + 6.5 * se.name.size();
+  }
+  s << "</svg>\n";
+  return s.str();
+}
+
+namespace {
+
+// Figs. 4.3-4.5: one configuration's objects sorted by weight and by the approached side.
+std::string ConfigFigure(const Summary& s, const std::string& config, const std::string& fig) {
+  std::vector<const ObjectSummary*> objs;
+  for (const ObjectSummary& o : s.per_object)
+    if (!o.forced && o.config == config) objs.push_back(&o);
+  if (objs.empty()) return "";
+  auto chart = [&](bool by_weight) {
+    std::vector<const ObjectSummary*> v = objs;
+    std::stable_sort(v.begin(), v.end(), [&](const ObjectSummary* a, const ObjectSummary* b) {
+      return by_weight ? a->mass_kg < b->mass_kg : a->approached_side_m < b->approached_side_m;
+    });
+    BarChart c;
+    c.title = "Fig. " + fig + " (" + config + "): by " +
+              (by_weight ? "weight" : (config == "C1" ? "approached side w" : "approached side l"));
+    c.y_label = "rate";
+    Series succ{"success", kSuccessColor, {}, false, {}};
+    Series scoop{"scoop", kScoopColor, {}, false, {}};
+    Series tsucc{"thesis success", kThesisSuccessColor, {}, true, {}};
+    Series tscoop{"thesis scoop", kThesisScoopColor, {}, true, {}};
+    for (const ObjectSummary* o : v) {
+      c.categories.push_back(Pretty(o->name) + (by_weight ? " " + Fmt(o->mass_kg * 1000, 0) + " g"
+                                                          : " " + Fmt(o->approached_side_m * 100, 1) +
+                                                                " cm"));
+      succ.values.push_back(o->rates.success_rate());
+      scoop.values.push_back(o->rates.scoop_rate());
+      const ThesisObject* t = FindThesisObject(o->name);
+      const bool thesis_config = t && t->config == config;
+      tsucc.values.push_back(!thesis_config ? std::nullopt
+                                            : FromPercent(config == "C2" ? t->succ_c2
+                                                          : config == "C3" ? t->succ_c3
+                                                                           : std::nullopt));
+      tscoop.values.push_back(!thesis_config ? std::nullopt
+                                             : FromPercent(config == "C2" ? t->scoop_c2
+                                                           : config == "C3" ? t->scoop_c3
+                                                                            : std::nullopt));
+    }
+    c.series = {succ, scoop, tsucc, tscoop};
+    c.width = std::max(420, 90 * static_cast<int>(v.size()) + 80);
+    return RenderSvg(c);
+  };
+  // Two panels side by side in one SVG.
+  const std::string a = chart(true), b = chart(false);
+  auto width_of = [](const std::string& svg) {
+    const size_t p = svg.find("width=\"");
+    return std::stoi(svg.substr(p + 7));
+  };
+  const int wa = width_of(a), wb = width_of(b);
+  std::ostringstream out;
+  out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << wa + wb << "\" height=\"320\">\n"
+      << "<svg x=\"0\" y=\"0\"" << a.substr(4) << "<svg x=\"" << wa << "\" y=\"0\"" << b.substr(4)
+      << "</svg>\n";
+  return out.str();
+}
+
+}  // namespace
+
+std::map<std::string, std::string> MakeFigures(const Summary& s) {
+  std::map<std::string, std::string> figs;
+  const std::pair<const char*, const char*> cfg[] = {{"C1", "4.3"}, {"C2", "4.4"}, {"C3", "4.5"}};
+  for (const auto& [c, fig] : cfg) {
+    std::string svg = ConfigFigure(s, c, fig);
+    if (svg.empty()) continue;
+    // fig_4_3_c1.svg ...
+    std::string name = std::string("fig_") + fig + "_c" + (c + 1) + ".svg";
+    name[5] = '_';
+    figs[name] = svg;
+  }
+  // Overall, ours beside the thesis's.
+  {
+    BarChart c;
+    c.title = "Overall: success and scoop rate";
+    c.y_label = "rate";
+    c.categories = {"ours", "thesis (section 5.1)"};
+    const ThesisHeadline h = ThesisHeadlineFigures();
+    c.series = {{"success", kSuccessColor,
+                 {s.overall.success_rate(), static_cast<double>(h.successes) / h.trials}, false, {}},
+                {"scoop (eq. 4.2.1)", kScoopColor,
+                 {s.overall.scoop_rate(), static_cast<double>(h.scoops) / h.successes}, false, {}}};
+    c.width = 360;
+    figs["fig_overall.svg"] = RenderSvg(c);
+  }
+  // Fig. 5.1: SR(C2) - SR(C3) by length.
+  if (!s.swap.empty()) {
+    BarChart c;
+    c.title = "Fig. 5.1: scoop rate C2 - C3, by length l";
+    c.y_label = "SR(C2) - SR(C3)";
+    c.y_min = -1;
+    c.y_max = 1;
+    c.y_tick = 0.5;
+    Series ours{"ours", kScoopColor, {}, false, {}};
+    Series th{"thesis (Table 5.1)", kThesisScoopColor, {}, false, {}};
+    for (const SwapRow& r : s.swap) {
+      c.categories.push_back(Pretty(r.name) + " " + Fmt(r.l_m * 100, 1) + " cm");
+      if (r.c2.trials > 0 && r.c3.trials > 0)
+        ours.values.push_back(r.c2.scoop_rate().value_or(0) - r.c3.scoop_rate().value_or(0));
+      else
+        ours.values.push_back(std::nullopt);
+      const ThesisObject* t = FindThesisObject(r.name);
+      if (t && t->scoop_c2 && t->scoop_c3)
+        th.values.push_back((*t->scoop_c2 - *t->scoop_c3) / 100.0);
+      else
+        th.values.push_back(std::nullopt);
+    }
+    c.series = {ours, th};
+    c.width = std::max(480, 80 * static_cast<int>(s.swap.size()) + 80);
+    figs["fig_5_1_swap.svg"] = RenderSvg(c);
+  }
+  // Fig. 4.6: torques per configuration, finger above and scoop below.
+  if (!s.torques.empty()) {
+    double top = 0.5;
+    for (const TorqueSummary& t : s.torques)
+      for (const Stat* st : {&t.finger_mean_holding_nm, &t.scoop_mean_holding_nm, &t.finger_max_nm,
+                             &t.scoop_max_nm})
+        if (st->n > 0 && std::isfinite(st->max)) top = std::max(top, st->max);
+    top = std::ceil(top * 4) / 4;
+    auto chart = [&](bool finger) {
+      BarChart c;
+      c.title = std::string("Fig. 4.6: ") + (finger ? "finger" : "scoop") +
+                " motor torque while holding (mean ± std)";
+      c.y_label = "N·m";
+      c.percent = false;
+      c.y_max = top;
+      c.y_tick = top / 4;
+      Series mean{"mean while holding", finger ? kFingerColor : kScoopMotorColor, {}, false, {}};
+      Series mx{"largest in the trial (mean)", finger ? "#98df8a" : "#c5b0d5", {}, false, {}};
+      for (const TorqueSummary& t : s.torques) {
+        c.categories.push_back(t.config);
+        const Stat& m = finger ? t.finger_mean_holding_nm : t.scoop_mean_holding_nm;
+        const Stat& sd = finger ? t.finger_std_holding_nm : t.scoop_std_holding_nm;
+        const Stat& x = finger ? t.finger_max_nm : t.scoop_max_nm;
+        mean.values.push_back(m.n ? std::optional<double>(m.mean) : std::nullopt);
+        mean.errors.push_back(sd.n ? std::optional<double>(sd.mean) : std::nullopt);
+        mx.values.push_back(x.n ? std::optional<double>(x.mean) : std::nullopt);
+      }
+      c.series = {mean, mx};
+      c.width = 420;
+      c.height = 260;
+      return RenderSvg(c);
+    };
+    const std::string a = chart(true), b = chart(false);
+    std::ostringstream o;
+    o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"420\" height=\"520\">\n"
+      << "<svg x=\"0\" y=\"0\"" << a.substr(4) << "<svg x=\"0\" y=\"260\"" << b.substr(4)
+      << "</svg>\n";
+    figs["fig_4_6_torques.svg"] = o.str();
+  }
+  return figs;
+}
+
+namespace {
+
+void WriteText(const std::string& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary);
+  f << text;
+  if (!f) throw ExperimentError(path + ": cannot be written");
+}
+
+std::string ReadBinary(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// The SVG document without its XML header, to inline.
+std::string Inline(const std::string& svg) { return svg; }
+
+}  // namespace
+
+void WriteReport(const std::string& dir, const Summary& s, const ReportInputs& in) {
+  const auto figs = MakeFigures(s);
+  for (const auto& [name, svg] : figs) WriteText(dir + "/" + name, svg);
+  const ThesisHeadline h = ThesisHeadlineFigures();
+  std::ostringstream o;
+  o << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>"
+    << HtmlEscape(in.title) << "</title>\n<style>\n"
+    << "body{font-family:sans-serif;margin:24px;max-width:1200px;color:#222}\n"
+    << "table{border-collapse:collapse;margin:8px 0 18px}\n"
+    << "td,th{border:1px solid #bbb;padding:3px 8px;text-align:right}\n"
+    << "th{background:#eee} td.l,th.l{text-align:left}\n"
+    << ".fig{margin:10px 0 24px} .note{color:#555;font-size:90%}\n"
+    << "figure{display:inline-block;margin:8px 16px 8px 0} img{max-width:480px;border:1px solid #ccc}\n"
+    << "</style></head><body>\n";
+  o << "<h1>" << HtmlEscape(in.title) << "</h1>\n";
+  o << "<p class=\"note\">Catalog <code>" << HtmlEscape(in.objects_file) << "</code>, seed "
+    << in.seed << ", " << in.trials_per_object << " trial(s) per object-pose, " << in.jobs
+    << " job(s), placements in " << HtmlEscape(in.region_text) << ". Run "
+    << HtmlEscape(in.date_utc) << ", commit <code>" << HtmlEscape(in.commit) << "</code>, wall time "
+    << Fmt(in.wall_time_s, 1) << " s.<br>Command: <code>" << HtmlEscape(in.command)
+    << "</code><br>Thesis numbers: chapter 4 (Table 4.1, eq. 4.2.1) and section 5.1 (Table "
+       "5.1, the 130/150 and 109/130 figures) of the thesis, typed into "
+       "<code>plugins/lib/experiment/src/thesis_results.cc</code>; Figs. 4.3-4.6 carry no numbers "
+       "in the text, so only Table 5.1's values are drawn beside ours.</p>\n";
+
+  o << "<h2>Overall</h2>\n<table id=\"overall\"><tr><th class=\"l\"></th><th>trials</th>"
+       "<th>successes</th><th>success rate</th><th>with the scoop</th><th>scoop rate "
+       "(eq. 4.2.1)</th></tr>\n";
+  o << "<tr><td class=\"l\">ours (simulation)</td><td>" << s.overall.trials << "</td><td>"
+    << s.overall.successes << "</td><td>" << Pct(s.overall.success_rate()) << "</td><td>"
+    << s.overall.scoops << "</td><td>" << Pct(s.overall.scoop_rate()) << "</td></tr>\n";
+  o << "<tr><td class=\"l\">thesis (hardware, section 5.1)</td><td>" << h.trials << "</td><td>"
+    << h.successes << "</td><td>" << Fmt(100.0 * h.successes / h.trials, 0) << " %</td><td>"
+    << h.scoops << "</td><td>" << Fmt(100.0 * h.scoops / h.successes, 0) << " %</td></tr>\n";
+  o << "</table>\n";
+  if (figs.count("fig_overall.svg")) o << "<div class=\"fig\">" << Inline(figs.at("fig_overall.svg")) << "</div>\n";
+  if (!s.per_config.empty()) {
+    o << "<table id=\"per-config\"><tr><th class=\"l\">configuration</th><th>trials</th>"
+         "<th>success rate</th><th>scoop rate</th></tr>\n";
+    for (const auto& [c, r] : s.per_config)
+      o << "<tr><td class=\"l\">" << c << "</td><td>" << r.trials << "</td><td>"
+        << Pct(r.success_rate()) << " (" << RatioText(r.successes, r.trials) << ")</td><td>"
+        << Pct(r.scoop_rate()) << " (" << RatioText(r.scoops, r.successes) << ")</td></tr>\n";
+    o << "</table>\n";
+  }
+  if (!s.failures.empty()) {
+    o << "<p>Failures: ";
+    bool first = true;
+    for (const auto& [f, n] : s.failures) {
+      o << (first ? "" : ", ") << "<code>" << HtmlEscape(f) << "</code> " << n;
+      first = false;
+    }
+    o << ".</p>\n";
+  }
+
+  o << "<h2>Table 4.1: objects, with our rates</h2>\n<table id=\"table-4-1\"><tr><th>ID</th>"
+       "<th class=\"l\">object-pose</th><th>weight [g]</th><th>w × l × h [cm]</th><th>thesis "
+       "conf.</th><th>our conf.</th><th>trials</th><th>success</th><th>scoop rate</th>"
+       "<th>thesis success</th><th>thesis scoop</th><th class=\"l\">failures</th></tr>\n";
+  for (const ObjectSummary& ob : s.per_object) {
+    if (ob.forced) continue;
+    const ThesisObject* t = FindThesisObject(ob.name);
+    std::optional<double> ts, tc;
+    if (t && t->config == "C2") ts = t->succ_c2, tc = t->scoop_c2;
+    if (t && t->config == "C3") ts = t->succ_c3, tc = t->scoop_c3;
+    o << "<tr><td>" << (t ? std::to_string(t->id) : "") << "</td><td class=\"l\">"
+      << HtmlEscape(Pretty(ob.name)) << "</td><td>" << Fmt(ob.mass_kg * 1000, 0) << "</td><td>"
+      << Fmt(ob.w_m * 100) << " × " << Fmt(ob.l_m * 100) << " × " << Fmt(ob.h_m * 100)
+      << "</td><td>" << (t ? t->config : "") << "</td><td>" << ob.config << "</td><td>"
+      << ob.rates.trials << "</td><td>" << Pct(ob.rates.success_rate()) << "</td><td>"
+      << Pct(ob.rates.scoop_rate()) << "</td><td>" << PctNum(ts) << "</td><td>" << PctNum(tc)
+      << "</td><td class=\"l\">";
+    bool first = true;
+    for (const auto& [f, n] : ob.failures) {
+      o << (first ? "" : ", ") << HtmlEscape(f) << " " << n;
+      first = false;
+    }
+    o << "</td></tr>\n";
+  }
+  o << "</table>\n<p class=\"note\">Thesis rates per object are in Table 5.1 for the C2/C3 "
+       "object-poses only; for C1 the text says only that the Box was grasped every time with "
+       "the scoop used less than half of the time (section 4.2).</p>\n";
+  for (const char* f : {"fig_4_3_c1.svg", "fig_4_4_c2.svg", "fig_4_5_c3.svg"})
+    if (figs.count(f)) o << "<div class=\"fig\">" << Inline(figs.at(f)) << "</div>\n";
+
+  o << "<h2>Table 5.1: configuration swap (C2 objects with C3 and the reverse)</h2>\n";
+  if (s.swap.empty()) {
+    o << "<p>Not run (<code>--swap</code>).</p>\n";
+  } else {
+    o << "<table id=\"table-5-1\"><tr><th class=\"l\">object (by length l)</th><th>l [cm]</th>"
+         "<th>selected</th><th>Succ C2</th><th>Succ C3</th><th>Scoop C2</th><th>Scoop C3</th>"
+         "<th>thesis Succ C2</th><th>thesis Succ C3</th><th>thesis Scoop C2</th><th>thesis "
+         "Scoop C3</th></tr>\n";
+    for (const SwapRow& r : s.swap) {
+      const ThesisObject* t = FindThesisObject(r.name);
+      o << "<tr><td class=\"l\">" << HtmlEscape(Pretty(r.name)) << "</td><td>" << Fmt(r.l_m * 100)
+        << "</td><td>" << r.selected_config << "</td><td>" << Pct(r.c2.success_rate()) << " ("
+        << RatioText(r.c2.successes, r.c2.trials) << ")</td><td>" << Pct(r.c3.success_rate())
+        << " (" << RatioText(r.c3.successes, r.c3.trials) << ")</td><td>" << Pct(r.c2.scoop_rate())
+        << "</td><td>" << Pct(r.c3.scoop_rate()) << "</td><td>"
+        << PctNum(t ? t->succ_c2 : std::nullopt) << "</td><td>"
+        << PctNum(t ? t->succ_c3 : std::nullopt) << "</td><td>"
+        << PctNum(t ? t->scoop_c2 : std::nullopt) << "</td><td>"
+        << PctNum(t ? t->scoop_c3 : std::nullopt) << "</td></tr>\n";
+    }
+    o << "</table>\n<p>Empirical l-threshold (C3's scoop rate at least C2's from this length "
+         "on): <b>"
+      << (s.l_threshold_m ? Fmt(*s.l_threshold_m * 100) + " cm" : std::string("none"))
+      << "</b>; thesis: " << Fmt(h.l_threshold_empirical_m * 100) << " cm (Red Box), "
+      << Fmt(h.l_threshold_estimated_m * 100) << " cm estimated (section 3.2).</p>\n";
+    if (figs.count("fig_5_1_swap.svg"))
+      o << "<div class=\"fig\">" << Inline(figs.at("fig_5_1_swap.svg")) << "</div>\n";
+  }
+
+  o << "<h2>Fig. 4.6: motor torques</h2>\n";
+  if (s.torques.empty()) {
+    o << "<p>No trial held an object: no torques while holding.</p>\n";
+  } else {
+    o << "<table id=\"torques\"><tr><th class=\"l\">configuration</th><th>trials holding</th>"
+         "<th>finger mean [N·m]</th><th>finger std</th><th>finger max</th><th>scoop mean "
+         "[N·m]</th><th>scoop std</th><th>scoop max</th></tr>\n";
+    for (const TorqueSummary& t : s.torques)
+      o << "<tr><td class=\"l\">" << t.config << "</td><td>" << t.finger_mean_holding_nm.n
+        << "</td><td>" << Fmt(t.finger_mean_holding_nm.mean, 3) << "</td><td>"
+        << Fmt(t.finger_std_holding_nm.mean, 3) << "</td><td>" << Fmt(t.finger_max_nm.max, 3)
+        << "</td><td>" << Fmt(t.scoop_mean_holding_nm.mean, 3) << "</td><td>"
+        << Fmt(t.scoop_std_holding_nm.mean, 3) << "</td><td>" << Fmt(t.scoop_max_nm.max, 3)
+        << "</td></tr>\n";
+    o << "</table>\n<p class=\"note\">Per trial: mean and std of the gripper's reported motor "
+         "loads while it holds (state Ready To Be Extended), and the largest over the trial; "
+         "here the mean over the trials. Thesis (section 4.3): contact threshold about "
+      << Fmt(h.contact_threshold_nm) << " N·m, C1's largest finger torque around "
+      << Fmt(h.c1_max_finger_torque_nm) << " N·m (the simulated hand's thresholds are scaled "
+         "down, docs/sim.md).</p>\n";
+    if (figs.count("fig_4_6_torques.svg"))
+      o << "<div class=\"fig\">" << Inline(figs.at("fig_4_6_torques.svg")) << "</div>\n";
+  }
+
+  o << "<h2>Grasps</h2>\n";
+  if (in.images.empty()) o << "<p>No image rendered.</p>\n";
+  for (const auto& [config, img] : in.images) {
+    const std::string bytes = ReadBinary(dir + "/" + img.first);
+    if (bytes.empty()) continue;
+    o << "<figure><img alt=\"" << config << " grasp\" src=\"data:image/png;base64,"
+      << Base64(bytes) << "\"><figcaption>" << config << ": " << HtmlEscape(img.second)
+      << "</figcaption></figure>\n";
+  }
+  o << "</body></html>\n";
+  WriteText(dir + "/report.html", o.str());
+}
+
+}  // namespace ssg::experiment

@@ -1,0 +1,273 @@
+#include "ssg/experiment/summary.h"
+
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+
+#include "ssg/experiment/placement_sampler.h"
+#include "ssg/experiment/thesis_results.h"
+#include "ssg/experiment/trial_log.h"
+
+namespace ssg::experiment {
+
+std::optional<double> Rates::success_rate() const {
+  if (trials == 0) return std::nullopt;
+  return static_cast<double>(successes) / trials;
+}
+
+std::optional<double> Rates::scoop_rate() const {
+  if (successes == 0) return std::nullopt;
+  return static_cast<double>(scoops) / successes;
+}
+
+void Rates::Add(bool success, bool scoop) {
+  ++trials;
+  if (success) {
+    ++successes;
+    if (scoop) ++scoops;
+  }
+}
+
+Stat StatOf(const std::vector<double>& v) {
+  Stat s;
+  s.n = static_cast<int>(v.size());
+  if (v.empty()) return s;
+  double sum = 0, mx = -INFINITY;
+  for (double x : v) {
+    sum += x;
+    mx = std::max(mx, x);
+  }
+  s.mean = sum / v.size();
+  double var = 0;
+  for (double x : v) var += (x - s.mean) * (x - s.mean);
+  s.std = std::sqrt(var / v.size());
+  s.max = mx;
+  return s;
+}
+
+namespace {
+
+bool Flag(const nlohmann::json& r, const char* key) {
+  return r.contains(key) && r[key].is_boolean() && r[key].get<bool>();
+}
+
+std::string Str(const nlohmann::json& r, const char* key) {
+  return r.contains(key) && r[key].is_string() ? r[key].get<std::string>() : "";
+}
+
+// A number at r[a][b][c], or nullopt.
+std::optional<double> Number(const nlohmann::json& r, std::initializer_list<const char*> path) {
+  const nlohmann::json* j = &r;
+  for (const char* k : path) {
+    if (!j->is_object() || !j->contains(k)) return std::nullopt;
+    j = &(*j)[k];
+  }
+  if (!j->is_number()) return std::nullopt;
+  return j->get<double>();
+}
+
+// The configuration a record was grasped with: the forced one, else the one the task
+// reported, else the one the experiment expected (a trial that failed before selection).
+std::string ConfigOf(const nlohmann::json& r) {
+  const std::string forced = Str(r, "forced_config");
+  if (!forced.empty()) return forced;
+  const std::string c = Str(r, "config");
+  return c.empty() ? Str(r, "expected_config") : c;
+}
+
+nlohmann::json Opt(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+nlohmann::json StatJson(const Stat& s) {
+  if (s.n == 0) return {{"n", 0}, {"mean", nullptr}, {"std", nullptr}, {"max", nullptr}};
+  return {{"n", s.n}, {"mean", s.mean}, {"std", s.std}, {"max", s.max}};
+}
+
+nlohmann::json RatesJson(const Rates& r) {
+  return {{"trials", r.trials},
+          {"successes", r.successes},
+          {"scoops", r.scoops},
+          {"success_rate", Opt(r.success_rate())},
+          {"scoop_rate", Opt(r.scoop_rate())}};
+}
+
+}  // namespace
+
+std::optional<double> EmpiricalLThreshold(const std::vector<SwapRow>& rows) {
+  std::optional<double> threshold;
+  bool c3_ahead_later = false;
+  // From the longest down: the run of C3 >= C2 that reaches the longest object.
+  for (auto it = rows.rbegin(); it != rows.rend(); ++it) {
+    const double sr2 = it->c2.scoop_rate().value_or(0.0);
+    const double sr3 = it->c3.scoop_rate().value_or(0.0);
+    if (it->c2.trials == 0 || it->c3.trials == 0) continue;
+    if (sr3 + 1e-12 < sr2) break;
+    if (sr3 > sr2 + 1e-12) c3_ahead_later = true;
+    if (c3_ahead_later) threshold = it->l_m;
+  }
+  return threshold;
+}
+
+Summary Summarize(const std::vector<nlohmann::json>& records,
+                  const perception::ObjectCatalog& catalog) {
+  Summary s;
+  // (object, config, forced) -> index in per_object
+  std::map<std::tuple<std::string, std::string, bool>, size_t> index;
+  std::map<std::string, SwapRow> swap;
+  struct TorqueSamples {
+    std::vector<double> fm, sm, fs, ss, fx, sx;
+  };
+  std::map<std::string, TorqueSamples> torques;
+  for (const nlohmann::json& r : records) {
+    const TrialKey key = KeyOf(r);
+    if (!catalog.Has(key.object)) {
+      throw ExperimentError("trial record " + key.ToString() + ": object '" + key.object +
+                            "' is not in the catalog");
+    }
+    const perception::ObjectSpec& spec = catalog.Get(key.object);
+    const bool success = Flag(r, "success");
+    const bool scoop = Flag(r, "scoop");
+    const bool forced = !key.forced_config.empty();
+    const std::string config = ConfigOf(r);
+    const auto k = std::make_tuple(key.object, config, forced);
+    auto it = index.find(k);
+    if (it == index.end()) {
+      ObjectSummary o;
+      o.name = key.object;
+      o.config = config;
+      o.forced = forced;
+      o.mass_kg = spec.mass_kg;
+      o.w_m = spec.size_m.x();
+      o.l_m = spec.size_m.y();
+      o.h_m = spec.size_m.z();
+      o.approached_side_m = config == "C1" ? o.w_m : o.l_m;
+      it = index.emplace(k, s.per_object.size()).first;
+      s.per_object.push_back(o);
+    }
+    ObjectSummary& o = s.per_object[it->second];
+    o.rates.Add(success, scoop);
+    const std::string failure = success ? "" : Str(r, "failure");
+    if (!success) ++o.failures[failure.empty() ? "unknown" : failure];
+    if (!forced) {
+      s.overall.Add(success, scoop);
+      s.per_config[config].Add(success, scoop);
+      if (!success) ++s.failures[failure.empty() ? "unknown" : failure];
+    }
+    // Table 5.1: the C2/C3 object-poses, with the selector's and the forced configuration.
+    const std::string selected = Str(r, "expected_config");
+    if ((config == "C2" || config == "C3") && (selected == "C2" || selected == "C3")) {
+      SwapRow& row = swap[key.object];
+      row.name = key.object;
+      row.l_m = spec.size_m.y();
+      row.selected_config = selected;
+      (config == "C2" ? row.c2 : row.c3).Add(success, scoop);
+    }
+    // Fig. 4.6: trials that held the object.
+    if (auto fm = Number(r, {"motor_torques_nm", "finger", "mean_holding"})) {
+      TorqueSamples& t = torques[config];
+      t.fm.push_back(*fm);
+      if (auto v = Number(r, {"motor_torques_nm", "scoop", "mean_holding"})) t.sm.push_back(*v);
+      if (auto v = Number(r, {"motor_torques_nm", "finger", "std_holding"})) t.fs.push_back(*v);
+      if (auto v = Number(r, {"motor_torques_nm", "scoop", "std_holding"})) t.ss.push_back(*v);
+      if (auto v = Number(r, {"motor_torques_nm", "finger", "max"})) t.fx.push_back(*v);
+      if (auto v = Number(r, {"motor_torques_nm", "scoop", "max"})) t.sx.push_back(*v);
+    }
+  }
+  // Catalog order, the selector's configuration first.
+  std::map<std::string, size_t> order;
+  for (size_t i = 0; i < catalog.objects().size(); ++i) order[catalog.objects()[i].name] = i;
+  std::stable_sort(s.per_object.begin(), s.per_object.end(),
+                   [&](const ObjectSummary& a, const ObjectSummary& b) {
+                     return std::make_tuple(a.forced, order[a.name], a.config) <
+                            std::make_tuple(b.forced, order[b.name], b.config);
+                   });
+  for (const char* c : {"C1", "C2", "C3"}) {
+    auto t = torques.find(c);
+    if (t == torques.end()) continue;
+    TorqueSummary ts;
+    ts.config = c;
+    ts.finger_mean_holding_nm = StatOf(t->second.fm);
+    ts.scoop_mean_holding_nm = StatOf(t->second.sm);
+    ts.finger_std_holding_nm = StatOf(t->second.fs);
+    ts.scoop_std_holding_nm = StatOf(t->second.ss);
+    ts.finger_max_nm = StatOf(t->second.fx);
+    ts.scoop_max_nm = StatOf(t->second.sx);
+    s.torques.push_back(ts);
+  }
+  for (auto& [name, row] : swap) s.swap.push_back(row);
+  std::stable_sort(s.swap.begin(), s.swap.end(),
+                   [](const SwapRow& a, const SwapRow& b) { return a.l_m < b.l_m; });
+  // Only rows with both configurations tried take part.
+  std::vector<SwapRow> both;
+  for (const SwapRow& r : s.swap)
+    if (r.c2.trials > 0 && r.c3.trials > 0) both.push_back(r);
+  s.l_threshold_m = EmpiricalLThreshold(both);
+  return s;
+}
+
+nlohmann::json SummaryJson(const Summary& s) {
+  nlohmann::json j;
+  j["trials"] = s.overall.trials;
+  j["successes"] = s.overall.successes;
+  j["scoops"] = s.overall.scoops;
+  j["success_rate"] = Opt(s.overall.success_rate());
+  j["scoop_rate"] = Opt(s.overall.scoop_rate());
+  j["failures"] = s.failures;
+  nlohmann::json per = nlohmann::json::array();
+  for (const ObjectSummary& o : s.per_object) {
+    if (o.forced) continue;
+    per.push_back({{"name", o.name},
+                   {"config", o.config},
+                   {"trials", o.rates.trials},
+                   {"successes", o.rates.successes},
+                   {"scoops", o.rates.scoops},
+                   {"success_rate", Opt(o.rates.success_rate())},
+                   {"scoop_rate", Opt(o.rates.scoop_rate())},
+                   {"mass_kg", o.mass_kg},
+                   {"size_m", {o.w_m, o.l_m, o.h_m}},
+                   {"approached_side_m", o.approached_side_m},
+                   {"failures", o.failures}});
+  }
+  j["per_object"] = per;
+  nlohmann::json pc = nlohmann::json::object();
+  for (const auto& [c, r] : s.per_config) pc[c] = RatesJson(r);
+  j["per_config"] = pc;
+  nlohmann::json tq = nlohmann::json::array();
+  for (const TorqueSummary& t : s.torques) {
+    tq.push_back({{"config", t.config},
+                  {"finger", {{"mean_holding", StatJson(t.finger_mean_holding_nm)},
+                              {"std_holding", StatJson(t.finger_std_holding_nm)},
+                              {"max", StatJson(t.finger_max_nm)}}},
+                  {"scoop", {{"mean_holding", StatJson(t.scoop_mean_holding_nm)},
+                             {"std_holding", StatJson(t.scoop_std_holding_nm)},
+                             {"max", StatJson(t.scoop_max_nm)}}}});
+  }
+  j["torques_nm"] = tq;
+  nlohmann::json sw = nlohmann::json::array();
+  for (const SwapRow& r : s.swap) {
+    nlohmann::json row{{"name", r.name},
+                       {"l_m", r.l_m},
+                       {"selected_config", r.selected_config},
+                       {"C2", RatesJson(r.c2)},
+                       {"C3", RatesJson(r.c3)}};
+    if (const ThesisObject* t = FindThesisObject(r.name)) {
+      row["thesis"] = {{"succ_c2", Opt(t->succ_c2)}, {"succ_c3", Opt(t->succ_c3)},
+                       {"scoop_c2", Opt(t->scoop_c2)}, {"scoop_c3", Opt(t->scoop_c3)}};
+    }
+    sw.push_back(row);
+  }
+  j["swap"] = sw;
+  j["l_threshold_m"] = Opt(s.l_threshold_m);
+  const ThesisHeadline h = ThesisHeadlineFigures();
+  j["thesis"] = {{"trials", h.trials},
+                 {"successes", h.successes},
+                 {"scoops", h.scoops},
+                 {"success_rate", static_cast<double>(h.successes) / h.trials},
+                 {"scoop_rate", static_cast<double>(h.scoops) / h.successes},
+                 {"l_threshold_empirical_m", h.l_threshold_empirical_m},
+                 {"l_threshold_estimated_m", h.l_threshold_estimated_m}};
+  return j;
+}
+
+}  // namespace ssg::experiment

@@ -1,0 +1,92 @@
+#include "ssg/experiment/report.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+namespace ssg::experiment {
+namespace {
+
+std::string Read(const std::string& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+int Count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
+  return n;
+}
+
+TEST(ReportTest, BarHeightsAreTheValues) {
+  BarChart c;
+  c.categories = {"a", "b"};
+  c.series = {{"s", "#112233", {0.5, 1.0}, false, {}}};
+  c.height = 320;  // plot height 320 - 34 - 92 = 194 px
+  const std::string svg = RenderSvg(c);
+  EXPECT_EQ(Count(svg, "class=\"bar\""), 2);
+  EXPECT_NE(svg.find("height=\"97.0\""), std::string::npos) << svg;
+  EXPECT_NE(svg.find("height=\"194.0\""), std::string::npos) << svg;
+  c.series[0].values[1] = std::nullopt;
+  EXPECT_EQ(Count(RenderSvg(c), "class=\"bar\""), 1);
+  EXPECT_NE(RenderSvg(c).find("n/a"), std::string::npos);
+}
+
+TEST(ReportTest, Base64OfKnownStrings) {
+  EXPECT_EQ(Base64(""), "");
+  EXPECT_EQ(Base64("f"), "Zg==");
+  EXPECT_EQ(Base64("fo"), "Zm8=");
+  EXPECT_EQ(Base64("foo"), "Zm9v");
+  EXPECT_EQ(Base64("foobar"), "Zm9vYmFy");
+  EXPECT_EQ(HtmlEscape("a<b & \"c\">"), "a&lt;b &amp; &quot;c&quot;&gt;");
+}
+
+TEST(ReportTest, ReportHoldsTheTablesAndTheFigures) {
+  const auto catalog = perception::ObjectCatalog::Load(SSG_THESIS_CATALOG);
+  std::vector<nlohmann::json> recs;
+  auto add = [&](const std::string& o, int t, bool s, bool sc, const std::string& c,
+                 const std::string& forced, const std::string& expected) {
+    recs.push_back({{"object", o}, {"trial", t}, {"success", s}, {"scoop", sc}, {"config", c},
+                    {"forced_config", forced.empty() ? nlohmann::json(nullptr) : nlohmann::json(forced)},
+                    {"expected_config", expected},
+                    {"motor_torques_nm",
+                     {{"finger", {{"max", 0.8}, {"mean_holding", 0.4}, {"std_holding", 0.1}}},
+                      {"scoop", {{"max", 0.5}, {"mean_holding", 0.2}, {"std_holding", 0.05}}}}}});
+  };
+  add("cbox", 0, true, true, "C1", "", "C1");
+  add("apple", 0, true, false, "C1", "", "C1");
+  add("red_box", 0, false, false, "C3", "", "C3");
+  add("red_box", 0, true, true, "C2", "C2", "C3");
+  add("pasta_pack", 0, true, true, "C2", "", "C2");
+  add("pasta_pack", 0, false, false, "C3", "C3", "C2");
+  const Summary s = Summarize(recs, catalog);
+  char tmpl[] = "/tmp/ssg-report-XXXXXX";
+  const std::string dir = mkdtemp(tmpl);
+  ReportInputs in;
+  in.seed = 5;
+  WriteReport(dir, s, in);
+  const std::string html = Read(dir + "/report.html");
+  for (const char* id : {"id=\"overall\"", "id=\"table-4-1\"", "id=\"table-5-1\"", "id=\"torques\""})
+    EXPECT_NE(html.find(id), std::string::npos) << id;
+  for (const char* f : {"fig_4_3_c1.svg", "fig_4_4_c2.svg", "fig_4_5_c3.svg", "fig_4_6_torques.svg",
+                        "fig_5_1_swap.svg", "fig_overall.svg"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
+  }
+  EXPECT_GE(Count(html, "<svg"), 6);
+  // Ours beside the thesis's: 130/150 and our 3/4 (the forced trials apart).
+  EXPECT_NE(html.find("<td>130</td>"), std::string::npos);
+  EXPECT_NE(html.find("75 %"), std::string::npos);
+  // Table 5.1's Red Box row: our C2 success 1/1, the thesis's 100 %.
+  EXPECT_TRUE(std::regex_search(html, std::regex("Red Box</td><td>12\\.6</td><td>C3</td><td>100 % \\(1/1\\)")))
+      << html;
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace ssg::experiment

@@ -1,0 +1,155 @@
+#include "ssg/experiment/summary.h"
+
+#include <gtest/gtest.h>
+
+#include "ssg/experiment/placement_sampler.h"
+#include "ssg/experiment/thesis_results.h"
+
+namespace ssg::experiment {
+namespace {
+
+perception::ObjectCatalog Thesis() { return perception::ObjectCatalog::Load(SSG_THESIS_CATALOG); }
+
+nlohmann::json Rec(const std::string& object, int trial, bool success, bool scoop,
+                   const std::string& config, const std::string& forced = "",
+                   const std::string& failure = "") {
+  return {{"object", object},
+          {"trial", trial},
+          {"success", success},
+          {"scoop", scoop},
+          {"config", config},
+          {"expected_config", PlacementSampler::SelectedConfig(Thesis().Get(object))},
+          {"forced_config", forced.empty() ? nlohmann::json(nullptr) : nlohmann::json(forced)},
+          {"failure", success ? nlohmann::json(nullptr) : nlohmann::json(failure)}};
+}
+
+// Tests eq. 4.2.1 on hand-counted trials: cbox 4 trials, 3 successes, 2 with the scoop
+// (success 3/4, SR 2/3); red_box 2 trials, 1 success without the scoop (1/2, 0/1); the
+// pasta pack 2 failures (0/2, SR undefined). Overall 4/8 success, 2/4 scoop.
+TEST(SummaryTest, RatesFollowEquation421) {
+  std::vector<nlohmann::json> r = {
+      Rec("cbox", 0, true, true, "C1"),         Rec("cbox", 1, true, true, "C1"),
+      Rec("cbox", 2, true, false, "C1"),        Rec("cbox", 3, false, false, "C1", "", "no_ik"),
+      Rec("red_box", 0, true, false, "C3"),     Rec("red_box", 1, false, false, "C3", "", "object_lost"),
+      Rec("pasta_pack", 0, false, false, "C2", "", "object_lost"),
+      Rec("pasta_pack", 1, false, false, "", "", "error"),  // no config reported: the expected one
+  };
+  const Summary s = Summarize(r, Thesis());
+  EXPECT_EQ(s.overall.trials, 8);
+  EXPECT_EQ(s.overall.successes, 4);
+  EXPECT_EQ(s.overall.scoops, 2);
+  EXPECT_DOUBLE_EQ(*s.overall.success_rate(), 0.5);
+  EXPECT_DOUBLE_EQ(*s.overall.scoop_rate(), 0.5);
+  ASSERT_EQ(s.per_object.size(), 3u);
+  EXPECT_EQ(s.per_object[0].name, "cbox");  // catalog order
+  EXPECT_DOUBLE_EQ(*s.per_object[0].rates.success_rate(), 0.75);
+  EXPECT_DOUBLE_EQ(*s.per_object[0].rates.scoop_rate(), 2.0 / 3.0);
+  EXPECT_EQ(s.per_object[0].failures.at("no_ik"), 1);
+  EXPECT_EQ(s.per_object[1].name, "red_box");
+  EXPECT_DOUBLE_EQ(*s.per_object[1].rates.scoop_rate(), 0.0);
+  EXPECT_EQ(s.per_object[2].name, "pasta_pack");
+  EXPECT_EQ(s.per_object[2].config, "C2");
+  EXPECT_EQ(s.per_object[2].rates.trials, 2);
+  EXPECT_FALSE(s.per_object[2].rates.scoop_rate().has_value());
+  EXPECT_EQ(s.per_config.at("C1").trials, 4);
+  EXPECT_EQ(s.failures.at("object_lost"), 2);
+  // Approached side: w for C1, l for C3 (section 4.2).
+  EXPECT_DOUBLE_EQ(s.per_object[0].approached_side_m, 0.065);
+  EXPECT_DOUBLE_EQ(s.per_object[1].approached_side_m, 0.126);
+
+  const nlohmann::json j = SummaryJson(s);
+  EXPECT_EQ(j["trials"], 8);
+  EXPECT_DOUBLE_EQ(j["success_rate"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(j["scoop_rate"].get<double>(), 0.5);
+  ASSERT_EQ(j["per_object"].size(), 3u);
+  for (const char* k : {"name", "config", "trials", "success_rate", "scoop_rate"})
+    EXPECT_TRUE(j["per_object"][0].contains(k)) << k;
+  EXPECT_TRUE(j["per_object"][2]["scoop_rate"].is_null());
+}
+
+TEST(SummaryTest, ForcedTrialsStayOutOfTheOverallRates) {
+  std::vector<nlohmann::json> r = {Rec("red_box", 0, true, true, "C3"),
+                                   Rec("red_box", 0, false, false, "C2", "C2", "object_lost")};
+  const Summary s = Summarize(r, Thesis());
+  EXPECT_EQ(s.overall.trials, 1);
+  ASSERT_EQ(s.swap.size(), 1u);
+  EXPECT_EQ(s.swap[0].c3.successes, 1);
+  EXPECT_EQ(s.swap[0].c2.trials, 1);
+  EXPECT_EQ(s.swap[0].selected_config, "C3");
+}
+
+TEST(SummaryTest, UnknownObjectIsRefused) {
+  EXPECT_THROW(Summarize({nlohmann::json{{"object", "nope"}, {"trial", 0}}}, Thesis()),
+               ExperimentError);
+}
+
+// Tests the threshold rule on Table 5.1 itself: it must give the thesis's 12.6 cm (Red Box).
+TEST(SummaryTest, ThresholdOfTable51IsTheRedBox) {
+  std::vector<SwapRow> rows;
+  for (const ThesisObject& t : ThesisObjects()) {
+    if (!t.scoop_c2) continue;
+    SwapRow r;
+    r.name = t.catalog_name;
+    r.l_m = t.l_cm / 100;
+    // 10 trials, successes and scoops from the percentages.
+    auto rates = [](double succ_pct, double scoop_pct) {
+      Rates x;
+      x.trials = 10;
+      x.successes = static_cast<int>(std::lround(succ_pct / 10));
+      x.scoops = static_cast<int>(std::lround(x.successes * scoop_pct / 100));
+      return x;
+    };
+    r.c2 = rates(*t.succ_c2, *t.scoop_c2);
+    r.c3 = rates(*t.succ_c3, *t.scoop_c3);
+    rows.push_back(r);
+  }
+  ASSERT_EQ(rows.size(), 10u);
+  std::sort(rows.begin(), rows.end(), [](auto& a, auto& b) { return a.l_m < b.l_m; });
+  const auto l = EmpiricalLThreshold(rows);
+  ASSERT_TRUE(l.has_value());
+  EXPECT_DOUBLE_EQ(*l, 0.126);
+}
+
+TEST(SummaryTest, NoThresholdWhenC3NeverWins) {
+  SwapRow a, b;
+  a.l_m = 0.05;
+  b.l_m = 0.2;
+  for (SwapRow* r : {&a, &b}) r->c2.trials = r->c3.trials = 2;  // no successes anywhere
+  EXPECT_FALSE(EmpiricalLThreshold({a, b}).has_value());
+  b.c3.successes = 1;
+  b.c3.scoops = 1;
+  EXPECT_DOUBLE_EQ(*EmpiricalLThreshold({a, b}), 0.05);  // ties below, a C3 win above
+}
+
+TEST(SummaryTest, TheHeadlineIsSection51s) {
+  const ThesisHeadline h = ThesisHeadlineFigures();
+  EXPECT_NEAR(static_cast<double>(h.successes) / h.trials, 0.867, 0.001);
+  EXPECT_NEAR(static_cast<double>(h.scoops) / h.successes, 0.838, 0.001);
+  EXPECT_EQ(ThesisObjects().size(), 15u);
+  const auto catalog = Thesis();
+  for (const ThesisObject& t : ThesisObjects()) {
+    ASSERT_TRUE(catalog.Has(t.catalog_name)) << t.catalog_name;
+    // Table 4.1's configuration is what the thesis rule picks for the catalog's box.
+    EXPECT_EQ(PlacementSampler::SelectedConfig(catalog.Get(t.catalog_name)), t.config)
+        << t.catalog_name;
+    EXPECT_NEAR(catalog.Get(t.catalog_name).mass_kg * 1000, t.weight_g, 0.5) << t.catalog_name;
+  }
+}
+
+TEST(SummaryTest, TorquesAreAveragedPerConfiguration) {
+  auto rec = Rec("cbox", 0, true, true, "C1");
+  rec["motor_torques_nm"] = {{"finger", {{"max", 0.9}, {"mean_holding", 0.5}, {"std_holding", 0.1}}},
+                             {"scoop", {{"max", 0.6}, {"mean_holding", 0.3}, {"std_holding", 0.05}}}};
+  auto rec2 = rec;
+  rec2["trial"] = 1;
+  rec2["motor_torques_nm"]["finger"]["mean_holding"] = 0.7;
+  const Summary s = Summarize({rec, rec2}, Thesis());
+  ASSERT_EQ(s.torques.size(), 1u);
+  EXPECT_EQ(s.torques[0].config, "C1");
+  EXPECT_DOUBLE_EQ(s.torques[0].finger_mean_holding_nm.mean, 0.6);
+  EXPECT_NEAR(s.torques[0].finger_mean_holding_nm.std, 0.1, 1e-12);
+  EXPECT_DOUBLE_EQ(s.torques[0].scoop_max_nm.max, 0.6);
+}
+
+}  // namespace
+}  // namespace ssg::experiment

@@ -1,0 +1,595 @@
+// ssg experiment --objects FILE --trials N --seed S --out DIR [--jobs J] [--json] [...]
+// The grasp trials of thesis chapter 4 and section 5.1 in simulation: N trials per
+// object-pose of a catalog, each a child `ssg grasp --json` on a placement drawn in a
+// reachable region, J at a time on their own DDS domains; one JSON line per trial in
+// DIR/trials.jsonl (resumable), the summary (eq. 4.2.1) in DIR/summary.json and on
+// stdout, the report in DIR/report.html. docs/results.md.
+#include <signal.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "ssg/experiment/placement_sampler.h"
+#include "ssg/experiment/report.h"
+#include "ssg/experiment/summary.h"
+#include "ssg/experiment/thesis_results.h"
+#include "ssg/experiment/trial_log.h"
+#include "ssg/experiment/trial_runner.h"
+#include "ssg/perception/object_catalog.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace ex = ssg::experiment;
+using nlohmann::json;
+
+std::atomic<int> g_signal{0};
+void OnSignal(int s) { g_signal = s; }
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// The DDS domains of the trials: kDomainBase + slot, one per concurrent job. 100-160
+// keeps clear of the lead's experiments (1-20) and the tests' fixed domains (173...).
+constexpr int kMaxJobs = 60;
+
+struct Args {
+  std::string objects, out, x_range, y_range, yaw_range, grasp;
+  std::vector<std::string> only;
+  int trials = 0, jobs = 1, images = 3, domain_base = 100;
+  int64_t seed = 1;
+  double trial_timeout_s = 120.0, sim_timeout_s = 120.0;
+  bool json = false, swap = false, resume = false;
+};
+
+std::pair<double, double> ParseRange(const std::string& text, const char* option) {
+  const size_t comma = text.find(',');
+  auto fail = [&](const std::string& why) {
+    throw UsageError(std::string(option) + " '" + text + "': " + why +
+                     " (expected A,B with A < B, e.g. 0.6,0.8)");
+  };
+  if (comma == std::string::npos || text.find(',', comma + 1) != std::string::npos)
+    fail("not two comma-separated numbers");
+  double v[2];
+  const std::string parts[2] = {text.substr(0, comma), text.substr(comma + 1)};
+  for (int i = 0; i < 2; ++i) {
+    size_t used = 0;
+    try {
+      v[i] = std::stod(parts[i], &used);
+    } catch (const std::exception&) {
+      fail("'" + parts[i] + "' is not a number");
+    }
+    if (used != parts[i].size() || parts[i].empty()) fail("'" + parts[i] + "' is not a number");
+    if (!std::isfinite(v[i])) fail("bounds must be finite");
+  }
+  if (!(v[0] < v[1])) fail("A must be less than B");
+  return {v[0], v[1]};
+}
+
+std::string Num(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+std::string Short(double v, int d = 3) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", d, v);
+  return b;
+}
+
+std::string Percent(const std::optional<double>& v) {
+  return v ? Short(*v * 100, 1) + " %" : std::string("–");
+}
+
+std::string RegionText(const ex::Region& r) {
+  return "x " + Short(r.x_min_m, 2) + ".." + Short(r.x_max_m, 2) + " m, y " + Short(r.y_min_m, 2) +
+         ".." + Short(r.y_max_m, 2) + " m, yaw " + Short(r.yaw_min_rad, 2) + ".." +
+         Short(r.yaw_max_rad, 2) + " rad";
+}
+
+std::string Commit() {
+  std::string out;
+  const std::string cmd = std::string("git -C '") + SSG_SOURCE_DIR + "' rev-parse --short HEAD 2>/dev/null";
+  if (FILE* p = popen(cmd.c_str(), "r")) {
+    char b[128];
+    while (fgets(b, sizeof b, p)) out += b;
+    pclose(p);
+  }
+  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+  return out.empty() ? "unknown" : out;
+}
+
+std::string NowUtc() {
+  const std::time_t t = std::time(nullptr);
+  char b[64];
+  std::strftime(b, sizeof b, "%Y-%m-%d %H:%M UTC", std::gmtime(&t));
+  return b;
+}
+
+/// One trial to run.
+struct Job {
+  ex::TrialKey key;
+  int pose_index = 0;
+  std::string expected_config;  // the thesis rule's on the catalog box
+  ex::Placement placement;
+  std::string image_path;  // "" = no image
+};
+
+/// Progress on stderr: a bar redrawn in place on a terminal, else a line per trial.
+class Progress {
+ public:
+  Progress(size_t total, size_t already) : total_(total), done_(already), tty_(isatty(2)) {
+    t0_ = std::chrono::steady_clock::now();
+  }
+  void Trial(const json& r) {
+    ++done_;
+    ++run_;
+    if (r.value("success", false)) {
+      ++succ_;
+      if (r.value("scoop", false)) ++scoop_;
+    }
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    const double eta = run_ > 0 ? elapsed / run_ * (total_ - done_) : 0;
+    char rate[96];
+    std::snprintf(rate, sizeof rate, "success %d/%d (%.1f %%), scoop %d/%d", succ_, run_,
+                  run_ ? 100.0 * succ_ / run_ : 0.0, scoop_, succ_);
+    if (tty_) {
+      const int width = 30;
+      const int filled = total_ ? static_cast<int>(width * done_ / total_) : width;
+      std::fprintf(stderr, "\r[%s%s] %zu/%zu  %s  eta %.0f s   ", std::string(filled, '#').c_str(),
+                   std::string(width - filled, '.').c_str(), done_, total_, rate, eta);
+      if (done_ == total_) std::fprintf(stderr, "\n");
+    } else {
+      const std::string what = r.value("success", false)
+                                   ? (r.value("scoop", false) ? "success, scoop" : "success")
+                                   : "failed: " + (r["failure"].is_string()
+                                                       ? r["failure"].get<std::string>()
+                                                       : std::string("?"));
+      std::fprintf(stderr, "[%zu/%zu] %s %s: %s (%.1f s); %s\n", done_, total_,
+                   ex::KeyOf(r).ToString().c_str(), r.value("config", std::string("-")).c_str(),
+                   what.c_str(), r.value("trial_wall_s", 0.0), rate);
+    }
+    std::fflush(stderr);
+  }
+
+ private:
+  size_t total_, done_;
+  bool tty_;
+  int run_ = 0, succ_ = 0, scoop_ = 0;
+  std::chrono::steady_clock::time_point t0_;
+};
+
+json RecordOf(const Job& job, const ex::ChildResult* res, int domain) {
+  json r = json::object();
+  bool have_json = false;
+  if (res && !res->timed_out) {
+    try {
+      json g = json::parse(res->stdout_text);
+      if (g.is_object() && g.contains("success")) {
+        r = g;
+        have_json = true;
+      }
+    } catch (const std::exception&) {
+    }
+  }
+  if (!res) {
+    r["success"] = false;
+    r["scoop"] = false;
+    r["failure"] = "no_placement";
+    r["detail"] = "no reachable placement in " + std::to_string(200) +
+                  " draws; last: " + job.placement.why_not;
+    r["attempts"] = 0;
+  } else if (!have_json) {
+    std::string tail = res->stderr_tail;
+    while (!tail.empty() && tail.back() == '\n') tail.pop_back();
+    const size_t nl = tail.rfind('\n');
+    const std::string last = nl == std::string::npos ? tail : tail.substr(nl + 1);
+    r["success"] = false;
+    r["scoop"] = false;
+    r["attempts"] = 0;
+    if (res->timed_out) {
+      r["failure"] = "timeout";
+      r["detail"] = "ssg grasp gave no result within the wall-clock limit (" +
+                    Short(res->wall_s, 1) + " s); killed. Last stderr: " + last;
+    } else {
+      r["failure"] = "error";
+      r["detail"] = (res->signaled ? "ssg grasp was killed by signal " + std::to_string(res->signal)
+                                   : "ssg grasp exited with code " + std::to_string(res->exit_code)) +
+                    " without a JSON result. Last stderr: " + last;
+    }
+  }
+  r["object"] = job.key.object;
+  r["pose_index"] = job.pose_index;
+  r["trial"] = job.key.trial;
+  r["forced_config"] = job.key.forced_config.empty() ? json(nullptr) : json(job.key.forced_config);
+  r["expected_config"] = job.expected_config;
+  if (!r.contains("config") || !r["config"].is_string() || r["config"].get<std::string>().empty())
+    r["config"] = job.key.forced_config.empty() ? job.expected_config : job.key.forced_config;
+  r["seed"] = job.placement.trial_seed;
+  r["x"] = job.placement.x_m;
+  r["y"] = job.placement.y_m;
+  r["yaw"] = job.placement.yaw_rad;
+  r["placement_draws"] = job.placement.draws;
+  r["domain"] = res ? json(domain) : json(nullptr);
+  r["exit_code"] = res && !res->timed_out && !res->signaled ? json(res->exit_code) : json(nullptr);
+  r["trial_wall_s"] = res ? res->wall_s : 0.0;
+  return r;
+}
+
+void PrintText(const ex::Summary& s, const std::string& out) {
+  const ex::ThesisHeadline h = ex::ThesisHeadlineFigures();
+  std::printf("%-22s %-4s %6s %9s %9s  %s\n", "object-pose", "conf", "trials", "success",
+              "scoop", "failures");
+  for (const ex::ObjectSummary& o : s.per_object) {
+    std::string f;
+    for (const auto& [k, n] : o.failures) f += (f.empty() ? "" : ", ") + k + " " + std::to_string(n);
+    std::printf("%-22s %-4s %6d %9s %9s  %s%s\n", o.name.c_str(), o.config.c_str(), o.rates.trials,
+                Percent(o.rates.success_rate()).c_str(), Percent(o.rates.scoop_rate()).c_str(),
+                o.forced ? "(forced) " : "", f.c_str());
+  }
+  for (const auto& [c, r] : s.per_config)
+    std::printf("%s: %d/%d success (%s), scoop %d/%d (%s)\n", c.c_str(), r.successes, r.trials,
+                Percent(r.success_rate()).c_str(), r.scoops, r.successes,
+                Percent(r.scoop_rate()).c_str());
+  std::printf("overall: %d/%d success (%s), scoop rate %d/%d (%s); thesis %d/%d (%.0f %%), "
+              "%d/%d (%.0f %%)\n",
+              s.overall.successes, s.overall.trials, Percent(s.overall.success_rate()).c_str(),
+              s.overall.scoops, s.overall.successes, Percent(s.overall.scoop_rate()).c_str(),
+              h.successes, h.trials, 100.0 * h.successes / h.trials, h.scoops, h.successes,
+              100.0 * h.scoops / h.successes);
+  if (!s.swap.empty()) {
+    std::printf("configuration swap (Table 5.1), by length:\n");
+    for (const ex::SwapRow& r : s.swap)
+      std::printf("  %-22s l %5.1f cm  C2 %s / scoop %s   C3 %s / scoop %s\n", r.name.c_str(),
+                  r.l_m * 100, Percent(r.c2.success_rate()).c_str(),
+                  Percent(r.c2.scoop_rate()).c_str(), Percent(r.c3.success_rate()).c_str(),
+                  Percent(r.c3.scoop_rate()).c_str());
+    std::printf("  empirical l-threshold: %s (thesis %.1f cm)\n",
+                s.l_threshold_m ? (Short(*s.l_threshold_m * 100, 1) + " cm").c_str() : "none",
+                h.l_threshold_empirical_m * 100);
+  }
+  std::printf("wrote %s/trials.jsonl, summary.json, report.html\n", out.c_str());
+}
+
+int Run(const Args& a, const std::vector<std::string>& argv) {
+  const auto t_start = std::chrono::steady_clock::now();
+  // Arguments.
+  if (a.trials <= 0) throw UsageError("--trials " + std::to_string(a.trials) + ": must be >= 1");
+  if (a.jobs < 1 || a.jobs > kMaxJobs)
+    throw UsageError("--jobs " + std::to_string(a.jobs) + ": must be in 1.." +
+                     std::to_string(kMaxJobs));
+  if (a.domain_base < 0 || a.domain_base + a.jobs - 1 > 230)
+    throw UsageError("--domain-base " + std::to_string(a.domain_base) + " with --jobs " +
+                     std::to_string(a.jobs) + ": the domains must lie in 0..230");
+  ex::Region region;
+  try {
+    if (!a.x_range.empty()) std::tie(region.x_min_m, region.x_max_m) = ParseRange(a.x_range, "--x-range");
+    if (!a.y_range.empty()) std::tie(region.y_min_m, region.y_max_m) = ParseRange(a.y_range, "--y-range");
+    if (!a.yaw_range.empty())
+      std::tie(region.yaw_min_rad, region.yaw_max_rad) = ParseRange(a.yaw_range, "--yaw-range");
+    ex::ValidateRegion(region);
+  } catch (const ex::ExperimentError& e) {
+    throw UsageError(e.what());
+  }
+  ssg::perception::ObjectCatalog catalog;
+  try {
+    catalog = ssg::perception::ObjectCatalog::Load(a.objects);
+  } catch (const std::exception& e) {
+    throw UsageError(std::string("--objects: ") + e.what());
+  }
+  for (const std::string& n : a.only) {
+    if (!catalog.Has(n)) {
+      std::string names;
+      for (const auto& o : catalog.objects()) names += (names.empty() ? "" : ", ") + o.name;
+      throw UsageError("--object '" + n + "' is not in " + a.objects + "; known: " + names);
+    }
+  }
+  const std::string grasp = a.grasp.empty() ? ex::ExecutableDir() + "/ssg-grasp" : a.grasp;
+  if (access(grasp.c_str(), X_OK) != 0)
+    throw UsageError("the trial tool '" + grasp + "' is not an executable (--grasp to name it)");
+
+  // The output directory.
+  std::error_code ec;
+  fs::create_directories(a.out, ec);
+  if (ec || !fs::is_directory(a.out))
+    throw UsageError("--out '" + a.out + "': cannot create the directory" +
+                     (ec ? ": " + ec.message() : ""));
+  {
+    const std::string probe = a.out + "/.ssg-experiment-write-test";
+    std::ofstream f(probe);
+    if (!f || !(f << "x") || !f.flush())
+      throw UsageError("--out '" + a.out + "': the directory is not writable");
+    f.close();
+    fs::remove(probe, ec);
+  }
+  fs::create_directories(a.out + "/logs", ec);
+  fs::create_directories(a.out + "/images", ec);
+  const std::string log_path = a.out + "/trials.jsonl";
+  const std::string run_path = a.out + "/run.json";
+  const json run_info = {{"seed", a.seed},
+                         {"objects", fs::absolute(a.objects).lexically_normal().string()},
+                         {"region",
+                          {region.x_min_m, region.x_max_m, region.y_min_m, region.y_max_m,
+                           region.yaw_min_rad, region.yaw_max_rad}}};
+  ex::TrialLog log = ex::ReadTrialLog(log_path);
+  if (!a.resume && (!log.records.empty() || log.torn_last_line)) {
+    throw UsageError("--out '" + a.out + "' already holds " + std::to_string(log.records.size()) +
+                     " trial record(s): add --resume to continue that run, or choose another --out");
+  }
+  if (a.resume && fs::exists(run_path)) {
+    json prev;
+    try {
+      std::ifstream f(run_path);
+      prev = json::parse(f);
+    } catch (const std::exception& e) {
+      throw UsageError(run_path + ": not readable JSON (" + e.what() + ")");
+    }
+    for (const char* k : {"seed", "objects", "region"}) {
+      if (prev.value(k, json()) != run_info[k]) {
+        throw UsageError("--resume: " + std::string(k) + " differs from the run in '" + a.out +
+                         "' (" + prev.value(k, json()).dump() + " there, " + run_info[k].dump() +
+                         " now): the records would mix two experiments");
+      }
+    }
+  }
+  {
+    std::ofstream f(run_path);
+    f << run_info.dump(2) << "\n";
+  }
+  if (log.torn_last_line)
+    std::fprintf(stderr, "ssg experiment: %s: dropped a torn last line (an interrupted write)\n",
+                 log_path.c_str());
+
+  // The plan: every (object, trial[, forced configuration]) not yet in the log.
+  ex::PlacementSampler sampler(region, static_cast<uint64_t>(a.seed));
+  std::vector<Job> jobs;
+  std::vector<json> immediate;  // no reachable placement: recorded without a run
+  size_t total = 0;
+  for (size_t i = 0; i < catalog.objects().size(); ++i) {
+    const auto& spec = catalog.objects()[i];
+    if (!a.only.empty() && std::find(a.only.begin(), a.only.end(), spec.name) == a.only.end())
+      continue;
+    const std::string selected = ex::PlacementSampler::SelectedConfig(spec);
+    std::vector<std::string> forced{""};
+    if (a.swap && selected == "C2") forced.push_back("C3");
+    if (a.swap && selected == "C3") forced.push_back("C2");
+    for (int t = 0; t < a.trials; ++t) {
+      std::optional<ex::Placement> placement;
+      for (const std::string& f : forced) {
+        ++total;
+        Job job;
+        job.key = {spec.name, t, f};
+        if (log.keys.count(job.key)) continue;
+        job.pose_index = static_cast<int>(i);
+        job.expected_config = selected;
+        // C2 and C3 approach along the same axis from the same pre-grasp (section 3.3.2):
+        // the swapped trial reuses the selected configuration's placement and seed.
+        if (!placement) placement = sampler.Sample(spec, t);
+        job.placement = *placement;
+        if (!job.placement.reachable) {
+          immediate.push_back(RecordOf(job, nullptr, -1));
+          continue;
+        }
+        jobs.push_back(job);
+      }
+    }
+  }
+  const size_t already = total - jobs.size() - immediate.size();
+  if (already > 0 || a.resume)
+    std::fprintf(stderr, "ssg experiment: %zu of %zu trial(s) already in %s; %zu to run\n",
+                 already, total, log_path.c_str(), jobs.size() + immediate.size());
+
+  // Images: one per configuration, a successful grasp preferred.
+  const std::string images_path = a.out + "/images/images.json";
+  json images = json::object();
+  if (fs::exists(images_path)) {
+    try {
+      std::ifstream f(images_path);
+      images = json::parse(f);
+    } catch (const std::exception&) {
+      images = json::object();
+    }
+  }
+  std::map<std::string, int> image_requests;
+
+  ex::TrialLogWriter writer(log_path, log.complete_bytes);
+  Progress progress(total, already);
+  std::vector<json> records = log.records;
+  for (json& r : immediate) {
+    writer.Append(r);
+    records.push_back(r);
+    progress.Trial(r);
+  }
+  auto config_of = [](const Job& j) {
+    return j.key.forced_config.empty() ? j.expected_config : j.key.forced_config;
+  };
+  signal(SIGINT, OnSignal);
+  signal(SIGTERM, OnSignal);
+  ex::TrialRunner runner(a.jobs);
+  std::vector<int> job_domain(jobs.size(), -1);
+  const bool finished = runner.Run(
+      jobs.size(),
+      [&](size_t i, int slot) {
+        Job& j = jobs[i];
+        const std::string stem = a.out + "/logs/" + j.key.ToString();
+        ex::ChildSpec c;
+        const int domain = a.domain_base + slot;
+        job_domain[i] = domain;
+        c.argv = {grasp, "--objects", a.objects, "--object", j.key.object, "--x",
+                  Num(j.placement.x_m), "--y", Num(j.placement.y_m), "--yaw",
+                  Num(j.placement.yaw_rad), "--seed", std::to_string(j.placement.trial_seed),
+                  "--timeout", Num(a.sim_timeout_s), "--domain", std::to_string(domain), "--json"};
+        if (!j.key.forced_config.empty()) {
+          c.argv.push_back("--config");
+          c.argv.push_back(j.key.forced_config);
+        }
+        const std::string cfg = config_of(j);
+        const bool have_good = images.contains(cfg) && images[cfg].value("success", false);
+        if (a.images > 0 && !have_good && image_requests[cfg] < a.images) {
+          ++image_requests[cfg];
+          j.image_path = stem + ".png";
+          c.argv.push_back("--image");
+          c.argv.push_back(j.image_path);
+        }
+        c.stdout_path = stem + ".json";
+        c.stderr_path = stem + ".log";
+        c.wall_timeout_s = a.trial_timeout_s;
+        return c;
+      },
+      [&](size_t i, const ex::ChildResult& res) {
+        const Job& j = jobs[i];
+        json r = RecordOf(j, &res, job_domain[i]);
+        const std::string stem = a.out + "/logs/" + j.key.ToString();
+        r["log"] = "logs/" + j.key.ToString() + ".log";
+        writer.Append(r);
+        records.push_back(r);
+        fs::remove(stem + ".json", ec);  // its content is the record
+        if (!j.image_path.empty() && fs::exists(j.image_path)) {
+          const std::string cfg = config_of(j);
+          const bool success = r.value("success", false);
+          const bool have = images.contains(cfg);
+          const bool have_good = have && images[cfg].value("success", false);
+          if (!have || (success && !have_good)) {
+            const std::string name = "images/" + cfg + ".png";
+            fs::rename(j.image_path, a.out + "/" + name, ec);
+            std::string caption = j.key.ToString() + " (" + r.value("config", cfg) + ") after the lift: " +
+                                  (success ? std::string(r.value("scoop", false) ? "success, scoop used"
+                                                                                 : "success, scoop not used")
+                                           : "failed (" + r.value("failure", json("?")).dump() + ")");
+            images[cfg] = {{"file", name}, {"caption", caption}, {"success", success}};
+            std::ofstream f(images_path);
+            f << images.dump(2) << "\n";
+          } else {
+            fs::remove(j.image_path, ec);
+          }
+        }
+        progress.Trial(r);
+      },
+      [] { return g_signal.load() != 0; });
+  if (!finished) {
+    std::fprintf(stderr,
+                 "\nssg experiment: interrupted (signal %d): the finished trials are in %s; run the "
+                 "same command with --resume to run the rest\n",
+                 g_signal.load(), log_path.c_str());
+    return 130;
+  }
+
+  // Summary and report from every record of the run (earlier ones included).
+  const ex::Summary summary = ex::Summarize(records, catalog);
+  json sj = ex::SummaryJson(summary);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  double trial_wall = 0;
+  for (const json& r : records) trial_wall += r.value("trial_wall_s", 0.0);
+  std::string command;
+  for (const std::string& s : argv) command += (command.empty() ? "" : " ") + s;
+  sj["run"] = {{"seed", a.seed},
+               {"objects", a.objects},
+               {"trials_per_object", a.trials},
+               {"jobs", a.jobs},
+               {"swap", a.swap},
+               {"region", RegionText(region)},
+               {"wall_time_s", wall_s},
+               {"trials_run_now", jobs.size()},
+               {"trial_wall_time_sum_s", trial_wall},
+               {"date", NowUtc()},
+               {"commit", Commit()},
+               {"command", command}};
+  {
+    std::ofstream f(a.out + "/summary.json");
+    f << sj.dump(2) << "\n";
+    if (!f) throw ex::ExperimentError(a.out + "/summary.json: cannot be written");
+  }
+  ex::ReportInputs in;
+  in.title = "ssg experiment: scoop grasps in simulation";
+  in.objects_file = a.objects;
+  in.command = command;
+  in.date_utc = NowUtc();
+  in.commit = Commit();
+  in.seed = static_cast<uint64_t>(a.seed);
+  in.trials_per_object = a.trials;
+  in.jobs = a.jobs;
+  in.wall_time_s = wall_s;
+  in.region_text = RegionText(region);
+  for (const auto& [cfg, v] : images.items())
+    in.images[cfg] = {v.value("file", ""), v.value("caption", "")};
+  ex::WriteReport(a.out, summary, in);
+  if (a.json) {
+    std::cout << sj.dump(2) << "\n";
+  } else {
+    PrintText(summary, a.out);
+    std::printf("wall time %.1f s (%zu trial(s) run now, %d job(s))\n", wall_s, jobs.size(), a.jobs);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Grasp trials of thesis chapter 4 in simulation, with a report (docs/results.md)"};
+  Args a;
+  app.add_option("--objects", a.objects, "object catalog (YAML, docs/formats.md)")->required();
+  app.add_option("--trials", a.trials, "trials per object-pose (the thesis: 10)")->required();
+  app.add_option("--seed", a.seed, "seed of the placements and of every trial's seed")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--out", a.out, "output directory (trials.jsonl, summary.json, report.html)")
+      ->required();
+  app.add_option("--jobs", a.jobs, "trials in parallel (each its own process and DDS domain)")
+      ->capture_default_str();
+  app.add_flag("--json", a.json, "print the summary as JSON on stdout");
+  app.add_option("--x-range", a.x_range, "A,B [m]: object centre x in the base frame (default 0.62,0.8)");
+  app.add_option("--y-range", a.y_range, "A,B [m]: object centre y (default -0.2,0.2)");
+  app.add_option("--yaw-range", a.yaw_range, "A,B [rad]: object yaw (default -pi/2,pi/2)");
+  app.add_option("--object", a.only, "run only this catalog object-pose (repeatable)");
+  app.add_flag("--swap", a.swap,
+               "also the configuration swap of Table 5.1: C2 objects with C3 and the reverse");
+  app.add_flag("--resume", a.resume, "continue the run in --out: only the missing trials");
+  app.add_option("--trial-timeout", a.trial_timeout_s, "[s] wall-clock limit of one trial")
+      ->check(CLI::Range(1.0, 3600.0))
+      ->capture_default_str();
+  app.add_option("--sim-timeout", a.sim_timeout_s, "[s] simulated-time limit of one trial")
+      ->check(CLI::Range(1.0, 3600.0))
+      ->capture_default_str();
+  app.add_option("--images", a.images,
+                 "trials per configuration that render a picture until a successful one did "
+                 "(0 = none)")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+  app.add_option("--domain-base", a.domain_base, "DDS domain of job slot 0; slot k uses base + k")
+      ->capture_default_str();
+  app.add_option("--grasp", a.grasp, "the trial tool (default: ssg-grasp next to this one)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+  const std::vector<std::string> args(argv, argv + argc);
+  try {
+    return Run(a, args);
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "ssg experiment: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ssg experiment: %s\n", e.what());
+    return 1;
+  }
+}
