@@ -11,7 +11,8 @@ namespace ssg::selector {
 /// else C2 (along y, CS aligned with h). v_CS and o_h from ssg::hand's model.
 ///
 /// Input `objects` (DetectedObjects); output `config` (GraspConfiguration), one per
-/// valid object. Parameters (README.md): thresholds, h_thold_m [m], l_thold_m [m].
+/// valid object. Parameters (README.md): thresholds, h_thold_m [m], l_thold_m [m],
+/// force_config (one configuration for every object: section 5.1's swap experiment).
 class ThesisSelectorPlugin final : public SelectorComponent {
  public:
   static constexpr const char* kDescription =

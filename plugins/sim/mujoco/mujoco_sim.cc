@@ -64,6 +64,29 @@ MujocoSim::MujocoSim() {
         capture_requested_ = true;
         ++capture_requests_;
       });
+  // Any sample renders the scene now (between two steps) to `render_file`: a picture of
+  // the trial (ssg grasp --image). Rendering is the evaluation's, not the pipeline's.
+  DeclareOptionalInput<ssg_core_Blob>(
+      "render", Qos::Reliable(10), [this](const ssg_core_Blob&, const SampleInfo&) {
+        const std::string path = parameters().GetString("render_file");
+        if (path.empty()) {
+          Warn("render request on '{}' ignored: parameter 'render_file' is empty",
+               FindPort("render")->topic());
+          return;
+        }
+        if (!world_) return;
+        // From in front of the hand, to the robot's right and above, 0.9 m away.
+        const Eigen::Vector3d target = world_->X_base_hand().translation();
+        const Eigen::Vector3d eye = target + Eigen::Vector3d(0.55, -0.6, 0.35);
+        const int w = static_cast<int>(parameters().GetInt("render_width"));
+        const int h = static_cast<int>(parameters().GetInt("render_height"));
+        try {
+          WritePng(path, w, h, world_->RenderRgb(w, h, eye, target));
+          Info("rendered the scene at t = {:.3f} s to {}", world_->time_s(), path);
+        } catch (const std::exception& e) {
+          Warn("render request: cannot render or write '{}': {}", path, e.what());
+        }
+      });
   DeclareOptionalInput<ssg_core_ClockAck>(
       "clock_ack", Qos::Reliable(100),
       [this](const ssg_core_ClockAck& a, const SampleInfo&) { OnClockAck(a); });
@@ -115,6 +138,11 @@ MujocoSim::MujocoSim() {
   DeclareDouble("scoop_tip_thickness_m", 0.0, 0.0, 0.003, "m", "edge at the tip of the bevel");
   DeclareDouble("scoop_friction", 0.0, 0.0, 2.0, "-",
                 "friction of the bevelled scoop against everything; 0 = the object's");
+  DeclareString("render_file", "", {},
+                "PNG written on each sample of input 'render' (a view of the hand and what it "
+                "holds); empty = render requests are ignored with a warning");
+  DeclareInt("render_width", 640, 16, 4096, "px", "width of the render_file picture");
+  DeclareInt("render_height", 480, 16, 4096, "px", "height of the render_file picture");
   DeclareString("frame_id", "camera_depth_optical_frame", {}, "frame of the cloud");
   DeclareString("base_frame_id", "base", {}, "frame of camera_pose and object_states");
   DeclareString("ft_frame_id", "ft_sensor", {}, "frame of the wrench");

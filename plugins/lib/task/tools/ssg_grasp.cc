@@ -1,4 +1,5 @@
 // ssg grasp --objects FILE --object NAME [--x X --y Y --yaw YAW] [--seed S] [--json]
+//           [--config C1|C2|C3] [--image PNG]
 // One scoop-grasp trial in simulation: the deployment deployments/sim.yaml (simulator,
 // perception, selector, planner, controller, gripper, task; one process, lock-step
 // clock) run in this process on a scene holding the one object, plus an evaluator that
@@ -38,6 +39,8 @@ struct Args {
   double timeout_s = 120.0;
   int domain = -1;
   bool json = false;
+  std::string config;  ///< forced configuration ("" = the selector's rule)
+  std::string image;   ///< PNG of the scene after the lift ("" = none)
 };
 
 std::string DefaultDeployment() {
@@ -66,6 +69,12 @@ struct Evaluation {
   std::optional<ssg::arm::JointVector> q;
   int64_t sim_time_ns = 0;
   double max_finger_load_nm = 0;  ///< over the whole run
+  /// Fig. 4.6: the gripper's reported motor loads [N*m], largest over the run, and sums
+  /// while it holds (state Ready To Be Extended: fingers closed, scoop wound).
+  double max_scoop_load_nm = 0;
+  double finger_sum = 0, finger_sq = 0, scoop_sum = 0, scoop_sq = 0;
+  int holding_samples = 0;
+  int64_t holding_first_ns = -1, holding_last_ns = -1;
   double object_max_lift_m = 0;   ///< highest rise of the object above its start
   /// Per attempt, when the grasp motion ended (the task lifts or recovers): the object's
   /// centre in {H} and the task's status detail.
@@ -76,11 +85,21 @@ struct Evaluation {
 /// process when the outcome arrives.
 class Evaluator final : public ssg::Component {
  public:
-  Evaluator(Evaluation* out, const ssg::arm::RobotModel& model) : out_(out), model_(model) {
+  /// `render`: ask the simulator for a picture once the lift is done (or at the end if
+  /// the trial never lifted).
+  Evaluator(Evaluation* out, const ssg::arm::RobotModel& model, bool render)
+      : out_(out), model_(model), render_(render) {
+    render_out_ = &DeclareOutput<ssg_core_Blob>("render", ssg::Qos::Reliable(10));
     DeclareInput<ssg_msgs_TaskStatus>(
         "task_status", ssg::Qos::Reliable(50),
         [this](const ssg_msgs_TaskStatus& m, const ssg::SampleInfo&) {
           const std::string detail = m.detail ? m.detail : "";
+          // The lift is done when the task moves on from it (to the carry or a recovery).
+          if (m.state == ssg_msgs_TASK_LIFTING) lifting_ = true;
+          if (lifting_ && m.state != ssg_msgs_TASK_LIFTING) {
+            lifting_ = false;
+            RequestRender();
+          }
           const bool grasp_ended =
               m.state == ssg_msgs_TASK_LIFTING ||
               (m.state == ssg_msgs_TASK_IDLE && detail.rfind("recovering", 0) == 0);
@@ -101,6 +120,13 @@ class Evaluator final : public ssg::Component {
           out_->planning_s = m.planning_s;
           out_->execution_s = m.execution_s;
           out_->sim_time_ns = NowNs();
+          if (render_ && !render_requested_) {
+            // No lift: the picture of the end. The simulator takes the request at its
+            // next step; stop a few steps later.
+            RequestRender();
+            stop_at_ns_ = NowNs() + 20'000'000;
+            return;
+          }
           RequestShutdown(0, "trial over");
         });
     DeclareInput<ssg_msgs_ObjectStates>(
@@ -125,6 +151,18 @@ class Evaluator final : public ssg::Component {
         [this](const ssg_msgs_GripperMotorStatus& m, const ssg::SampleInfo&) {
           if (std::isfinite(m.finger_torque_nm))
             out_->max_finger_load_nm = std::max(out_->max_finger_load_nm, m.finger_torque_nm);
+          if (std::isfinite(m.scoop_torque_nm))
+            out_->max_scoop_load_nm = std::max(out_->max_scoop_load_nm, m.scoop_torque_nm);
+          if (m.state == ssg_msgs_GRIPPER_READY_TO_BE_EXTENDED && std::isfinite(m.finger_torque_nm) &&
+              std::isfinite(m.scoop_torque_nm)) {
+            out_->finger_sum += m.finger_torque_nm;
+            out_->finger_sq += m.finger_torque_nm * m.finger_torque_nm;
+            out_->scoop_sum += m.scoop_torque_nm;
+            out_->scoop_sq += m.scoop_torque_nm * m.scoop_torque_nm;
+            ++out_->holding_samples;
+            if (out_->holding_first_ns < 0) out_->holding_first_ns = NowNs();
+            out_->holding_last_ns = NowNs();
+          }
         });
     DeclareInput<ssg_msgs_JointState>(
         "joint_states", ssg::Qos::Sensor(), [this](const ssg_msgs_JointState& m, const ssg::SampleInfo&) {
@@ -132,12 +170,26 @@ class Evaluator final : public ssg::Component {
           ssg::arm::JointVector q;
           for (int i = 0; i < ssg::arm::kNumJoints; ++i) q[i] = m.position_rad._buffer[i];
           out_->q = q;
+          if (stop_at_ns_ > 0 && NowNs() >= stop_at_ns_) {
+            stop_at_ns_ = 0;
+            RequestShutdown(0, "trial over");
+          }
         });
   }
 
  private:
+  void RequestRender() {
+    if (!render_ || render_requested_) return;
+    render_requested_ = true;
+    ssg_core_Blob b{};
+    render_out_->Publish(b);
+  }
+
   Evaluation* out_;
   const ssg::arm::RobotModel& model_;
+  bool render_ = false, render_requested_ = false, lifting_ = false;
+  int64_t stop_at_ns_ = 0;
+  ssg::Output<ssg_core_Blob>* render_out_;
 };
 
 ssg::RawParam Scalar(const std::string& v, bool quoted) {
@@ -202,13 +254,17 @@ int Run(const Args& a) {
                                std::to_string(d.processes.size()));
   }
   ssg::ProcessSpec& p = d.processes[0];
-  bool have_sim = false, have_task = false;
+  bool have_sim = false, have_task = false, have_selector = false;
   for (auto& c : p.components) {
     if (c.plugin == "ssg.sim.mujoco") {
       have_sim = true;
       c.parameters["objects_file"] = Scalar(a.objects, true);
       c.parameters["scene_file"] = Scalar(scene_path, true);
       c.parameters["seed"] = Scalar(std::to_string(a.seed), false);
+      if (!a.image.empty()) c.parameters["render_file"] = Scalar(a.image, true);
+    } else if (c.plugin == "ssg.selector.thesis") {
+      have_selector = true;
+      if (!a.config.empty()) c.parameters["force_config"] = Scalar(a.config, true);
     } else if (c.plugin == "ssg.task.scoop_grasp") {
       have_task = true;
       c.parameters["use_target_hint"] = Scalar("true", false);
@@ -218,6 +274,10 @@ int Run(const Args& a) {
     } else if (c.plugin == "ssg.planner.ompl") {
       c.parameters["seed"] = Scalar(std::to_string(a.seed), false);
     }
+  }
+  if (!a.config.empty() && !have_selector) {
+    throw ssg::DeploymentError(a.deployment +
+                               ": --config needs ssg.selector.thesis in it (its force_config)");
   }
   if (!have_sim || !have_task) {
     throw ssg::DeploymentError(a.deployment +
@@ -243,7 +303,9 @@ int Run(const Args& a) {
   }
   Evaluation e;
   const ssg::arm::RobotModel model = ssg::arm::RobotModel::LoadDefault();
-  executor.Add(std::make_unique<Evaluator>(&e, model), "evaluator", "ssg-grasp.evaluator");
+  if (!a.image.empty()) std::filesystem::remove(a.image);  // no stale picture
+  executor.Add(std::make_unique<Evaluator>(&e, model, !a.image.empty()), "evaluator",
+               "ssg-grasp.evaluator");
   ssg::Executor::InstallSignalHandlers();
   const auto t0 = std::chrono::steady_clock::now();
   const int code = executor.Run();
@@ -322,6 +384,24 @@ int Run(const Args& a) {
                            {"fingers", e.touches_fingers},
                            {"table", e.touches_table}};
     j["max_finger_load_nm"] = e.max_finger_load_nm;
+    // Fig. 4.6: the motor loads the gripper reported, largest over the trial and mean and
+    // std while holding (null when it never held).
+    auto motor = [&](double max, double sum, double sq) {
+      const int n = e.holding_samples;
+      const double mean = n > 0 ? sum / n : NAN;
+      const double var = n > 0 ? std::max(0.0, sq / n - mean * mean) : NAN;
+      return nlohmann::json{{"max", max},
+                            {"mean_holding", n > 0 ? nlohmann::json(mean) : nlohmann::json(nullptr)},
+                            {"std_holding", n > 0 ? nlohmann::json(std::sqrt(var)) : nlohmann::json(nullptr)}};
+    };
+    j["motor_torques_nm"] = {
+        {"finger", motor(e.max_finger_load_nm, e.finger_sum, e.finger_sq)},
+        {"scoop", motor(e.max_scoop_load_nm, e.scoop_sum, e.scoop_sq)},
+        {"holding_samples", e.holding_samples},
+        {"holding_s", e.holding_samples > 0 ? (e.holding_last_ns - e.holding_first_ns) * 1e-9 : 0.0}};
+    j["forced_config"] = a.config.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.config);
+    j["image"] = !a.image.empty() && std::filesystem::exists(a.image) ? nlohmann::json(a.image)
+                                                                     : nlohmann::json(nullptr);
     nlohmann::json ends = nlohmann::json::array();
     for (const auto& [p, d] : e.at_grasp_end) {
       ends.push_back({{"object_in_hand_m", {p.x(), p.y(), p.z()}}, {"status", d}});
@@ -367,6 +447,13 @@ int main(int argc, char** argv) {
   app.add_option("--domain", a.domain, "DDS domain id (default: the deployment's)")
       ->check(CLI::Range(0, 230));
   app.add_flag("--json", a.json, "print the result as JSON");
+  app.add_option("--config", a.config,
+                 "force the finger configuration (default: the thesis rule, Fig. 3.9); the "
+                 "swap experiment of section 5.1")
+      ->check(CLI::IsMember({"C1", "C2", "C3"}));
+  app.add_option("--image", a.image,
+                 "render the scene to this PNG once the lift is done (at the end if there was "
+                 "none)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -374,6 +461,19 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return 2;
+  }
+  if (!a.image.empty()) {
+    const fs::path img(a.image);
+    const fs::path dir = img.has_parent_path() ? img.parent_path() : fs::path(".");
+    if (img.extension() != ".png") {
+      std::fprintf(stderr, "ssg grasp: --image '%s': expected a .png file name\n", a.image.c_str());
+      return 2;
+    }
+    if (!fs::is_directory(dir) || access(dir.c_str(), W_OK) != 0) {
+      std::fprintf(stderr, "ssg grasp: --image '%s': directory '%s' does not exist or is not writable\n",
+                   a.image.c_str(), dir.c_str());
+      return 2;
+    }
   }
   for (double v : {a.x, a.y, a.yaw}) {
     if (!std::isfinite(v)) {

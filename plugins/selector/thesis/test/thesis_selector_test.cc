@@ -28,6 +28,25 @@ TEST(ThesisSelectorPluginTest, IsAConfigSelectorWithDocumentedParameters) {
   EXPECT_DOUBLE_EQ(c->parameters().GetDouble("l_thold_m"), 0.116);
   EXPECT_THROW(c->mutable_parameters().Set("h_thold_m", -1.0), ParameterError);
   EXPECT_THROW(c->mutable_parameters().Set("thresholds", std::string("magic")), ParameterError);
+  EXPECT_EQ(c->parameters().GetString("force_config"), "none");
+  EXPECT_THROW(c->mutable_parameters().Set("force_config", std::string("C4")), ParameterError);
+}
+
+// Tests section 5.1's swap: with force_config C2 the Red Box (C3 by the rule) and the
+// Apple (C1) both get C2, approached along their y as C2 is.
+TEST(ThesisSelectorPluginTest, ForcedConfigurationGoesToEveryObject) {
+  auto c = Make();
+  c->mutable_parameters().Set("force_config", std::string("C2"));
+  const auto got = testing::RunSelector(
+      std::move(c), "ssg.selector.thesis",
+      {{Box(1, 0.075, 0.075, 0.063), Box(3, 0.057, 0.126, 0.159)}}, 2);
+  ASSERT_EQ(got.size(), 2u);
+  for (const auto& g : got) {
+    EXPECT_EQ(g.name, "C2") << g.object_id;
+    EXPECT_NEAR(g.theta_left_rad, 3 * M_PI / 4, 1e-12);
+    EXPECT_NEAR(g.theta_right_rad, -M_PI / 4, 1e-12);
+    EXPECT_NEAR(g.approach_axis.y, 1.0, 1e-12);
+  }
 }
 
 // Tests the plugin over DDS: the Apple gets C1 approached along its x, the Red Box C3
