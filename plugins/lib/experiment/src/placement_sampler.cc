@@ -127,7 +127,7 @@ Placement PlacementSampler::Sample(const perception::ObjectSpec& object, int tri
   Placement p;
   p.config = config.empty() ? SelectedConfig(object) : config;
   // Draw 0 of the stream is the trial's seed; draws 3k+1..3k+3 the k-th placement.
-  p.trial_seed = static_cast<int64_t>(Stream(seed_, object.name, trial, 0) >> 33);
+  p.trial_seed = static_cast<int64_t>(Stream(seed_, object.name, trial, 0) >> 34);
   for (int k = 0; k < max_draws_; ++k) {
     const double u[3] = {UniformDraw(seed_, object.name, trial, 3 * k + 1),
                          UniformDraw(seed_, object.name, trial, 3 * k + 2),

@@ -67,7 +67,7 @@ TEST(PlacementSamplerTest, PlacementsLieInTheRegionAndAreReachable) {
     EXPECT_GE(p.yaw_rad, r.yaw_min_rad);
     EXPECT_LE(p.yaw_rad, r.yaw_max_rad);
     EXPECT_GE(p.trial_seed, 0);
-    EXPECT_LT(p.trial_seed, int64_t{1} << 31);
+    EXPECT_LT(p.trial_seed, int64_t{1} << 30);
     EXPECT_EQ(p.config, PlacementSampler::SelectedConfig(o));
     EXPECT_TRUE(s.Reachable(o, p.x_m, p.y_m, p.yaw_rad, p.config)) << o.name;
     seeds.insert(p.trial_seed);

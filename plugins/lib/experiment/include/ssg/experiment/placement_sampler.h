@@ -31,7 +31,8 @@ void ValidateRegion(const Region& region);
 /// One trial's scene and seed.
 struct Placement {
   double x_m = 0, y_m = 0, yaw_rad = 0;
-  /// Seed of the trial's `ssg grasp` (simulator noise, planner): 0 .. 2^31-1.
+  /// Seed of the trial's `ssg grasp` (simulator noise, planner): 0 .. 2^30-1 (the planner
+  /// plugin takes seeds up to 2^30).
   int64_t trial_seed = 0;
   /// Draws made until one was reachable (1 = the first); 0 if none of them was.
   int draws = 0;

@@ -1,0 +1,166 @@
+# ssg experiment end to end: every bad argument exits 2 with a message; a child that
+# fails or hangs becomes a record ("error", "timeout"), not a lost trial; a small real
+# run (1 object x 2 trials, 2 jobs on domains 140-141) writes trials.jsonl, summary.json,
+# report.html and the figures with the documented keys; --resume after a torn last
+# line runs nothing and duplicates nothing.
+file(REMOVE_RECURSE ${OUT_DIR})
+file(MAKE_DIRECTORY ${OUT_DIR})
+
+function(expect_bad_args what pattern)
+  execute_process(COMMAND ${EXPERIMENT} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 2)
+    message(FATAL_ERROR "${what}: exit code ${rc}, expected 2 (${out}${err})")
+  endif()
+  if(NOT err MATCHES "${pattern}")
+    message(FATAL_ERROR "${what}: stderr does not say '${pattern}': ${err}")
+  endif()
+endfunction()
+
+set(common --objects ${OBJECTS} --seed 1)
+expect_bad_args("trials 0" "--trials 0: must be >= 1" ${common} --trials 0 --out ${OUT_DIR}/a)
+expect_bad_args("trials -3" "--trials -3" ${common} --trials -3 --out ${OUT_DIR}/a)
+expect_bad_args("missing --trials" "trials" ${common} --out ${OUT_DIR}/a)
+expect_bad_args("unknown object" "--object 'no_such' is not in .*known: apple" ${common} --trials 1 --object no_such --out ${OUT_DIR}/a)
+expect_bad_args("reversed x range" "--x-range '0.8,0.7': A must be less than B" ${common} --trials 1 --x-range 0.8,0.7 --out ${OUT_DIR}/a)
+expect_bad_args("non-numeric y range" "--y-range 'a,0.1': 'a' is not a number" ${common} --trials 1 --y-range a,0.1 --out ${OUT_DIR}/a)
+expect_bad_args("y range off the table" "y range -0.9,0.1: outside the allowed" ${common} --trials 1 --y-range -0.9,0.1 --out ${OUT_DIR}/a)
+expect_bad_args("yaw range of one number" "--yaw-range '1': not two" ${common} --trials 1 --yaw-range 1 --out ${OUT_DIR}/a)
+expect_bad_args("jobs 0" "--jobs 0: must be in 1..60" ${common} --trials 1 --jobs 0 --out ${OUT_DIR}/a)
+expect_bad_args("negative seed" "seed" --objects ${OBJECTS} --seed -1 --trials 1 --out ${OUT_DIR}/a)
+expect_bad_args("missing catalog" "--objects" --objects ${OUT_DIR}/none.yaml --trials 1 --out ${OUT_DIR}/a)
+file(WRITE ${OUT_DIR}/plain_file "x")
+expect_bad_args("unwritable --out" "--out '.*plain_file/sub': cannot create the directory" ${common} --trials 1 --out ${OUT_DIR}/plain_file/sub)
+file(MAKE_DIRECTORY ${OUT_DIR}/readonly)
+execute_process(COMMAND chmod 555 ${OUT_DIR}/readonly)
+execute_process(COMMAND id -u OUTPUT_VARIABLE uid OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(NOT uid STREQUAL "0")  # root writes anywhere
+  expect_bad_args("read-only --out" "not writable" ${common} --trials 1 --out ${OUT_DIR}/readonly)
+endif()
+
+# A trial tool that fails without JSON, and one that hangs: records, not lost trials.
+file(WRITE ${OUT_DIR}/hang.sh "#!/bin/sh\nsleep 30\n")
+execute_process(COMMAND chmod +x ${OUT_DIR}/hang.sh)
+execute_process(COMMAND ${EXPERIMENT} ${common} --trials 1 --object cbox --object apple --jobs 2
+                        --grasp ${OUT_DIR}/hang.sh --trial-timeout 1 --images 0 --out ${OUT_DIR}/hang --json
+                RESULT_VARIABLE rc OUTPUT_VARIABLE json ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "hanging trials: exit code ${rc}: ${err}")
+endif()
+file(STRINGS ${OUT_DIR}/hang/trials.jsonl lines)
+list(LENGTH lines n)
+if(NOT n EQUAL 2 OR NOT lines MATCHES "\"failure\":\"timeout\"")
+  message(FATAL_ERROR "hanging trials: expected 2 timeout records, got ${n}: ${lines}")
+endif()
+execute_process(COMMAND ${EXPERIMENT} ${common} --trials 1 --object cbox --grasp /bin/false
+                        --images 0 --out ${OUT_DIR}/false
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+file(READ ${OUT_DIR}/false/trials.jsonl rec)
+if(NOT rc EQUAL 0 OR NOT rec MATCHES "\"failure\":\"error\"" OR NOT rec MATCHES "exited with code 1")
+  message(FATAL_ERROR "failing trial tool: exit code ${rc}, record ${rec} ${err}")
+endif()
+
+# --swap (Table 5.1): a stand-in trial tool that succeeds with the configuration it is
+# forced to, so the test sees which one each trial got.
+file(WRITE ${OUT_DIR}/fake.sh [=[#!/bin/sh
+config=C3
+while [ $# -gt 0 ]; do [ "$1" = "--config" ] && config=$2; shift; done
+echo "{\"success\": true, \"scoop\": true, \"config\": \"$config\", \"failure\": null, \"attempts\": 1}"
+exit 0
+]=])
+execute_process(COMMAND chmod +x ${OUT_DIR}/fake.sh)
+execute_process(COMMAND ${EXPERIMENT} ${common} --trials 2 --object red_box --object cbox --swap
+                        --grasp ${OUT_DIR}/fake.sh --images 0 --out ${OUT_DIR}/swap --json
+                RESULT_VARIABLE rc OUTPUT_VARIABLE json ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "swap: exit code ${rc}: ${err}")
+endif()
+string(JSON trials GET "${json}" trials)
+string(JSON nswap LENGTH "${json}" swap)
+string(JSON sname GET "${json}" swap 0 name)
+string(JSON c2 GET "${json}" swap 0 C2 trials)
+string(JSON c3 GET "${json}" swap 0 C3 trials)
+string(JSON thesis_c2 GET "${json}" swap 0 thesis succ_c2)
+if(NOT trials EQUAL 4 OR NOT nswap EQUAL 1 OR NOT sname STREQUAL "red_box" OR NOT c2 EQUAL 2
+   OR NOT c3 EQUAL 2 OR NOT thesis_c2 EQUAL 100)
+  message(FATAL_ERROR "swap: trials ${trials} (4: the forced ones apart), swap rows ${nswap}, "
+                      "${sname} C2 ${c2} C3 ${c3} thesis ${thesis_c2}: ${json}")
+endif()
+file(STRINGS ${OUT_DIR}/swap/trials.jsonl lines)
+list(LENGTH lines n)
+if(NOT n EQUAL 6 OR NOT lines MATCHES "\"forced_config\":\"C2\"")
+  message(FATAL_ERROR "swap: ${n} records (6 expected), a C2-forced one among them: ${lines}")
+endif()
+
+# The real run: cbox, 2 trials, 2 jobs.
+set(run ${common} --trials 2 --object cbox --jobs 2 --domain-base 140 --images 1
+        --sim-timeout 60 --trial-timeout 90 --out ${OUT_DIR}/run)
+execute_process(COMMAND ${EXPERIMENT} ${run} --json
+                RESULT_VARIABLE rc OUTPUT_VARIABLE json ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "real run: exit code ${rc}: ${json} ${err}")
+endif()
+if(NOT err MATCHES "\\[2/2\\] cbox#[01] C1: ")
+  message(FATAL_ERROR "real run: no per-trial progress line on stderr: ${err}")
+endif()
+foreach(key trials success_rate scoop_rate per_object per_config thesis)
+  string(JSON t ERROR_VARIABLE jerr TYPE "${json}" ${key})
+  if(jerr)
+    message(FATAL_ERROR "real run: no key '${key}' in the summary: ${json}")
+  endif()
+endforeach()
+string(JSON trials GET "${json}" trials)
+string(JSON name GET "${json}" per_object 0 name)
+string(JSON ptrials GET "${json}" per_object 0 trials)
+string(JSON config GET "${json}" per_object 0 config)
+if(NOT trials EQUAL 2 OR NOT name STREQUAL "cbox" OR NOT ptrials EQUAL 2 OR NOT config STREQUAL "C1")
+  message(FATAL_ERROR "real run: trials ${trials}, per_object[0] ${name} ${ptrials} ${config}: ${json}")
+endif()
+foreach(key success_rate scoop_rate)
+  string(JSON t TYPE "${json}" per_object 0 ${key})
+  if(NOT t MATCHES "^(NUMBER|NULL)$")
+    message(FATAL_ERROR "real run: per_object[0].${key} is ${t}")
+  endif()
+endforeach()
+foreach(f trials.jsonl summary.json report.html fig_overall.svg fig_4_3_c1.svg run.json)
+  if(NOT EXISTS ${OUT_DIR}/run/${f})
+    message(FATAL_ERROR "real run: ${f} not written")
+  endif()
+endforeach()
+file(READ ${OUT_DIR}/run/report.html html)
+if(NOT html MATCHES "id=\"table-4-1\"" OR NOT html MATCHES "<svg")
+  message(FATAL_ERROR "real run: report.html lacks Table 4.1 or its figures")
+endif()
+file(STRINGS ${OUT_DIR}/run/trials.jsonl lines)
+list(LENGTH lines n)
+if(NOT n EQUAL 2)
+  message(FATAL_ERROR "real run: ${n} records, expected 2")
+endif()
+list(GET lines 0 rec)
+foreach(key object pose_index trial seed x y yaw config expected_config success scoop failure
+            attempts stage_times_s motor_torques_nm sim_time_s wall_time_s domain)
+  string(JSON t ERROR_VARIABLE jerr TYPE "${rec}" ${key})
+  if(jerr)
+    message(FATAL_ERROR "real run: no key '${key}' in the record ${rec}")
+  endif()
+endforeach()
+string(JSON domain GET "${rec}" domain)
+if(domain LESS 140 OR domain GREATER 141)
+  message(FATAL_ERROR "real run: domain ${domain}, expected 140 or 141")
+endif()
+
+# An interrupted write, then --resume: the torn line is dropped, nothing runs again,
+# nothing is duplicated.
+file(APPEND ${OUT_DIR}/run/trials.jsonl "{\"object\": \"cbox\", \"trial\": 1, \"succ")
+execute_process(COMMAND ${EXPERIMENT} ${run} --resume RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT err MATCHES "torn last line" OR NOT err MATCHES "2 of 2 trial\\(s\\) already")
+  message(FATAL_ERROR "resume: exit code ${rc}: ${out} ${err}")
+endif()
+file(STRINGS ${OUT_DIR}/run/trials.jsonl lines)
+list(LENGTH lines n)
+if(NOT n EQUAL 2)
+  message(FATAL_ERROR "resume: ${n} records after the resume, expected 2: ${lines}")
+endif()
+# Without --resume the run refuses to mix, and another seed cannot resume it.
+expect_bad_args("existing records" "already holds 2 trial record\\(s\\): add --resume" ${run})
+expect_bad_args("resume with another seed" "--resume: seed differs"
+                --objects ${OBJECTS} --seed 2 --trials 2 --object cbox --out ${OUT_DIR}/run --resume)
