@@ -273,7 +273,7 @@ std::map<std::string, std::string> MakeFigures(const Summary& s) {
     BarChart c;
     c.title = "Overall: success and scoop rate";
     c.y_label = "rate";
-    c.categories = {"ours", "thesis (section 5.1)"};
+    c.categories = {"ours", "thesis"};
     const ThesisHeadline h = ThesisHeadlineFigures();
     c.series = {{"success", kSuccessColor,
                  {s.overall.success_rate(), static_cast<double>(h.successes) / h.trials}, false, {}},
@@ -488,7 +488,7 @@ void WriteReport(const std::string& dir, const Summary& s, const ReportInputs& i
   if (s.torques.empty()) {
     o << "<p>No trial held an object: no torques while holding.</p>\n";
   } else {
-    o << "<table id=\"torques\"><tr><th class=\"l\">configuration</th><th>trials holding</th>"
+    o << "<table id=\"torques\"><tr><th class=\"l\">configuration</th><th>successful trials</th>"
          "<th>finger mean [N·m]</th><th>finger std</th><th>finger max</th><th>scoop mean "
          "[N·m]</th><th>scoop std</th><th>scoop max</th></tr>\n";
     for (const TorqueSummary& t : s.torques)
@@ -498,9 +498,10 @@ void WriteReport(const std::string& dir, const Summary& s, const ReportInputs& i
         << "</td><td>" << Fmt(t.scoop_mean_holding_nm.mean, 3) << "</td><td>"
         << Fmt(t.scoop_std_holding_nm.mean, 3) << "</td><td>" << Fmt(t.scoop_max_nm.max, 3)
         << "</td></tr>\n";
-    o << "</table>\n<p class=\"note\">Per trial: mean and std of the gripper's reported motor "
-         "loads while it holds (state Ready To Be Extended), and the largest over the trial; "
-         "here the mean over the trials. Thesis (section 4.3): contact threshold about "
+    o << "</table>\n<p class=\"note\">Per successful trial: mean and std of the gripper's "
+         "reported motor loads while it holds (state Ready To Be Extended), and the largest over "
+         "the trial; the table gives the mean over the trials of the first two and the largest "
+         "of the third. Thesis (section 4.3): contact threshold about "
       << Fmt(h.contact_threshold_nm) << " N·m, C1's largest finger torque around "
       << Fmt(h.c1_max_finger_torque_nm) << " N·m (the simulated hand's thresholds are scaled "
          "down, docs/sim.md).</p>\n";

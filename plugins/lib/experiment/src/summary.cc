@@ -163,8 +163,9 @@ Summary Summarize(const std::vector<nlohmann::json>& records,
       row.selected_config = selected;
       (config == "C2" ? row.c2 : row.c3).Add(success, scoop);
     }
-    // Fig. 4.6: trials that held the object.
-    if (auto fm = Number(r, {"motor_torques_nm", "finger", "mean_holding"})) {
+    // Fig. 4.6: the successful trials (a failed one may have held for a while, then lost
+    // the object: its torques are not a grasp's).
+    if (auto fm = Number(r, {"motor_torques_nm", "finger", "mean_holding"}); fm && success) {
       TorqueSamples& t = torques[config];
       t.fm.push_back(*fm);
       if (auto v = Number(r, {"motor_torques_nm", "scoop", "mean_holding"})) t.sm.push_back(*v);

@@ -41,8 +41,8 @@ struct ObjectSummary {
   std::map<std::string, int> failures;  ///< failure reason -> count
 };
 
-/// Motor torques per configuration (Fig. 4.6): over the trials that held the object,
-/// each trial's mean while holding, and its largest over the trial.
+/// Motor torques per configuration (Fig. 4.6): over the successful trials, each trial's
+/// mean and std while holding (the gripper in Ready To Be Extended), and its largest.
 struct TorqueSummary {
   std::string config;
   Stat finger_mean_holding_nm, scoop_mean_holding_nm;  ///< over the per-trial means
