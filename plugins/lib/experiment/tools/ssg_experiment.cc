@@ -101,7 +101,9 @@ std::string RegionText(const ex::Region& r) {
          Short(r.yaw_max_rad, 2) + " rad";
 }
 
+// The source's commit: $SSG_COMMIT (a build from an exported tree), else git's.
 std::string Commit() {
+  if (const char* c = std::getenv("SSG_COMMIT"); c && *c) return c;
   std::string out;
   const std::string cmd = std::string("git -C '") + SSG_SOURCE_DIR + "' rev-parse --short HEAD 2>/dev/null";
   if (FILE* p = popen(cmd.c_str(), "r")) {
