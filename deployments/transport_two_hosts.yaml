@@ -1,10 +1,10 @@
 # The transport demo split over two machines: start it with one command per machine,
-#   camera_pc$ ssg run deployments/two_hosts.yaml --host camera_pc
-#   arm_pc$    ssg run deployments/two_hosts.yaml --host arm_pc
+#   camera_pc$ ssg run deployments/transport_two_hosts.yaml --host camera_pc
+#   arm_pc$    ssg run deployments/transport_two_hosts.yaml --host arm_pc
 # Each host names the interface it may use and its peer's address (unicast discovery,
-# no multicast). The addresses below are the ones tests/network/two_hosts_test.sh gives
+# no multicast). The addresses below are the ones tests/network/transport_two_hosts_test.sh gives
 # its two network namespaces; a lab replaces them with its own.
-name: two_hosts
+name: transport_two_hosts
 domain: 0
 hosts:
   - name: camera_pc

@@ -20,13 +20,28 @@ set_tests_properties(sdk_out_of_tree_plugin PROPERTIES TIMEOUT 300)
 add_test(NAME network_loopback_only
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/network/loopback_only_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(network_loopback_only PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
-add_test(NAME network_two_hosts
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/network/two_hosts_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-set_tests_properties(network_two_hosts PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+add_test(NAME network_transport_two_hosts
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/network/transport_two_hosts_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(network_transport_two_hosts PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+# A whole simulated trial over two hosts (deployments/two-hosts.yaml).
+add_test(NAME network_two_hosts_sim
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/network/two_hosts_sim_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(network_two_hosts_sim PROPERTIES TIMEOUT 240 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 
 # Every shipped deployment validates (plugins, parameters, producers, QoS).
-foreach(file demo_two_process perception_demo two_hosts sim sim_world)
+foreach(file demo_two_process perception_demo transport_two_hosts two-hosts sim sim_world sim-multiprocess)
   add_test(NAME deployment_valid_${file}
     COMMAND ssg validate ${PROJECT_SOURCE_DIR}/deployments/${file}.yaml
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()
+
+# The simulation deployments run with `ssg run`: five processes against one, and a
+# killed perception process (tests/deployments/).
+add_executable(deployments_test deployments/deployments_test.cc)
+target_link_libraries(deployments_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(deployments_test PRIVATE SSG_BIN="$<TARGET_FILE:ssg>"
+  SSG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(deployments_test ssg ssg_plugin_sim_mujoco ssg_plugin_tabletop
+  ssg_plugin_selector_thesis ssg_plugin_ompl ssg_plugin_controller_hybrid_force_velocity
+  ssg_plugin_gripper_ssg ssg_plugin_task_scoop_grasp ssg_plugin_trial_recorder)
+gtest_discover_tests(deployments_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)

@@ -1,5 +1,7 @@
 #include "ssg/framework/component.h"
 
+#include <algorithm>
+
 #include <regex>
 
 namespace ssg {
@@ -58,11 +60,36 @@ size_t InputBase::Poll() {
   return dispatched;
 }
 
+int InputBase::matched_writers() const {
+  if (entity_ <= 0) return 0;
+  dds_subscription_matched_status_t st;
+  if (dds_get_subscription_matched_status(entity_, &st) < 0) return 0;
+  return static_cast<int>(st.current_count);
+}
+
+std::vector<uint64_t> InputBase::matched_writer_ids() const {
+  std::vector<uint64_t> ids;
+  if (entity_ <= 0) return ids;
+  dds_instance_handle_t h[256];
+  const dds_return_t n = dds_get_matched_publications(entity_, h, 256);
+  for (dds_return_t i = 0; i < std::min<dds_return_t>(n, 256); ++i) ids.push_back(h[i]);
+  return ids;
+}
+
 int OutputBase::matched_readers() const {
   if (entity_ <= 0) return 0;
   dds_publication_matched_status_t st;
   if (dds_get_publication_matched_status(entity_, &st) < 0) return 0;
   return static_cast<int>(st.current_count);
+}
+
+std::vector<uint64_t> OutputBase::matched_reader_ids() const {
+  std::vector<uint64_t> ids;
+  if (entity_ <= 0) return ids;
+  dds_instance_handle_t h[256];
+  const dds_return_t n = dds_get_matched_subscriptions(entity_, h, 256);
+  for (dds_return_t i = 0; i < std::min<dds_return_t>(n, 256); ++i) ids.push_back(h[i]);
+  return ids;
 }
 
 bool OutputBase::WaitForAcks(double timeout_s) const {

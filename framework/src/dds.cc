@@ -2,6 +2,7 @@
 
 #include <net/if.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <map>
 #include <mutex>
@@ -57,10 +58,11 @@ std::string MakeCycloneConfig(const NetworkConfig& net) {
       "<MaxMessageSize>65000B</MaxMessageSize></General>"
       "<Discovery><ParticipantIndex>auto</ParticipantIndex>"
       "<MaxAutoParticipantIndex>{}</MaxAutoParticipantIndex>"
-      "<Peers>{}</Peers></Discovery>"
+      "<Peers>{}</Peers><LeaseDuration>{}ms</LeaseDuration></Discovery>"
       "<Internal><SocketReceiveBufferSize min=\"default\" max=\"4MiB\"/></Internal>"
       "</Domain></CycloneDDS>",
-      ifaces, net.allow_multicast ? "true" : "false", net.max_participants, peer_xml);
+      ifaces, net.allow_multicast ? "true" : "false", net.max_participants, peer_xml,
+      std::llround(net.lease_duration_s * 1e3));
 }
 
 void CheckNetworkConfig(const NetworkConfig& net, const std::string& where) {
@@ -80,6 +82,10 @@ void CheckNetworkConfig(const NetworkConfig& net, const std::string& where) {
   if (net.max_participants < 1 || net.max_participants > 120) {
     throw Error(fmt::format("{}: max_participants {} is out of range: allowed [1, 120]", where,
                             net.max_participants));
+  }
+  if (!(net.lease_duration_s >= 0.5 && net.lease_duration_s <= 3600)) {
+    throw Error(fmt::format("{}: lease_duration_s {} is out of range: allowed [0.5, 3600] s", where,
+                            net.lease_duration_s));
   }
   if (!OnlyLoopback(net) && !net.allow_multicast && net.peers.empty()) {
     throw Error(where +

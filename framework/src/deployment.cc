@@ -144,7 +144,10 @@ class Parser {
   }
 
   dds::NetworkConfig Network(const YAML::Node& n, dds::NetworkConfig net) {
-    if (!Map(n, "network", {"interfaces", "peers", "allow_multicast", "max_participants"})) return net;
+    if (!Map(n, "network", {"interfaces", "peers", "allow_multicast", "max_participants",
+                            "lease_duration_s"})) {
+      return net;
+    }
     if (n["interfaces"]) net.interfaces = StringList(n["interfaces"], "network.interfaces");
     if (n["peers"]) net.peers = StringList(n["peers"], "network.peers");
     if (n["allow_multicast"]) {
@@ -153,6 +156,11 @@ class Parser {
     if (n["max_participants"]) {
       if (auto v = Integer(n["max_participants"], "network.max_participants", 1, 120)) {
         net.max_participants = static_cast<int>(*v);
+      }
+    }
+    if (n["lease_duration_s"]) {
+      if (auto v = Number(n["lease_duration_s"], "network.lease_duration_s", 0.5, 3600)) {
+        net.lease_duration_s = *v;
       }
     }
     return net;

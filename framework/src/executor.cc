@@ -2,6 +2,7 @@
 
 #include <malloc.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstring>
 #include <limits>
@@ -21,8 +22,14 @@ void OnSignal(int sig) { g_signal.store(sig); }
 constexpr int kTakeBatch = 16;
 // Longest a waitset wait may last, so that a signal is seen promptly.
 constexpr int64_t kMaxWaitNs = 50'000'000;
+// While a clock acknowledgement waits for its reader to match: how often to look again.
+constexpr int64_t kAckRetryNs = 1'000'000;
+// Warn when it has waited this long (wall time).
+constexpr int64_t kAckWaitWarnNs = 2'000'000'000;
 constexpr dds_attach_t kGuardArg = std::numeric_limits<dds_attach_t>::max();
 constexpr dds_attach_t kClockArg = kGuardArg - 1;
+// Writers watched for matched-reader changes are attached as kMatchArgBase + index.
+constexpr dds_attach_t kMatchArgBase = dds_attach_t{1} << 48;
 
 const char* PolicyName(uint32_t id) {
   switch (id) {
@@ -65,6 +72,12 @@ struct Executor::InputSlot {
   InputBase* port;
   dds_entity_t reader;
   dds::Entity condition;
+};
+
+struct Executor::MatchSlot {
+  Entry* entry;
+  OutputBase* port;
+  dds_entity_t writer;
 };
 
 struct Executor::Timer {
@@ -233,6 +246,15 @@ void Executor::CreatePorts(Entry& e) {
       dds_lset_offered_incompatible_qos(l, OnOfferedIncompatible);
       dds::Entity w = dds::CreateWriter(*participant_, topic, port->qos(), l);
       port->set_entity(w.get());
+      auto* out = static_cast<OutputBase*>(port.get());
+      if (out->on_matched_changed()) {
+        dds::Check(dds_set_status_mask(w.get(), DDS_PUBLICATION_MATCHED_STATUS),
+                   "watching the matched readers of " + ctx);
+        dds::Check(dds_waitset_attach(waitset_.get(), w.get(),
+                                      kMatchArgBase + static_cast<dds_attach_t>(match_slots_.size())),
+                   "attaching " + ctx + " to the waitset");
+        match_slots_.push_back(std::make_unique<MatchSlot>(MatchSlot{&e, out, w.get()}));
+      }
       e.endpoints.push_back(std::move(w));
     }
   }
@@ -244,6 +266,12 @@ void Executor::ReleasePorts(Entry& e) {
       dds_waitset_detach(waitset_.get(), slot->condition.get());
       slot->condition.reset();
       slot->reader = 0;
+    }
+  }
+  for (auto& slot : match_slots_) {
+    if (slot && slot->entry == &e && slot->writer != 0) {
+      dds_waitset_detach(waitset_.get(), slot->writer);
+      slot->writer = 0;
     }
   }
   for (const auto& port : e.component->ports()) port->set_entity(0);
@@ -275,6 +303,18 @@ void Executor::DrainInput(InputSlot& slot) {
   }
 }
 
+void Executor::OnMatchChanged(MatchSlot& slot) {
+  if (slot.writer == 0) return;
+  dds_publication_matched_status_t st;
+  // Reading the status also clears its trigger.
+  if (dds_get_publication_matched_status(slot.writer, &st) < 0) return;
+  Entry& e = *slot.entry;
+  if (e.failed || !e.active) return;
+  Guarded(e, "matched-readers callback", [&] {
+    slot.port->on_matched_changed()(static_cast<int>(st.current_count));
+  });
+}
+
 void Executor::DrainClock() {
   void* samples[kTakeBatch];
   dds_sample_info_t infos[kTakeBatch];
@@ -288,11 +328,68 @@ void Executor::DrainClock() {
       if (clock_.AdvanceSim(c->sim_time_ns)) {
         clock_step_ = c->step;
         clock_advanced_ = true;
+        clock_writer_ = infos[i].publication_handle;
+        if (!clock_started_) {
+          clock_started_ = true;
+          // A process that joins a running simulation (started late, or restarted by
+          // its supervisor) first sees the clock at some t0 > 0: its periodics start at
+          // the first multiple of their period at or after t0, as they would have run
+          // from the start, instead of catching up on every period since 0 at once.
+          const int64_t t0 = clock_.NowNs();
+          for (auto& t : timers_) {
+            if (t.next_ns < t0) t.next_ns = (t0 + t.period_ns - 1) / t.period_ns * t.period_ns;
+          }
+        }
       }
     }
     dds_return_loan(clock_reader_.get(), samples, n);
     if (n < kTakeBatch) break;
   }
+}
+
+bool Executor::AckReaderMatched() {
+  if (clock_writer_ == 0) return false;
+  if (ack_matched_for_ == clock_writer_) return true;
+  dds_builtintopic_endpoint_t* pub =
+      dds_get_matched_publication_data(clock_reader_.get(), clock_writer_);
+  if (pub == nullptr) return false;
+  const dds_guid_t clock_participant = pub->participant_key;
+  dds_builtintopic_free_endpoint(pub);
+  dds_instance_handle_t subs[64];
+  const dds_return_t n = dds_get_matched_subscriptions(ack_writer_.get(), subs, 64);
+  for (dds_return_t i = 0; i < std::min<dds_return_t>(n, 64); ++i) {
+    dds_builtintopic_endpoint_t* sub = dds_get_matched_subscription_data(ack_writer_.get(), subs[i]);
+    if (sub == nullptr) continue;
+    const bool same = std::memcmp(&sub->participant_key, &clock_participant, sizeof(dds_guid_t)) == 0;
+    dds_builtintopic_free_endpoint(sub);
+    if (same) {
+      ack_matched_for_ = clock_writer_;
+      return true;
+    }
+  }
+  return false;
+}
+
+void Executor::WritePendingAck() {
+  if (!AckReaderMatched()) {
+    // Discovery is per endpoint: a process that joins a running simulation can receive
+    // the clock before its ack writer has matched the simulator's ack reader.
+    if (!ack_wait_warned_ && Clock::MonotonicNowNs() - ack_pending_since_ns_ > kAckWaitWarnNs) {
+      ack_wait_warned_ = true;
+      LogWarn(options_.process_name,
+              "the writer of 'clock' has no matched reader of 'clock_ack' in its process after "
+              "{:.1f} s: step {} stays unacknowledged until it appears",
+              kAckWaitWarnNs * 1e-9, clock_step_);
+    }
+    return;
+  }
+  ack_pending_ = false;
+  ack_wait_warned_ = false;
+  ssg_core_ClockAck ack{};
+  dds::Borrow(ack.process, options_.process_name);
+  ack.sim_time_ns = clock_.NowNs();
+  ack.step = clock_step_;
+  dds_write(ack_writer_.get(), &ack);
 }
 
 int64_t Executor::NextTimerNs() const {
@@ -373,7 +470,7 @@ int Executor::Run() {
   }
   const int64_t start_ns = clock_.NowNs();
 
-  std::vector<dds_attach_t> triggered(inputs_.size() + 2);
+  std::vector<dds_attach_t> triggered(inputs_.size() + match_slots_.size() + 2);
   while (!stop_.load()) {
     if (int sig = g_signal.load()) {
       Stop(0, fmt::format("received {}", sig == SIGINT ? "SIGINT" : "SIGTERM"));
@@ -386,7 +483,7 @@ int Executor::Run() {
     }
     // Deadlines on the simulation clock are met when clock samples arrive, so the wait
     // is only bounded by the signal poll there.
-    dds_time_t wake = Clock::WallNowNs() + kMaxWaitNs;
+    dds_time_t wake = Clock::WallNowNs() + (ack_pending_ ? kAckRetryNs : kMaxWaitNs);
     if (clock_.source() == Clock::Source::kWall) {
       int64_t next = NextTimerNs();
       if (next < wake) wake = next;
@@ -406,17 +503,17 @@ int Executor::Run() {
         DrainClock();
       } else if (a < inputs_.size()) {
         DrainInput(*inputs_[a]);
+      } else if (a >= kMatchArgBase && a - kMatchArgBase < match_slots_.size()) {
+        OnMatchChanged(*match_slots_[a - kMatchArgBase]);
       }
     }
     FireTimers();
     if (clock_advanced_ && !stop_.load()) {
       clock_advanced_ = false;
-      ssg_core_ClockAck ack{};
-      dds::Borrow(ack.process, options_.process_name);
-      ack.sim_time_ns = clock_.NowNs();
-      ack.step = clock_step_;
-      dds_write(ack_writer_.get(), &ack);
+      if (!ack_pending_) ack_pending_since_ns_ = Clock::MonotonicNowNs();
+      ack_pending_ = true;  // the latest step replaces one still waiting
     }
+    if (ack_pending_ && !stop_.load()) WritePendingAck();
     // A component disabled by its policy gives back its endpoints now.
     for (auto& e : entries_) {
       if (e->failed && e->active) {
@@ -441,6 +538,7 @@ int Executor::Run() {
   }
   timers_.clear();
   inputs_.clear();
+  match_slots_.clear();
   topics_.clear();
   ack_writer_.reset();
   ack_topic_.reset();

@@ -672,6 +672,17 @@ class Supervisor {
     if (wants_restart && p->restarts < spec.max_restarts) {
       p->state = State::kRestartPending;
       p->restart_at = now + ToDuration(spec.restart_delay_s);
+      // Said on the supervisor's own stream: a restart must not go unnoticed.
+      const std::string how =
+          p->term_signal != 0
+              ? "was killed by " + SignalName(p->term_signal) + " (code " + std::to_string(code) + ")"
+              : "exited with code " + std::to_string(code);
+      const std::string line = "[supervisor] process '" + spec.name + "' " + how + ": restart " +
+                               std::to_string(p->restarts + 1) + " of " +
+                               std::to_string(spec.max_restarts) + " in " +
+                               std::to_string(spec.restart_delay_s).substr(0, 4) + " s (policy " +
+                               RestartPolicyName(spec.restart) + ")\n";
+      WriteAll(options_.err_fd, line.data(), line.size());
       return;
     }
     if (!failed) {

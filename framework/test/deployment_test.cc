@@ -277,6 +277,20 @@ TEST(NetworkConfigTest, DefaultIsLoopbackUnicastOnly) {
   EXPECT_EQ(xml.find("<NetworkInterface", xml.find("<NetworkInterface") + 1), std::string::npos) << xml;
 }
 
+// Tests that the participant lease (how long a killed process stays matched) is
+// Cyclone's 10 s by default, settable, and refused out of range.
+TEST(NetworkConfigTest, LeaseDurationGoesIntoTheConfiguration) {
+  dds::NetworkConfig net;
+  EXPECT_NE(dds::MakeCycloneConfig(net).find("<LeaseDuration>10000ms</LeaseDuration>"),
+            std::string::npos);
+  net.lease_duration_s = 1.5;
+  EXPECT_NE(dds::MakeCycloneConfig(net).find("<LeaseDuration>1500ms</LeaseDuration>"),
+            std::string::npos);
+  EXPECT_NO_THROW(dds::CheckNetworkConfig(net, "x"));
+  net.lease_duration_s = 0.1;
+  EXPECT_THROW(dds::CheckNetworkConfig(net, "x"), Error);
+}
+
 TEST(NetworkConfigTest, NonLoopbackWithoutMulticastNeedsPeers) {
   dds::NetworkConfig net;
   net.interfaces = {"lo", "lo"};

@@ -49,6 +49,7 @@ MujocoSim::MujocoSim() {
   objects_out_ = &DeclareOutput<ssg_msgs_ObjectStates>("object_states", Qos::Reliable(10));
   // The executor's clock reader and ack writer are Reliable(100) (executor.cc).
   clock_out_ = &DeclareOutput<ssg_core_Clock>("clock", Qos::Reliable(100));
+  clock_out_->set_on_matched_changed([this](int matched) { OnClockReadersChanged(matched); });
   joint_command_in_ = &DeclareOptionalInput<ssg_msgs_JointState>(
       "joint_command", Qos::Reliable(10),
       [this](const ssg_msgs_JointState& m, const SampleInfo&) { OnJointCommand(m); });
@@ -506,7 +507,8 @@ void MujocoSim::PublishClock(int64_t t_ns) {
     // Readers matched now receive this sample (reliable): they are the ones to wait for.
     std::lock_guard<std::mutex> lock(barrier_.mu);
     barrier_.step = step_;
-    barrier_.required = static_cast<size_t>(std::max(0, clock_out_->matched_readers()));
+    barrier_.readers = clock_out_->matched_reader_ids();
+    barrier_.required = barrier_.readers.size();
     barrier_.acked.clear();
     barrier_.since_wall_ns = Clock::MonotonicNowNs();
   }
@@ -544,6 +546,42 @@ void MujocoSim::OnClockAck(const ssg_core_ClockAck& ack) {
   if (repeat_start) return RepeatStartClock();
   if (!ready) return;
   if (resumed) Info("lock-step resumed at step {} after {:.1f} s", step_, waited_s);
+  StepAfterBarrier();
+}
+
+void MujocoSim::OnClockReadersChanged(int) {
+  if (!lockstep_ || !world_) return;
+  bool ready = false;
+  size_t was = 0, left = 0;
+  double waited_s = 0.0;
+  {
+    std::lock_guard<std::mutex> lock(barrier_.mu);
+    if (barrier_.since_wall_ns == 0) return;
+    // A dead process's participant is dropped when its lease expires: its reader
+    // unmatches then, and the step must not wait for its acknowledgement forever. A
+    // reader that appeared after Clock `step` was written did not get it: it joins at
+    // the next step, and does not count here.
+    const std::vector<uint64_t> now = clock_out_->matched_reader_ids();
+    std::vector<uint64_t> kept;
+    for (uint64_t id : barrier_.readers) {
+      if (std::find(now.begin(), now.end(), id) != now.end()) kept.push_back(id);
+    }
+    if (kept.size() == barrier_.readers.size()) return;
+    was = barrier_.readers.size();
+    left = kept.size();
+    barrier_.readers = std::move(kept);
+    barrier_.required = left;
+    ready = left > 0 && barrier_.acked.size() >= left;
+    barrier_.stalled_warned = false;
+    waited_s = (Clock::MonotonicNowNs() - barrier_.since_wall_ns) * 1e-9;
+  }
+  Warn("lock-step: {} of {} reader(s) of 'clock' went away while step {} waited {:.1f} s for "
+       "them; going on with the {} left",
+       was - left, was, step_, waited_s, left);
+  if (ready) StepAfterBarrier();
+}
+
+void MujocoSim::StepAfterBarrier() {
   // Commands written before the acknowledgements are in the readers by now, whichever
   // input the executor would have drained first: apply them before the step.
   joint_command_in_->Poll();
@@ -564,8 +602,12 @@ void MujocoSim::RepeatStartClock() {
   ++start_clock_ns_;
   {
     std::lock_guard<std::mutex> lock(barrier_.mu);
-    barrier_.required = std::max(barrier_.required,
-                                 static_cast<size_t>(std::max(0, clock_out_->matched_readers())));
+    for (uint64_t id : clock_out_->matched_reader_ids()) {
+      if (std::find(barrier_.readers.begin(), barrier_.readers.end(), id) == barrier_.readers.end()) {
+        barrier_.readers.push_back(id);
+      }
+    }
+    barrier_.required = barrier_.readers.size();
   }
   ssg_core_Clock c{};
   c.sim_time_ns = start_clock_ns_;

@@ -69,6 +69,7 @@ class MujocoSim final : public Component {
     std::mutex mu;
     uint64_t step = 0;                 // the step whose acknowledgements are awaited
     size_t required = 0;               // readers of "clock" when Clock `step` was written
+    std::vector<uint64_t> readers;     // their ids; required = those still matched
     std::vector<std::string> acked;    // distinct process names that acknowledged it
     int64_t since_wall_ns = 0;         // when Clock `step` was written
     bool stalled_warned = false;
@@ -83,6 +84,11 @@ class MujocoSim final : public Component {
   /// Renders and publishes a depth frame of the current state.
   void PublishCloud(int64_t stamp_ns);
   void OnClockAck(const ssg_core_ClockAck& ack);
+  /// A reader of `clock` appeared or went (deleted, or its process lost liveliness): a
+  /// step waiting for one that went waits only for those left.
+  void OnClockReadersChanged(int matched);
+  /// Applies the commands received and steps (the barrier of the step is complete).
+  void StepAfterBarrier();
   void WaitForClockReaders();
   /// Steps one control period, publishes the sensors of the new time and its Clock.
   void Advance();

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -49,7 +50,7 @@ std::string Str(const char* s) { return s != nullptr ? s : ""; }
 
 ScoopGraspComponent::ScoopGraspComponent() {
   const Params d;
-  DeclareInput<ssg_msgs_DetectedObjects>(
+  objects_in_ = &DeclareInput<ssg_msgs_DetectedObjects>(
       "objects", Qos::Reliable(10),
       [this](const ssg_msgs_DetectedObjects& m, const SampleInfo&) { OnObjects(m); });
   DeclareInput<ssg_msgs_GraspConfiguration>(
@@ -134,6 +135,9 @@ ScoopGraspComponent::ScoopGraspComponent() {
                 "a trajectory that ends farther than this from its last point was blocked");
   DeclareDouble("recovery_lift_m", d.recovery_lift_m, 0.0, 0.5, "m",
                 "after a failure near the table, lift this much before the joint move home");
+  DeclareDouble("perception_timeout_s", 2.0, 0.0, 600.0, "s",
+                "while detecting or verifying, no detection this long -> perception_lost "
+                "reported (a detecting attempt fails); 0 = only a writer going away counts");
   DeclareString("urdf_file", "", {}, "robot model; empty = the installed iiwa7_ssg.urdf");
   DeclareString("frame_id", "base", {}, "frame of the published headers");
   DeclareBool("exit_when_done", false,
@@ -181,12 +185,62 @@ void ScoopGraspComponent::OnConfigure() {
   for (const auto& j : model_->joints()) joint_names_.push_back(j.name);
   start_delay_s_ = ps.GetDouble("start_delay_s");
   capture_period_s_ = ps.GetDouble("capture_period_s");
+  perception_timeout_s_ = ps.GetDouble("perception_timeout_s");
   DeclarePeriodic("task", ps.GetDouble("rate_hz"), [this] { Run(); });
 }
 
 void ScoopGraspComponent::OnActivate() {
   started_ = false;
   reported_ = false;
+  perception_writers_.clear();
+  perception_needed_ = false;
+  perception_lost_ = false;
+  last_objects_s_ = -1.0;
+}
+
+void ScoopGraspComponent::WatchPerception(double now) {
+  const Stage stage = task_->stage();
+  const bool needed = stage == Stage::kDetecting || stage == Stage::kVerifying;
+  if (needed != perception_needed_) {
+    perception_needed_ = needed;
+    perception_needed_since_s_ = now;
+    perception_stale_reported_ = false;
+  }
+  const std::vector<uint64_t> writers = objects_in_->matched_writer_ids();
+  size_t gone = 0, appeared = 0;
+  for (uint64_t id : perception_writers_) {
+    gone += std::find(writers.begin(), writers.end(), id) == writers.end() ? 1 : 0;
+  }
+  for (uint64_t id : writers) {
+    appeared +=
+        std::find(perception_writers_.begin(), perception_writers_.end(), id) ==
+                perception_writers_.end()
+            ? 1
+            : 0;
+  }
+  perception_writers_ = writers;
+  const std::string& topic = objects_in_->topic();
+  std::string lost;
+  if (gone > 0) {
+    // A killed process's writer goes when its participant's lease expires.
+    lost = fmt::format("{} writer(s) of '{}' went away, {} left", gone, topic, writers.size());
+  } else if (needed && perception_timeout_s_ > 0 && !perception_stale_reported_ &&
+             now - std::max(perception_needed_since_s_, last_objects_s_) > perception_timeout_s_) {
+    perception_stale_reported_ = true;
+    lost = fmt::format("no detection on '{}' for {:.2f} s ({} writer(s))", topic,
+                       perception_timeout_s_, writers.size());
+  }
+  if (!lost.empty()) {
+    perception_lost_ = true;
+    PublishStatus(stage, task_->attempt(), "perception_lost: " + lost);
+    task_->OnPerceptionLost(now, lost);
+  }
+  // A restarted process can be back by the time its predecessor's lease expires.
+  if (perception_lost_ && appeared > 0) {
+    perception_lost_ = false;
+    PublishStatus(stage, task_->attempt(),
+                  fmt::format("perception_restored: a writer of '{}' appeared", topic));
+  }
 }
 
 void ScoopGraspComponent::Run() {
@@ -196,6 +250,7 @@ void ScoopGraspComponent::Run() {
     started_ = true;
     task_->Start(now);
   }
+  WatchPerception(now);
   for (const Action& a : task_->Step(now)) Apply(a);
   const Stage stage = task_->stage();
   if (capture_period_s_ > 0 && (stage == Stage::kDetecting || stage == Stage::kVerifying) &&
@@ -329,6 +384,12 @@ void ScoopGraspComponent::PublishTrajectory(const std::vector<arm::TrajectoryPoi
 
 void ScoopGraspComponent::OnObjects(const ssg_msgs_DetectedObjects& msg) {
   if (!task_ || !started_) return;
+  last_objects_s_ = Now();
+  if (perception_lost_) {
+    perception_lost_ = false;
+    PublishStatus(task_->stage(), task_->attempt(),
+                  fmt::format("perception_restored: detections on '{}' again", objects_in_->topic()));
+  }
   std::vector<DetectedBox> boxes;
   for (uint32_t k = 0; k < msg.objects._length; ++k) {
     const auto& o = msg.objects._buffer[k];
@@ -347,6 +408,14 @@ void ScoopGraspComponent::OnObjects(const ssg_msgs_DetectedObjects& msg) {
     boxes.push_back(b);
   }
   task_->OnDetection(Now(), msg.header.stamp_ns * 1e-9, boxes);
+  if (task_->stage() == Stage::kSelecting && !early_configs_.empty()) {
+    // The task ignores configurations of other detections.
+    std::vector<Config> early;
+    early.swap(early_configs_);
+    for (const Config& c : early) {
+      if (task_->stage() == Stage::kSelecting) ApplyConfig(c);
+    }
+  }
 }
 
 void ScoopGraspComponent::OnConfig(const ssg_msgs_GraspConfiguration& m) {
@@ -361,6 +430,18 @@ void ScoopGraspComponent::OnConfig(const ssg_msgs_GraspConfiguration& m) {
   c.closure_point_m = m.closure_point_m;
   c.approach_axis = m.approach_axis;
   c.alignment_angle_rad = m.alignment_angle_rad;
+  if (task_->stage() != Stage::kSelecting) {
+    // Across processes the selector's answer to a detection can arrive before that
+    // detection does (both come from the segmenter by different ways): keep it for
+    // when the task reaches selecting on that detection.
+    early_configs_.push_back(c);
+    if (early_configs_.size() > kEarlyConfigs) early_configs_.erase(early_configs_.begin());
+    return;
+  }
+  ApplyConfig(c);
+}
+
+void ScoopGraspComponent::ApplyConfig(const Config& c) {
   const Stage before = task_->stage();
   task_->OnConfiguration(Now(), c.stamp_ns * 1e-9, c.object_id, c.name, c.theta_left_rad,
                          c.theta_right_rad);

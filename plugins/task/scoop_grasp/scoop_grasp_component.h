@@ -42,6 +42,10 @@ class ScoopGraspComponent final : public Component {
   void PublishTrajectory(const std::vector<arm::TrajectoryPoint>& points);
   void PublishStatus(Stage stage, int attempt, const std::string& detail);
   void PublishOutcome();
+  /// Reports on task_status when the detections stop (a writer of `objects` went away,
+  /// or nothing came for perception_timeout_s while the stage needs them) and when they
+  /// are back; a detecting attempt then fails with perception_lost.
+  void WatchPerception(double now);
 
   Output<ssg_msgs_TaskStatus>* status_ = nullptr;
   Output<ssg_msgs_TaskOutcome>* outcome_ = nullptr;
@@ -52,6 +56,14 @@ class ScoopGraspComponent final : public Component {
   Output<ssg_msgs_GripperCommand>* gripper_command_ = nullptr;
   Output<ssg_msgs_ControllerCommand>* controller_command_ = nullptr;
   Output<ssg_core_Blob>* capture_ = nullptr;
+  InputBase* objects_in_ = nullptr;
+  std::vector<uint64_t> perception_writers_;
+  double perception_timeout_s_ = 0.0;
+  double perception_needed_since_s_ = 0.0;
+  double last_objects_s_ = -1.0;
+  bool perception_needed_ = false;
+  bool perception_stale_reported_ = false;
+  bool perception_lost_ = false;
   double capture_period_s_ = 0.0;
   double next_capture_s_ = 0.0;
 
@@ -74,6 +86,10 @@ class ScoopGraspComponent final : public Component {
     double alignment_angle_rad = 0;
   };
   std::optional<Config> chosen_;
+  void ApplyConfig(const Config& c);
+  // Configurations that came while the task was not selecting (the newest few).
+  static constexpr size_t kEarlyConfigs = 8;
+  std::vector<Config> early_configs_;
   std::vector<arm::TrajectoryPoint> planned_;  // the planner's last trajectory
   // Which command the controller's status must report as finished.
   int64_t awaited_stamp_ns_ = -1;

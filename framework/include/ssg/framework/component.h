@@ -87,6 +87,12 @@ class InputBase : public PortBase {
   uint64_t received() const { return received_; }
   /// [ns] framework clock when the last sample arrived; -1 before the first.
   int64_t last_receive_ns() const { return last_receive_ns_; }
+  /// Writers currently matched to this input (0 before activation). A writer whose
+  /// process died without deleting it stays matched until its participant's lease
+  /// expires (docs/deployments.md, "Faults").
+  int matched_writers() const;
+  /// Ids of the writers currently matched (DDS instance handles; stable while matched).
+  std::vector<uint64_t> matched_writer_ids() const;
 
   /// Takes the samples this input's reader has already received and dispatches them to
   /// the callback now, on the calling thread, as the executor would (on loan, in
@@ -131,6 +137,15 @@ class OutputBase : public PortBase {
   uint64_t published() const { return published_; }
   /// Readers currently matched to this output (0 before activation).
   int matched_readers() const;
+  /// Ids of the readers currently matched (DDS instance handles; stable while matched).
+  std::vector<uint64_t> matched_reader_ids() const;
+  /// Called on the executor thread with the number of matched readers whenever it
+  /// changes (a reader appears, is deleted, or its process loses liveliness). Set it
+  /// before activation: in the constructor or OnConfigure.
+  void set_on_matched_changed(std::function<void(int matched_readers)> fn) {
+    on_matched_changed_ = std::move(fn);
+  }
+  const std::function<void(int)>& on_matched_changed() const { return on_matched_changed_; }
   /// Blocks until every matched reliable reader acknowledged what was published, or
   /// `timeout_s` passed; returns whether all were acknowledged.
   bool WaitForAcks(double timeout_s) const;
@@ -140,6 +155,7 @@ class OutputBase : public PortBase {
   /// Serialises and sends; throws DdsError when the port is not active.
   void WriteRaw(const void* sample);
   uint64_t published_ = 0;
+  std::function<void(int)> on_matched_changed_;
 };
 
 template <typename T>

@@ -29,10 +29,14 @@ struct NetworkConfig {
   bool allow_multicast = false;
   /// Highest participant index for unicast discovery: processes per machine and domain.
   int max_participants = 100;
+  /// [s] how long the other processes wait, after the last sign of life of this
+  /// process's participant, before they drop it and its endpoints (Cyclone's
+  /// Discovery/LeaseDuration): how long a killed process stays "matched".
+  double lease_duration_s = 10.0;
 
   bool operator==(const NetworkConfig& o) const {
     return interfaces == o.interfaces && peers == o.peers && allow_multicast == o.allow_multicast &&
-           max_participants == o.max_participants;
+           max_participants == o.max_participants && lease_duration_s == o.lease_duration_s;
   }
 };
 

@@ -72,6 +72,7 @@ class Executor final : public ComponentHost {
   struct Entry;
   struct InputSlot;
   struct Timer;
+  struct MatchSlot;
 
   void CreatePorts(Entry& e);
   void ReleasePorts(Entry& e);
@@ -80,7 +81,13 @@ class Executor final : public ComponentHost {
   bool Guarded(Entry& e, const char* what, Fn&& fn);
   void Fail(Entry& e, const std::string& what, const std::string& message);
   void DrainInput(InputSlot& slot);
+  void OnMatchChanged(MatchSlot& slot);
   void DrainClock();
+  /// Writes the pending clock acknowledgement once the ack writer is matched with the
+  /// clock writer's participant's reader (the simulator's): written before that match,
+  /// it would be lost and the simulator's barrier would wait for it forever.
+  void WritePendingAck();
+  bool AckReaderMatched();
   void FireTimers();
   int64_t NextTimerNs() const;
 
@@ -90,6 +97,7 @@ class Executor final : public ComponentHost {
   std::vector<std::unique_ptr<Entry>> entries_;
   std::vector<std::unique_ptr<InputSlot>> inputs_;
   std::vector<Timer> timers_;
+  std::vector<std::unique_ptr<MatchSlot>> match_slots_;
   std::vector<std::pair<std::string, dds::Entity>> topics_;
   dds::Entity waitset_;
   dds::Entity guard_;
@@ -100,6 +108,14 @@ class Executor final : public ComponentHost {
   dds::Entity ack_writer_;
   uint64_t clock_step_ = 0;
   bool clock_advanced_ = false;
+  bool clock_started_ = false;
+  bool ack_pending_ = false;
+  // The writer of the last clock sample, and the one whose participant's ack reader is
+  // known to be matched (0: none yet).
+  dds_instance_handle_t clock_writer_ = 0;
+  dds_instance_handle_t ack_matched_for_ = 0;
+  int64_t ack_pending_since_ns_ = 0;
+  bool ack_wait_warned_ = false;
   dds_listener_t* listener_ = nullptr;
 
   mutable std::mutex stop_mu_;

@@ -45,6 +45,7 @@ const char* ToString(Failure failure) {
     case Failure::kObjectLost: return "object_lost";
     case Failure::kTimeout: return "timeout";
     case Failure::kOperatorTimeout: return "operator_timeout";
+    case Failure::kPerceptionLost: return "perception_lost";
   }
   return "?";
 }
@@ -563,6 +564,12 @@ std::vector<Action> ScoopGraspTask::Step(double now_s) {
   std::vector<Action> out;
   out.swap(pending_);
   return out;
+}
+
+bool ScoopGraspTask::OnPerceptionLost(double now_s, const std::string& detail) {
+  if (stage_ != Stage::kDetecting) return false;
+  Fail(now_s, Failure::kPerceptionLost, detail);
+  return true;
 }
 
 }  // namespace ssg::task

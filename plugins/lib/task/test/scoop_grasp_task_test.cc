@@ -458,5 +458,33 @@ TEST(ScoopGraspTask, ApproachAxisFollowsThePreGraspSide) {
   }
 }
 
+// Tests that losing the detections fails a detecting attempt with the typed reason
+// (the arm is still; the next attempt looks again) and leaves a moving stage alone.
+TEST(ScoopGraspTask, PerceptionLostFailsOnlyADetectingAttempt) {
+  Params p = Base();
+  p.max_attempts = 2;
+  Harness h(p);
+  h.Advance(0.2);
+  ASSERT_EQ(h.task.stage(), Stage::kDetecting);
+  EXPECT_TRUE(h.task.OnPerceptionLost(h.t, "1 writer(s) of 'objects' went away, 0 left"));
+  h.Collect();
+  // At home already, the recovery only opens the hand: the next attempt looks again.
+  EXPECT_EQ(h.task.outcome().failure, Failure::kPerceptionLost);
+  EXPECT_STREQ(ToString(Failure::kPerceptionLost), "perception_lost");
+  EXPECT_TRUE(Has(h.Take(), Kind::kOpenGripper));
+  EXPECT_EQ(h.task.stage(), Stage::kDetecting);
+  EXPECT_EQ(h.task.attempt(), 2);
+
+  Harness moving(p);
+  moving.ToPlanning();
+  moving.task.OnPlan(moving.t, true, 3.0, "", "2 waypoints");
+  moving.Collect();
+  ASSERT_EQ(moving.task.stage(), Stage::kApproaching);
+  EXPECT_FALSE(moving.task.OnPerceptionLost(moving.t, "gone"));
+  moving.Collect();
+  EXPECT_EQ(moving.task.stage(), Stage::kApproaching);
+  EXPECT_EQ(moving.task.outcome().failure, Failure::kNone);
+}
+
 }  // namespace
 }  // namespace ssg::task

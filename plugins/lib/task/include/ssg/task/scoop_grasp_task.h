@@ -51,10 +51,11 @@ enum class Failure {
   kObjectLost,        ///< the object is not in the hand after the lift
   kTimeout,           ///< a stage did not finish in its time
   kOperatorTimeout,   ///< the operator did not confirm the finger setting
+  kPerceptionLost,    ///< the detections stopped (their writer went away) while detecting
 };
 /// "none", "no_object", "no_configuration", "unreachable", "in_collision", "no_ik",
 /// "planning_failed", "table_not_found", "object_not_found", "controller_abort",
-/// "nothing_grasped", "object_lost", "timeout", "operator_timeout".
+/// "nothing_grasped", "object_lost", "timeout", "operator_timeout", "perception_lost".
 const char* ToString(Failure failure);
 /// The planner's failure words (`ssg.planner.ompl` status detail "<failure>: <why>") and
 /// the controller's ("table_not_found", "object_not_found") to a Failure; anything
@@ -193,6 +194,12 @@ class ScoopGraspTask {
   void OnController(double now_s, ControllerEvent event, const std::string& detail);
   void OnGripper(double now_s, GripperPhase phase, double finger_load_nm);
   void OnOperatorConfirm(double now_s);
+  /// The detections stopped: their writer went away or nothing came for a while. While
+  /// detecting the attempt fails with kPerceptionLost (the arm is still, the next
+  /// attempt looks again); other stages do not need detections now and go on (while
+  /// verifying, the object is held until detections come back or the stage times out).
+  /// Returns whether the attempt failed.
+  bool OnPerceptionLost(double now_s, const std::string& detail);
 
   /// Runs the timeouts and returns the actions due since the last call, in order.
   std::vector<Action> Step(double now_s);

@@ -1,0 +1,154 @@
+#include "trial_recorder.h"
+
+#include <cstdio>
+#include <fstream>
+
+#include "ssg/framework/error.h"
+#include "ssg/framework/registry.h"
+
+namespace ssg::util {
+namespace {
+
+// Ground truth comes at up to 1 kHz of simulated time; the outcome is published a few
+// periods after the state it describes was sent: a second of history is plenty.
+constexpr size_t kHistory = 1000;
+
+std::string Str(const char* s) { return s != nullptr ? s : ""; }
+
+std::string JsonString(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          out += fmt::format("\\u{:04x}", static_cast<int>(c));
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+TrialRecorder::TrialRecorder() {
+  outcome_in_ = &DeclareInput<msgs::TaskOutcome>(
+      "outcome", Qos::Latched(),
+      [this](const msgs::TaskOutcome& m, const SampleInfo&) { OnOutcome(m); });
+  DeclareInput<msgs::ObjectStates>(
+      "object_states", Qos::Reliable(100),
+      [this](const msgs::ObjectStates& m, const SampleInfo&) { OnObjectStates(m); });
+  DeclareOptionalInput<msgs::TaskStatus>(
+      "task_status", Qos::Reliable(50),
+      [this](const msgs::TaskStatus& m, const SampleInfo&) { OnStatus(m); });
+  DeclareString("object", "", {},
+                "ground-truth object to report (catalog name); empty = every object");
+  DeclareString("out_file", "", {},
+                "append the JSON line to this file; empty = print it in the log");
+  DeclareBool("stop_on_outcome", true, "stop the process (exit code 0) once the line is written");
+}
+
+void TrialRecorder::OnConfigure() {
+  object_ = parameters().GetString("object");
+  out_file_ = parameters().GetString("out_file");
+  stop_on_outcome_ = parameters().GetBool("stop_on_outcome");
+  if (!out_file_.empty()) {
+    std::ofstream probe(out_file_, std::ios::app);
+    if (!probe) {
+      throw ParameterError(fmt::format(
+          "ssg.util.trial_recorder: parameter 'out_file': cannot open '{}' for appending",
+          out_file_));
+    }
+  }
+}
+
+void TrialRecorder::OnObjectStates(const msgs::ObjectStates& m) {
+  States s;
+  s.stamp_ns = m.header.stamp_ns;
+  const uint32_t n = m.objects._buffer != nullptr ? m.objects._length : 0;
+  for (uint32_t i = 0; i < n; ++i) {
+    const msgs::ObjectState& o = m.objects._buffer[i];
+    const std::string name = Str(o.name);
+    if (!object_.empty() && name != object_) continue;
+    s.objects.push_back(Pose{name,
+                             {o.pose.position_m.x, o.pose.position_m.y, o.pose.position_m.z},
+                             {o.pose.orientation.x, o.pose.orientation.y, o.pose.orientation.z,
+                              o.pose.orientation.w},
+                             o.touches_scoop, o.touches_fingers, o.touches_table});
+  }
+  states_.push_back(std::move(s));
+  if (states_.size() > kHistory) states_.pop_front();
+}
+
+void TrialRecorder::OnStatus(const msgs::TaskStatus& m) {
+  statuses_.push_back(fmt::format("{}|{:.3f}|{}", m.attempt, m.header.stamp_ns * 1e-9, Str(m.detail)));
+}
+
+void TrialRecorder::OnOutcome(const msgs::TaskOutcome& m) {
+  if (written_) return;
+  // The latest ground truth at or before the outcome's simulated time: the state the
+  // task's verdict was about, whatever the delivery order across processes.
+  const States* at = nullptr;
+  for (const States& s : states_) {
+    if (s.stamp_ns <= m.header.stamp_ns) at = &s;
+  }
+  std::string objects = "[";
+  if (at != nullptr) {
+    for (size_t i = 0; i < at->objects.size(); ++i) {
+      const Pose& p = at->objects[i];
+      objects += fmt::format(
+          "{}{{\"name\": {}, \"position_m\": [{:.17g}, {:.17g}, {:.17g}], "
+          "\"orientation_xyzw\": [{:.17g}, {:.17g}, {:.17g}, {:.17g}], \"touches_scoop\": {}, "
+          "\"touches_fingers\": {}, \"touches_table\": {}}}",
+          i == 0 ? "" : ", ", JsonString(p.name), p.position_m[0], p.position_m[1],
+          p.position_m[2], p.orientation_xyzw[0], p.orientation_xyzw[1], p.orientation_xyzw[2],
+          p.orientation_xyzw[3], p.touches_scoop, p.touches_fingers, p.touches_table);
+    }
+  }
+  objects += "]";
+  std::string statuses = "[";
+  for (size_t i = 0; i < statuses_.size(); ++i) {
+    statuses += (i == 0 ? "" : ", ") + JsonString(statuses_[i]);
+  }
+  statuses += "]";
+  Write(fmt::format(
+      "{{\"outcome\": true, \"success\": {}, \"failure\": {}, \"detail\": {}, \"attempts\": {}, "
+      "\"config\": {}, \"outcome_stamp_ns\": {}, \"objects_stamp_ns\": {}, \"objects\": {}, "
+      "\"statuses\": {}}}",
+      m.success, JsonString(Str(m.failure)), JsonString(Str(m.detail)), m.attempts,
+      JsonString(Str(m.config)), m.header.stamp_ns, at != nullptr ? at->stamp_ns : -1, objects,
+      statuses));
+  if (stop_on_outcome_) RequestShutdown(0, "trial recorded");
+}
+
+void TrialRecorder::OnDeactivate() {
+  if (written_) return;
+  // The outcome may be in the reader already: the run is being stopped around it.
+  outcome_in_->Poll();
+  if (written_) return;
+  std::string statuses = "[";
+  for (size_t i = 0; i < statuses_.size(); ++i) {
+    statuses += (i == 0 ? "" : ", ") + JsonString(statuses_[i]);
+  }
+  Write(fmt::format("{{\"outcome\": false, \"statuses\": {}]}}", statuses));
+}
+
+void TrialRecorder::Write(const std::string& json) {
+  written_ = true;
+  if (out_file_.empty()) {
+    Info("trial: {}", json);
+    return;
+  }
+  std::ofstream f(out_file_, std::ios::app);
+  f << json << "\n";
+  if (!f) Warn("cannot write to '{}'", out_file_);
+}
+
+}  // namespace ssg::util
+
+SSG_REGISTER_PLUGINS(registry) { registry.Add<ssg::util::TrialRecorder>("ssg.util.trial_recorder"); }

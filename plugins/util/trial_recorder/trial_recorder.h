@@ -1,0 +1,56 @@
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <string>
+#include <vector>
+
+#include "ssg/framework/component.h"
+#include "ssg/msgs/types.h"
+
+namespace ssg::util {
+
+/// Evaluation of one simulated trial from outside the pipeline: the task's `outcome`,
+/// every `task_status` detail, and the simulator's ground truth (`object_states`) at
+/// the simulated time of the outcome. Writes one JSON line when the outcome arrives
+/// (or, without one, when the process stops), then stops its process. For tests and
+/// experiments that run a deployment with `ssg run` and need a verdict that does not
+/// depend on log lines. Ports and parameters: README.md.
+class TrialRecorder final : public Component {
+ public:
+  static constexpr PluginKind kKind = PluginKind::kUtility;
+  static constexpr const char* kDescription =
+      "records a trial: the task's outcome and statuses, the ground-truth object poses at the "
+      "outcome; one JSON line";
+
+  TrialRecorder();
+  void OnConfigure() override;
+  void OnDeactivate() override;
+
+ private:
+  struct Pose {
+    std::string name;
+    double position_m[3];
+    double orientation_xyzw[4];
+    bool touches_scoop, touches_fingers, touches_table;
+  };
+  struct States {
+    int64_t stamp_ns;
+    std::vector<Pose> objects;
+  };
+  void OnOutcome(const msgs::TaskOutcome& m);
+  void OnObjectStates(const msgs::ObjectStates& m);
+  void OnStatus(const msgs::TaskStatus& m);
+  void Write(const std::string& json);
+
+  InputBase* outcome_in_ = nullptr;
+  std::string object_;
+  std::string out_file_;
+  bool stop_on_outcome_ = true;
+  bool written_ = false;
+  // The last ground-truth samples: the outcome's stamp picks one of them.
+  std::deque<States> states_;
+  std::vector<std::string> statuses_;
+};
+
+}  // namespace ssg::util

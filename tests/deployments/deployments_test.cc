@@ -1,0 +1,311 @@
+// End-to-end tests of the shipped simulation deployments run with `ssg run`, as a user
+// runs them: the multi-process split gives the single-process trial, and a killed
+// perception process is reported, restarted and the trial still succeeds.
+//
+// Each run gets a copy of the shipped file with one process appended: an
+// ssg.util.trial_recorder on the wall clock (not a lock-step participant), which writes
+// the task's outcome, its statuses and the ground-truth pose of the cube at the
+// outcome's simulated time as one JSON line. Every test uses its own DDS domain
+// (170-200, this helper's range).
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <dirent.h>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+using json = nlohmann::json;
+using SteadyClock = std::chrono::steady_clock;
+
+std::string Dir() {
+  static std::string d = [] {
+    std::string t = testing::TempDir() + "/ssg_deployments_" + std::to_string(getpid());
+    EXPECT_EQ(std::system(("mkdir -p " + t).c_str()), 0);
+    return t;
+  }();
+  return d;
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A copy of deployments/<name>.yaml with a trial recorder process appended (the
+// process list is the last key of every simulation deployment).
+std::string WithRecorder(const std::string& name, const std::string& out_file) {
+  const std::string text = Slurp(std::string(SSG_SOURCE_DIR) + "/deployments/" + name + ".yaml");
+  EXPECT_FALSE(text.empty()) << name;
+  EXPECT_NE(text.rfind("\nprocesses:\n"), std::string::npos) << name;
+  const std::string path = Dir() + "/" + name + ".yaml";
+  std::ofstream(path) << text << (text.back() == '\n' ? "" : "\n")
+                      << "  - name: recorder\n"
+                         "    components:\n"
+                         "      - name: recorder\n"
+                         "        plugin: ssg.util.trial_recorder\n"
+                         "        parameters: {object: cbox, out_file: "
+                      << out_file << "}\n";
+  return path;
+}
+
+// Starts `ssg args` in the repository root (the deployments' paths are relative to it).
+pid_t SsgBackground(const std::string& args, const std::string& log) {
+  pid_t pid = fork();
+  if (pid == 0) {
+    if (chdir(SSG_SOURCE_DIR) != 0) _exit(127);
+    const std::string cmd = "exec " SSG_BIN " " + args + " > " + log + " 2>&1";
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+// Exit code, 128 + signal, or -1 after `timeout_s` (the run is then killed).
+int WaitExit(pid_t pid, double timeout_s) {
+  const auto end = SteadyClock::now() + std::chrono::duration<double>(timeout_s);
+  int status = 0;
+  while (SteadyClock::now() < end) {
+    if (waitpid(pid, &status, WNOHANG) == pid) {
+      return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(pid, SIGTERM);
+  std::this_thread::sleep_for(std::chrono::seconds(6));
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  return -1;
+}
+
+struct Trial {
+  int exit_code = -1;
+  double wall_s = 0;
+  json record;  // the recorder's line; null if none
+  std::string log;
+};
+
+json ReadRecord(const std::string& path) {
+  std::ifstream in(path);
+  std::string line, last;
+  while (std::getline(in, line)) {
+    if (!line.empty()) last = line;
+  }
+  return last.empty() ? json() : json::parse(last);
+}
+
+Trial RunTrial(const std::string& deployment, int domain, double timeout_s = 150) {
+  const std::string out = Dir() + "/" + deployment + ".jsonl";
+  std::remove(out.c_str());
+  const std::string file = WithRecorder(deployment, out);
+  const std::string log = Dir() + "/" + deployment + ".log";
+  const auto t0 = SteadyClock::now();
+  const pid_t pid = SsgBackground("run " + file + " --domain " + std::to_string(domain), log);
+  Trial t;
+  t.exit_code = WaitExit(pid, timeout_s);
+  t.wall_s = std::chrono::duration<double>(SteadyClock::now() - t0).count();
+  t.record = ReadRecord(out);
+  t.log = Slurp(log);
+  return t;
+}
+
+// The cube's ground truth in a record: position [m] and orientation (x, y, z, w).
+struct CubePose {
+  std::vector<double> p, q;
+};
+CubePose Cube(const json& record) {
+  const json& o = record.at("objects");
+  EXPECT_EQ(o.size(), 1u);
+  return CubePose{o.at(0).at("position_m").get<std::vector<double>>(),
+                  o.at(0).at("orientation_xyzw").get<std::vector<double>>()};
+}
+
+double DistanceMm(const CubePose& a, const CubePose& b) {
+  return std::hypot(a.p[0] - b.p[0], a.p[1] - b.p[1], a.p[2] - b.p[2]) * 1e3;
+}
+
+double AngleDeg(const CubePose& a, const CubePose& b) {
+  double d = 0;
+  for (int i = 0; i < 4; ++i) d += a.q[i] * b.q[i];
+  return 2.0 * std::acos(std::min(1.0, std::abs(d))) * 180.0 / M_PI;
+}
+
+std::string Brief(const Trial& t) {
+  return "exit code " + std::to_string(t.exit_code) + ", record " +
+         (t.record.is_null() ? std::string("none") : t.record.dump()) + "\n--- log tail:\n" +
+         t.log.substr(t.log.size() > 6000 ? t.log.size() - 6000 : 0);
+}
+
+// Real-time factor the simulator printed at its end ("real-time factor 5.87").
+double RealTimeFactor(const std::string& log) {
+  const auto at = log.rfind("real-time factor ");
+  return at == std::string::npos ? -1 : std::atof(log.c_str() + at + 17);
+}
+
+// The status details of attempt 1 up to the approach, without their stamps and the
+// planner's own timing ("planned in 0.10 ms"), which differ between runs.
+std::vector<std::string> FirstAttemptUpToApproach(const json& record) {
+  std::vector<std::string> out;
+  for (const auto& s : record.at("statuses")) {
+    std::string t = s.get<std::string>();
+    if (t.rfind("1|", 0) != 0) break;
+    t = t.substr(t.find('|', 2) + 1);
+    const auto planned = t.find(", planned in ");
+    if (planned != std::string::npos) t = t.substr(0, planned);
+    out.push_back(t);
+    if (t.rfind("approaching:", 0) == 0) break;
+  }
+  return out;
+}
+
+// Tests that deployments/sim-multiprocess.yaml (five lock-step processes) gives the
+// trial of deployments/sim.yaml (one process) for the same seed. What is compared, and
+// why the grasp itself is compared only when both runs got the same verdict:
+// docs/deployments.md, "sim-multiprocess.yaml". The perception, selection and planning
+// of the first attempt (the same frame, boxes, configuration and path) and the
+// configuration must be the same; the runs are not identical to the bit (a stage the
+// task enters from a data callback can start one step apart across processes), and the
+// grasp of this scene changes verdict under a 1 ms shift (measured: a 0.501 s start
+// delay instead of 0.5 s in the single process), so the verdict is printed, and when
+// both agree the cube's final pose must agree within 5 mm and 2 deg, and the outcome
+// within 1 s of simulated time (measured 0.03 to 1.5 mm, 0.004 to 0.13 deg, 0.02 to
+// 0.28 s).
+TEST(SimDeploymentsTest, MultiProcessTrialMatchesSingleProcess) {
+  const Trial one = RunTrial("sim", 171);
+  ASSERT_FALSE(one.record.is_null()) << Brief(one);
+  const Trial five = RunTrial("sim-multiprocess", 172);
+  ASSERT_FALSE(five.record.is_null()) << Brief(five);
+  std::printf("single process: %.1f s wall, real-time factor %.2f; five processes: %.1f s wall, "
+              "real-time factor %.2f\n",
+              one.wall_s, RealTimeFactor(one.log), five.wall_s, RealTimeFactor(five.log));
+  ASSERT_TRUE(one.record.at("outcome").get<bool>()) << Brief(one);
+  ASSERT_TRUE(five.record.at("outcome").get<bool>()) << Brief(five);
+  // The run's exit code is the task's verdict (0 success, 3 failed).
+  EXPECT_EQ(one.exit_code, one.record.at("success").get<bool>() ? 0 : 3) << Brief(one);
+  EXPECT_EQ(five.exit_code, five.record.at("success").get<bool>() ? 0 : 3) << Brief(five);
+  const std::vector<std::string> first_one = FirstAttemptUpToApproach(one.record);
+  EXPECT_EQ(first_one.size(), 5u) << one.record.dump();
+  EXPECT_EQ(first_one, FirstAttemptUpToApproach(five.record));
+  EXPECT_EQ(one.record.at("config"), five.record.at("config"));
+  const CubePose a = Cube(one.record), b = Cube(five.record);
+  const double mm = DistanceMm(a, b), deg = AngleDeg(a, b);
+  const double dt_s = std::abs(one.record.at("outcome_stamp_ns").get<double>() -
+                               five.record.at("outcome_stamp_ns").get<double>()) * 1e-9;
+  const bool same_verdict = one.record.at("success") == five.record.at("success") &&
+                            one.record.at("failure") == five.record.at("failure") &&
+                            one.record.at("attempts") == five.record.at("attempts");
+  std::printf("one process: %s %s in %d attempt(s); five: %s %s in %d attempt(s); cube %.4f mm "
+              "and %.4f deg apart, outcomes %.3f s apart in simulated time\n",
+              one.record.at("success").get<bool>() ? "success" : "failure",
+              one.record.at("failure").get<std::string>().c_str(),
+              one.record.at("attempts").get<int>(),
+              five.record.at("success").get<bool>() ? "success" : "failure",
+              five.record.at("failure").get<std::string>().c_str(),
+              five.record.at("attempts").get<int>(), mm, deg, dt_s);
+  if (same_verdict) {
+    // Held in the hand at the final pose: the same grasp puts the 65 mm cube in the same
+    // place to well within 5 mm.
+    EXPECT_LT(mm, 5.0);
+    EXPECT_LT(deg, 2.0);
+    EXPECT_LT(dt_s, 1.0);
+  } else {
+    std::printf("the verdicts differ: the grasp of this scene is not robust to a one-step "
+                "shift (docs/deployments.md)\n");
+  }
+}
+
+// The pid of the supervised child `ssg run ... --process NAME` whose parent is `parent`.
+pid_t FindChild(pid_t parent, const std::string& process) {
+  DIR* d = opendir("/proc");
+  if (d == nullptr) return -1;
+  pid_t found = -1;
+  while (dirent* e = readdir(d)) {
+    const pid_t pid = static_cast<pid_t>(std::atoi(e->d_name));
+    if (pid <= 0) continue;
+    std::string cmdline = Slurp("/proc/" + std::to_string(pid) + "/cmdline");
+    for (char& c : cmdline) c = c == '\0' ? ' ' : c;
+    if (cmdline.find("--process " + process + " ") == std::string::npos &&
+        cmdline.rfind("--process " + process) != cmdline.size() - 10 - process.size() - 1) {
+      continue;
+    }
+    const std::string st = Slurp("/proc/" + std::to_string(pid) + "/stat");
+    const auto close = st.rfind(')');
+    if (close == std::string::npos) continue;
+    int ppid = 0;
+    char state = 0;
+    if (std::sscanf(st.c_str() + close + 1, " %c %d", &state, &ppid) == 2 && ppid == parent) {
+      found = pid;
+      break;
+    }
+  }
+  closedir(d);
+  return found;
+}
+
+// Waits until `log` holds `text`; false after `timeout_s`.
+bool WaitForLog(const std::string& log, const std::string& text, double timeout_s) {
+  const auto end = SteadyClock::now() + std::chrono::duration<double>(timeout_s);
+  while (SteadyClock::now() < end) {
+    if (Slurp(log).find(text) != std::string::npos) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
+// Tests the fault of issue 8: the perception process is killed (SIGKILL) during the
+// scoop. The simulator's barrier waits for the dead process until its lease expires
+// (2 s in sim-multiprocess.yaml), then goes on without it; the supervisor restarts it
+// (restart: on-failure) and it joins the lock-step; the task reports perception_lost
+// and perception_restored on task_status, and the trial still succeeds, verifying with
+// the restarted segmenter.
+TEST(SimDeploymentsTest, KilledPerceptionIsReportedRestartedAndTheTrialSucceeds) {
+  const std::string out = Dir() + "/fault.jsonl";
+  std::remove(out.c_str());
+  const std::string file = WithRecorder("sim-multiprocess", out);
+  const std::string log = Dir() + "/fault.log";
+  const pid_t run = SsgBackground("run " + file + " --domain 173", log);
+  ASSERT_TRUE(WaitForLog(log, "scooping: descend", 120)) << Slurp(log);
+  // `sh -c exec ssg ...`: `run` is the supervisor itself.
+  const pid_t perception = FindChild(run, "perception");
+  ASSERT_GT(perception, 0) << "no child '--process perception' of " << run;
+  const auto killed_at = SteadyClock::now();
+  ASSERT_EQ(kill(perception, SIGKILL), 0);
+  const int code = WaitExit(run, 150);
+  const std::string text = Slurp(log);
+  const json record = ReadRecord(out);
+  ASSERT_FALSE(record.is_null()) << text;
+  std::printf("run ended %.1f s after the kill\n",
+              std::chrono::duration<double>(SteadyClock::now() - killed_at).count());
+  // The supervisor saw the kill and restarted the process.
+  EXPECT_NE(text.find("[supervisor] process 'perception' was killed by SIGKILL"), std::string::npos) << text;
+  // The barrier went on without the dead reader (and says after how long).
+  const auto went = text.find("reader(s) of 'clock' went away while step");
+  ASSERT_NE(went, std::string::npos) << text;
+  std::printf("%s\n", text.substr(went, text.find('\n', went) - went).c_str());
+  bool lost = false, restored = false;
+  for (const auto& s : record.at("statuses")) {
+    const std::string t = s.get<std::string>();
+    lost = lost || t.find("perception_lost: ") != std::string::npos;
+    restored = restored || (lost && t.find("perception_restored: ") != std::string::npos);
+    if (t.find("perception_") != std::string::npos) std::printf("task_status: %s\n", t.c_str());
+  }
+  EXPECT_TRUE(lost) << record.dump();
+  EXPECT_TRUE(restored) << record.dump();
+  EXPECT_TRUE(record.at("success").get<bool>()) << record.dump() << "\n" << text;
+  EXPECT_EQ(code, 0) << text;
+}
+
+}  // namespace
