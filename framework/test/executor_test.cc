@@ -266,5 +266,99 @@ TEST(ExecutorTest, SimClockDrivesPeriodicsInLockStep) {
   for (size_t i = 0; i < acked.size(); ++i) EXPECT_EQ(acked[i], static_cast<int64_t>(i + 1) * 1'000'000);
 }
 
+// Tests that a process joining a running simulation (started late, or restarted by its
+// supervisor) starts its periodics at its first clock: a 1 kHz periodic that first sees
+// t = 5 s runs once there and once at 5.001 s, not 5001 times to catch up from 0; and
+// that the acknowledgements reach the clock writer's participant.
+TEST(ExecutorTest, LateJoinerStartsItsPeriodicsAtItsFirstClock) {
+  Executor::Options o = Opts(0);
+  o.clock = Clock::Source::kSim;
+  Executor ex(o);
+  auto src = Make("ssg.util.sequence_source");
+  src->mutable_parameters().Set("count", int64_t{0});
+  src->mutable_parameters().Set("rate_hz", 1000.0);
+  src->FindPort("out")->set_topic(UniqueTopic("late"));
+  Component* s = src.get();
+  ex.Add(std::move(src), "source", "ssg.util.sequence_source");
+
+  std::vector<uint64_t> acked;
+  std::thread clock_thread([&] {
+    dds::Participant p(TestDomain());
+    dds::Entity topic = dds::CreateTopic(p, &ssg_core_Clock_desc, "clock");
+    dds::Entity w = dds::CreateWriter(p, topic.get(), Qos::Reliable(100));
+    dds::Entity ack_topic = dds::CreateTopic(p, &ssg_core_ClockAck_desc, "clock_ack");
+    dds::Entity r = dds::CreateReader(p, ack_topic.get(), Qos::Reliable(100));
+    dds_publication_matched_status_t st{};
+    for (int i = 0; i < 200 && st.current_count == 0; ++i) {
+      dds_get_publication_matched_status(w.get(), &st);
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    for (uint64_t step : {5000u, 5001u}) {
+      ssg_core_Clock c{static_cast<int64_t>(step) * 1'000'000LL, step};
+      dds_write(w.get(), &c);
+      bool got = false;
+      for (int i = 0; i < 3000 && !got; ++i) {
+        void* samples[1] = {nullptr};
+        dds_sample_info_t info[1];
+        if (dds_take(r.get(), samples, info, 1, 1) == 1) {
+          const auto* ack = static_cast<const ssg_core_ClockAck*>(samples[0]);
+          if (info[0].valid_data && ack->step == step) {
+            acked.push_back(step);
+            got = true;
+          }
+          dds_return_loan(r.get(), samples, 1);
+        } else {
+          std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        }
+      }
+      if (!got) break;
+    }
+    ex.Stop(0, "clock done");
+  });
+  EXPECT_EQ(ex.Run(), 0);
+  clock_thread.join();
+  EXPECT_EQ(static_cast<OutputBase*>(s->FindPort("out"))->published(), 2u);
+  EXPECT_EQ(acked, (std::vector<uint64_t>{5000u, 5001u}));
+}
+
+// A component with one output that records the matched-reader counts it is told of.
+class MatchWatcher final : public Component {
+ public:
+  static constexpr PluginKind kKind = PluginKind::kUtility;
+  MatchWatcher() {
+    out_ = &DeclareOutput<ssg_core_Blob>("out", Qos::Reliable(1));
+    out_->set_on_matched_changed([this](int n) { counts.push_back(n); });
+  }
+  Output<ssg_core_Blob>* out_;
+  std::vector<int> counts;
+};
+
+// Tests that an output's matched-reader callback runs on the executor thread when a
+// reader appears and when it goes.
+TEST(ExecutorTest, MatchedReaderCallbackSeesReadersComeAndGo) {
+  Executor ex(Opts(0));
+  auto watcher = std::make_unique<MatchWatcher>();
+  MatchWatcher* w = watcher.get();
+  const std::string topic_name = UniqueTopic("watched");
+  w->FindPort("out")->set_topic(topic_name);
+  ex.Add(std::move(watcher), "watcher", "test.match_watcher");
+  std::thread peer([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    {
+      dds::Participant p(TestDomain());
+      dds::Entity topic = dds::CreateTopic(p, &ssg_core_Blob_desc, topic_name);
+      dds::Entity r = dds::CreateReader(p, topic.get(), Qos::Reliable(1));
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    ex.Stop(0, "done");
+  });
+  EXPECT_EQ(ex.Run(), 0);
+  peer.join();
+  ASSERT_GE(w->counts.size(), 2u);
+  EXPECT_EQ(w->counts.front(), 1);
+  EXPECT_EQ(w->counts.back(), 0);
+}
+
 }  // namespace
 }  // namespace ssg

@@ -527,6 +527,40 @@ TEST(MujocoSimTest, StalledBarrierIsReportedWithWhoAcknowledged) {
   EXPECT_LT(ex.clock().NowNs(), 1 * kMs) << "no step without every acknowledgement";
 }
 
+// Tests that a reader of "clock" that goes away leaves the barrier: held at the start
+// by a second reader that never acknowledges, the simulator goes on once that reader is
+// deleted (a killed process's reader goes the same way when its lease expires), instead
+// of waiting for it forever.
+TEST(MujocoSimTest, ClockReaderThatGoesAwayLeavesTheBarrier) {
+  auto participant = std::make_unique<dds::Participant>(TestDomain());
+  dds::Entity topic = dds::CreateTopic(*participant, &ssg_core_Clock_desc, "clock");
+  dds::Entity reader = dds::CreateReader(*participant, topic.get(), Qos::Reliable(100));
+  auto sim = MakeSim();
+  sim->mutable_parameters().Set("wait_for_clock_readers", int64_t{2});
+  Executor ex(Opts(Clock::Source::kSim, 0));
+  ex.Add(std::move(sim), "world", "ssg.sim.mujoco");
+  testing::internal::CaptureStderr();
+  int64_t held_ns = -1;
+  std::thread remover([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    held_ns = ex.clock().NowNs();
+    reader.reset();
+    topic.reset();
+    participant.reset();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+    ex.Stop(0, "test done");
+  });
+  EXPECT_EQ(ex.Run(), 0);
+  remover.join();
+  const std::string log = testing::internal::GetCapturedStderr();
+  EXPECT_LT(held_ns, 1 * kMs) << "held at the start barrier while the reader was there";
+  EXPECT_NE(log.find("1 of 2 reader(s) of 'clock' went away while step 0 waited"),
+            std::string::npos)
+      << log;
+  // 1 s of wall time alone: hundreds of steps at least, even on a loaded machine.
+  EXPECT_GT(ex.clock().NowNs(), 100 * kMs) << log;
+}
+
 // Tests the real-time mode: on the wall clock, one period per tick of a 1 kHz periodic,
 // the state stamped on the wall clock, "clock" still published for sim-clock followers.
 TEST(MujocoSimTest, RealTimeModeStepsOnTheWallClock) {
