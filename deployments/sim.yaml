@@ -63,4 +63,8 @@ processes:
         remap: {command: gripper_command, status: gripper_status}
       - name: task
         plugin: ssg.task.scoop_grasp
-        parameters: {exit_when_done: true, capture_period_s: 0.25, held_torque_nm: 0.4}
+        # Held-object finger load 0.1 N*m: with the fingers 15 mm higher in C1 (the
+        # dovetail offset, docs/hand.md) a held 300 g cube read 0.15 N*m at the final pose;
+        # the camera's checks (not left at its place, one object fewer on the table) are
+        # what tells a held object from a lost one in the simulation.
+        parameters: {exit_when_done: true, capture_period_s: 0.25, held_torque_nm: 0.1}

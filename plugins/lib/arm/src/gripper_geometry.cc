@@ -11,6 +11,7 @@ struct Dimensions {
   double wrist_width_m, wrist_height_m, wrist_depth_m, scoop_width_m, scoop_length_m;
   double mid_plane_x_m;  // the hand's centre plane in {H} (docs/hand.md)
   double finger_spacing_m, finger_base_z_m, finger_length_m;
+  double dovetail_offset_m;  // the backbone's distance from the dovetail axis
 };
 
 Dimensions GetDimensions() {
@@ -18,11 +19,12 @@ Dimensions GetDimensions() {
   const ssg::hand::HandGeometry g;
   return {g.wrist_width_m,   g.wrist_height_m,   g.wrist_depth_m,
           g.scoop_width_m,   g.scoop_length_m,   g.mid_plane_x_m,
-          g.finger_spacing_m, g.finger_base_z_m, g.FingerLength()};
+          g.finger_spacing_m, g.finger_base_z_m, g.FingerLength(),
+          g.dovetail_offset_m};
 #else
   // Thesis Table 3.1 and the hand model's identified mid-plane, used only when the hand
   // library is not built.
-  return {0.130, 0.105, 0.085, 0.101, 0.070, 0.032, 0.067, 0.097, 0.1445};
+  return {0.130, 0.105, 0.085, 0.101, 0.070, 0.032, 0.067, 0.097, 0.1445, 0.0};
 #endif
 }
 
@@ -55,8 +57,9 @@ std::vector<Shape> GripperSelfFilterShapes() {
   // it lies along y; closing, it curls towards the scoop and, with the dovetails turned
   // (C2, C3), across and up by up to about L/2.
   const double L = d.finger_length_m;
-  const double half_x = d.finger_spacing_m / 2 + L / 2;
-  const double z_lo = -0.01, z_hi = d.finger_base_z_m + L / 2;
+  const double r = d.dovetail_offset_m;  // the dovetails carry the fingers around their axes
+  const double half_x = d.finger_spacing_m / 2 + r + L / 2;
+  const double z_lo = -0.01, z_hi = d.finger_base_z_m + r + L / 2;
   const double y_lo = -0.005, y_hi = L + 0.01;
   Shape fingers;
   fingers.name = "gripper_finger_space";

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "ssg/arm/arm_error.h"
+#include "ssg/arm/gripper_geometry.h"
 
 namespace ssg::arm {
 namespace {
@@ -89,7 +90,13 @@ Eigen::Isometry3d PreGraspPose(ApproachAxis axis, const ObjectBox& box, Approach
   }
   Eigen::Isometry3d X_object_hand = Eigen::Isometry3d::Identity();
   X_object_hand.linear() = R_object_tool * R_ToolHand();
-  X_object_hand.translation() = offset;
+  // {H} sits off the hand's centre plane by GripperMidPlaneX() (docs/hand.md: the offset
+  // of the thesis's frame, from Table 3.3). The thesis chose these alignments so that
+  // o_h lies as close as possible to the object's CM (section 3.3.2, eq. 3.2.5), and
+  // o_h is on the centre plane: the hand is shifted along its x so that the plane runs
+  // through the object's centre. Without it a C3 finger came down on a 57 mm box's top.
+  X_object_hand.translation() =
+      offset - X_object_hand.linear() * Eigen::Vector3d(GripperMidPlaneX(), 0.0, 0.0);
   return box.X_base_object * X_object_hand;
 }
 

@@ -4,6 +4,7 @@
 
 #include "ssg/arm/arm_error.h"
 #include "ssg/arm/collision_world.h"
+#include "ssg/arm/gripper_geometry.h"
 #include "ssg/arm/scene.h"
 
 namespace ssg::arm {
@@ -11,14 +12,16 @@ namespace {
 
 // Checks the three properties of section 3.3.2's pre-grasp: the scoop flat (its normal,
 // {H} z, vertical and up, i.e. the fingers up), the approach ({H} y) horizontal and
-// pointing at the object's centre, 0.1 m from its side and 0.05 m above its centre.
+// pointing at the object's centre, 0.1 m from its side and 0.05 m above its centre. The
+// hand's centre plane (x = GripperMidPlaneX() in {H}) runs through the object's centre.
 void ExpectScoopFlatFacingFingersUp(const Eigen::Isometry3d& X_H, const ObjectBox& box,
                                     double half_extent_along_approach) {
   const Eigen::Vector3d x = X_H.linear().col(0), y = X_H.linear().col(1), z = X_H.linear().col(2);
   EXPECT_NEAR(z.z(), 1.0, 1e-12) << "fingers up, scoop flat";
   EXPECT_NEAR(y.z(), 0.0, 1e-12) << "approach horizontal";
   EXPECT_NEAR(x.z(), 0.0, 1e-12);
-  const Eigen::Vector3d to_object = box.X_base_object.translation() - X_H.translation();
+  const Eigen::Vector3d mid = X_H * Eigen::Vector3d(GripperMidPlaneX(), 0, 0);
+  const Eigen::Vector3d to_object = box.X_base_object.translation() - mid;
   EXPECT_NEAR(to_object.z(), -0.05, 1e-12);
   Eigen::Vector3d horizontal = to_object;
   horizontal.z() = 0;
@@ -53,7 +56,8 @@ TEST(PreGraspTest, ThesisRotationComposesWithToolToHand) {
   const ObjectBox box = ObjectOnTable(0.6, 0, 0, 0.05, 0.1, 0.05);
   const Eigen::Isometry3d X = PreGraspPose(ApproachAxis::kObjectY, box, ApproachSide::kPrimary);
   EXPECT_TRUE(X.linear().isApprox(Eigen::Matrix3d::Identity(), 1e-12));
-  EXPECT_TRUE(X.translation().isApprox(Eigen::Vector3d(0.6, -0.15, 0.055), 1e-12));
+  EXPECT_TRUE(X.translation().isApprox(Eigen::Vector3d(0.6 - GripperMidPlaneX(), -0.15, 0.055), 1e-12));
+  EXPECT_GT(GripperMidPlaneX(), 0.02) << "the test means something only with the offset";
 }
 
 TEST(PreGraspTest, UnknownConfigIsRefused) { EXPECT_THROW(ApproachAxisForConfig("C4"), ArmError); }

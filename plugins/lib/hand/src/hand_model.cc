@@ -52,6 +52,7 @@ void HandGeometry::Validate() const {
   RequirePositive("finger_spacing_m", finger_spacing_m, "m");
   RequireRange("finger_base_y_m", finger_base_y_m, -wrist_depth_m, scoop_length_m, "m");
   RequirePositive("finger_base_z_m", finger_base_z_m, "m");
+  RequireRange("dovetail_offset_m", dovetail_offset_m, 0.0, 0.5 * wrist_height_m, "m");
   RequireRange("flex_max_bend_rad", flex_max_bend_rad, 0.0, M_PI, "rad");
   RequireRange("scoop_max_lift_rad", scoop_max_lift_rad, 0.0, M_PI / 2, "rad");
   RequireRange("finger_closure_share", finger_closure_share, 0.05, 0.95, "");
@@ -63,6 +64,10 @@ Eigen::Vector3d HandModel::FingerBase(Side side) const {
   const double half = 0.5 * geometry_.finger_spacing_m;
   const double x = geometry_.mid_plane_x_m + (side == Side::kLeft ? -half : half);
   return {x, geometry_.finger_base_y_m, geometry_.finger_base_z_m};
+}
+
+Eigen::Vector3d HandModel::FingerRoot(Side side, double theta_rad) const {
+  return FingerBase(side) - geometry_.dovetail_offset_m * BendDirection(theta_rad);
 }
 
 Eigen::Vector3d HandModel::BendDirection(double theta_rad) {
@@ -88,7 +93,7 @@ FingerPose HandModel::FingerWithBends(Side side, double theta_rad,
   FingerPose pose;
   pose.nodes_m.reserve(2 * g.rigid_modules);
   pose.phalanx_centres_m.reserve(g.rigid_modules);
-  Eigen::Vector3d p = FingerBase(side);
+  Eigen::Vector3d p = FingerRoot(side, theta_rad);
   pose.nodes_m.push_back(p);
   double phi = 0.0;  // tangent angle from e towards n
   for (int k = 0; k < g.rigid_modules; ++k) {

@@ -616,7 +616,9 @@ std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
     const double finger_kg =
         g.rigid_modules * masses.rigid_kg + (g.rigid_modules - 1) * masses.flex_kg;
     for (hand::Side side : {hand::Side::kLeft, hand::Side::kRight}) {
-      // A straight finger's CoM lies on its dovetail axis: the same at every angle.
+      // A straight finger's CoM lies on its backbone, dovetail_offset_m off the dovetail
+      // axis: taken at the angles the model is built with (turning a dovetail later moves
+      // the gripper's CoM by at most 2 x 33 g x offset / 0.6 kg, 2 mm at 20 mm).
       double y_moment = 0, y = 0;
       for (int k = 0; k < g.rigid_modules; ++k) {
         y_moment += masses.rigid_kg * (y + g.rigid_length_m / 2);
@@ -626,7 +628,9 @@ std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
           y += g.flex_length_m;
         }
       }
-      moment += finger_kg * hand_model.FingerBase(side) + Eigen::Vector3d(0, y_moment, 0);
+      const double theta = side == hand::Side::kLeft ? spec.fingers.theta_left_rad
+                                                     : spec.fingers.theta_right_rad;
+      moment += finger_kg * hand_model.FingerRoot(side, theta) + Eigen::Vector3d(0, y_moment, 0);
     }
     const double psi = hp.scoop_rest_rad;
     const ScoopInertia scoop = ComputeScoopInertia(g, hp);
@@ -733,19 +737,23 @@ std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
     std::string in = indent + "  ";
     x << in << "<body name=\"" << base << "\" pos=\"" << V(hand_model.FingerBase(side))
       << "\" quat=\"" << Q(FingerBaseRotation(theta)) << "\">\n";
+    // The backbone runs dovetail_offset_m above the axis in the base's frame (its -z is
+    // the bend direction): turning the dovetail carries the finger around it. The tendon
+    // enters on the axis, so its length still does not depend on the angle.
+    const double dz = g.dovetail_offset_m;
     x << in << "  <geom class=\"hand\" name=\"" << base << "_phalanx\" type=\"box\" size=\""
-      << rigid_size << "\" pos=\"" << V({0, rl / 2, 0}) << "\" mass=\"" << F(masses.rigid_kg)
+      << rigid_size << "\" pos=\"" << V({0, rl / 2, dz}) << "\" mass=\"" << F(masses.rigid_kg)
       << "\"/>\n";
     x << in << "  <geom class=\"flex\" name=\"" << base << "_flex\" type=\"box\" size=\""
-      << flex_size << "\" pos=\"" << V({0, rl + fl / 4, 0}) << "\" mass=\"" << F(masses.flex_kg / 2)
+      << flex_size << "\" pos=\"" << V({0, rl + fl / 4, dz}) << "\" mass=\"" << F(masses.flex_kg / 2)
       << "\"/>\n";
     x << in << "  <site name=\"" << base << "_in\" pos=\"0 0 0\"/>\n";
-    x << in << "  <site name=\"" << base << "_out\" pos=\"" << V({0, rl, -off}) << "\"/>\n";
+    x << in << "  <site name=\"" << base << "_out\" pos=\"" << V({0, rl, dz - off}) << "\"/>\n";
     for (int k = 2; k <= g.rigid_modules; ++k) {
       in += "  ";
       const std::string body = FingerBody(side, k);
       const double y0 = k == 2 ? rl + fl / 2 : rl + fl;
-      x << in << "<body name=\"" << body << "\" pos=\"" << V({0, y0, 0}) << "\">\n";
+      x << in << "<body name=\"" << body << "\" pos=\"" << V({0, y0, k == 2 ? dz : 0.0}) << "\">\n";
       x << in << "  <joint name=\"" << FingerHinge(side, k - 1)
         << "\" type=\"hinge\" axis=\"-1 0 0\" stiffness=\""
         << F(hp.finger_hinge_stiffness_nm_per_rad) << "\" springref=\"" << F(refs[k - 2])

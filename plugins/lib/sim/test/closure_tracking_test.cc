@@ -168,11 +168,12 @@ TEST(ClosureTrackingCompareTest, C3FingersSlidePastEachOtherWhereTheKinematicMod
   EXPECT_LT(kin.points_m[0].back().x(), kin.points_m[1].back().x());
 
   const Eigen::Vector3d& v = s.signature.direction;
-  EXPECT_NEAR(std::abs(v.x()), 0.71, 0.03);
-  EXPECT_NEAR(v.y(), -0.58, 0.03);
-  EXPECT_NEAR(v.z(), -0.40, 0.03);
-  EXPECT_NEAR(hand::AxisAngle(v, Kinematic("C3").direction), 45 * kDeg, 3 * kDeg);
-  EXPECT_NEAR(hand::AxisAngle(v, hand::ThesisTable33()[2].v_cs), 54 * kDeg, 3 * kDeg);
+  // Measured with the 15 mm dovetail offset (docs/hand.md): 0.75, -0.51, -0.41.
+  EXPECT_NEAR(std::abs(v.x()), 0.75, 0.03);
+  EXPECT_NEAR(v.y(), -0.51, 0.03);
+  EXPECT_NEAR(v.z(), -0.41, 0.03);
+  EXPECT_NEAR(hand::AxisAngle(v, Kinematic("C3").direction), 41 * kDeg, 3 * kDeg);
+  EXPECT_NEAR(hand::AxisAngle(v, hand::ThesisTable33()[2].v_cs), 58.5 * kDeg, 3 * kDeg);
 }
 
 // Tests that the free closing never looks like a contact to the gripper's state

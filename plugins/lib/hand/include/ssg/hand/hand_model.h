@@ -54,6 +54,11 @@ struct HandGeometry {
   double finger_spacing_m = 0.0670;   ///< [m] distance between the finger bases along x
   double finger_base_y_m = 0.0;       ///< [m] y of the finger bases (0 = palm face)
   double finger_base_z_m = 0.0970;    ///< [m] height of the finger bases above the scoop
+  /// [m] distance of a finger's backbone from its dovetail's rotation axis, on the side
+  /// away from its bend direction (docs/hand.md, "Dovetail offset"): turning the dovetail
+  /// carries the finger around the axis, so C1's fingers sit this much above the base
+  /// and C3's this much further apart, the opening a tall object passes through.
+  double dovetail_offset_m = 0.015;
   double flex_max_bend_rad = 0.934;   ///< [rad] bend of each flexible module when closed
   double scoop_max_lift_rad = 0.001;  ///< [rad] scoop rotation about its hinge when wound
 
@@ -105,8 +110,11 @@ class HandModel {
 
   const HandGeometry& geometry() const { return geometry_; }
 
-  /// [m] base of a finger in {H}.
+  /// [m] base of a finger in {H}: the point of its dovetail's rotation axis on the palm.
   Eigen::Vector3d FingerBase(Side side) const;
+  /// [m] where the finger's backbone starts at dovetail angle theta: FingerBase moved by
+  /// dovetail_offset_m against BendDirection(theta).
+  Eigen::Vector3d FingerRoot(Side side, double theta_rad) const;
   /// Unit vector along which the finger bends at dovetail angle theta: -z rotated by
   /// theta about the dovetail axis -y, i.e. (sin θ, 0, -cos θ).
   static Eigen::Vector3d BendDirection(double theta_rad);
