@@ -217,6 +217,15 @@ void ScoopGraspTask::OnJointState(double /*now_s*/, const arm::JointVector& q) {
   if (q.allFinite()) q_ = q;
 }
 
+size_t ScoopGraspTask::CountOnTable(const std::vector<DetectedBox>& boxes) const {
+  size_t n = 0;
+  for (const auto& b : boxes) {
+    const double bottom = b.X_base_box.translation().z() - 0.5 * b.size_m.z();
+    if (std::abs(bottom - params_.table_top_z_m) < params_.on_table_tolerance_m) ++n;
+  }
+  return n;
+}
+
 void ScoopGraspTask::OnDetection(double now_s, double stamp_s,
                                  const std::vector<DetectedBox>& boxes) {
   if (stage_ != Stage::kDetecting && stage_ != Stage::kVerifying) return;
@@ -237,6 +246,7 @@ void ScoopGraspTask::OnDetection(double now_s, double stamp_s,
     }
     target_ = *best;
     target_stamp_s_ = stamp_s;
+    on_table_at_detection_ = CountOnTable(boxes);
     const Eigen::Vector3d c = best->X_base_box.translation();
     char buf[160];
     std::snprintf(buf, sizeof buf,
@@ -256,6 +266,19 @@ void ScoopGraspTask::OnDetection(double now_s, double stamp_s,
       Fail(now_s, Failure::kObjectLost, "the object is still on the table");
       return;
     }
+  }
+  // ...nor anywhere else on the table: one object fewer than when it was chosen (the
+  // orange box, knocked over and pushed 17 cm while the C3 fingertips pressed on each
+  // other, passed the two other checks in the simulation)...
+  const size_t on_table = CountOnTable(boxes);
+  if (on_table >= on_table_at_detection_) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "%zu object(s) on the table, %zu when the target was chosen: it was not "
+                  "taken away",
+                  on_table, on_table_at_detection_);
+    Fail(now_s, Failure::kObjectLost, buf);
+    return;
   }
   // ...and the fingers must be loaded by it.
   const bool closed = gripper_ == GripperPhase::kContact ||

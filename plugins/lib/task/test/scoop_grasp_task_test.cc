@@ -304,6 +304,33 @@ TEST(ScoopGraspTask, ObjectLeftOnTheTableIsLost) {
   EXPECT_NE(h.task.outcome().detail.find("still on the table"), std::string::npos);
 }
 
+// A knocked-over object pushed away from its place is still on the table: the count of
+// objects on the table did not drop, whatever the fingers feel.
+TEST(ScoopGraspTask, ObjectPushedAwayIsLostEvenWithLoadedFingers) {
+  Params p = Base();
+  p.max_attempts = 1;
+  Harness h(p);
+  h.ToPlanning();
+  h.task.OnPlan(h.t, true, 1.0, "", "");
+  h.task.OnController(h.t, ControllerEvent::kTrajectoryDone, "");
+  h.task.OnGripper(h.t, GripperPhase::kReadyToBeExtended, 2.0);
+  h.task.OnController(h.t, ControllerEvent::kGraspDone, "");
+  h.Collect();
+  h.task.OnController(h.t, ControllerEvent::kTrajectoryDone, "");
+  h.task.OnPlan(h.t, true, 1.0, "", "");
+  h.task.OnController(h.t, ControllerEvent::kTrajectoryDone, "");
+  h.Collect();
+  ASSERT_EQ(h.task.stage(), Stage::kVerifying);
+  h.Advance(0.5);
+  // 17 cm from its place (0.6, 0.1), lying: 0.06 m high.
+  h.task.OnDetection(h.t, h.t, {Box(0, 0.6, 0.27)});
+  h.Collect();
+  EXPECT_EQ(h.task.outcome().failure, Failure::kObjectLost);
+  EXPECT_NE(h.task.outcome().detail.find("1 object(s) on the table, 1 when"), std::string::npos)
+      << h.task.outcome().detail;
+  EXPECT_FALSE(h.task.outcome().success);
+}
+
 TEST(ScoopGraspTask, FingersClosingOnNothing) {
   Params p = Base();
   p.max_attempts = 1;

@@ -214,6 +214,8 @@ class ScoopGraspTask {
  private:
   void Enter(double now_s, Stage stage, const std::string& detail);
   void Fail(double now_s, Failure failure, const std::string& detail);
+  /// Boxes whose bottom is within on_table_tolerance_m of the table top.
+  size_t CountOnTable(const std::vector<DetectedBox>& boxes) const;
   /// Ends the run as failed (no more attempts), keeping the failure already recorded.
   void GiveUp(double now_s, const std::string& detail);
   /// Sends `move` (not empty) to the controller and times it.
@@ -241,6 +243,9 @@ class ScoopGraspTask {
   std::optional<arm::JointVector> q_;
   std::optional<DetectedBox> target_;
   double target_stamp_s_ = 0.0;
+  /// Objects on the table in the detection the target came from: after a grasp there
+  /// must be fewer (a knocked-over or pushed object is still counted).
+  size_t on_table_at_detection_ = 0;
   std::string config_name_;
   GripperPhase gripper_ = GripperPhase::kFullExtended;
   double finger_load_nm_ = 0.0;
