@@ -44,4 +44,4 @@ target_compile_definitions(deployments_test PRIVATE SSG_BIN="$<TARGET_FILE:ssg>"
 add_dependencies(deployments_test ssg ssg_plugin_sim_mujoco ssg_plugin_tabletop
   ssg_plugin_selector_thesis ssg_plugin_ompl ssg_plugin_controller_hybrid_force_velocity
   ssg_plugin_gripper_ssg ssg_plugin_task_scoop_grasp ssg_plugin_trial_recorder)
-gtest_discover_tests(deployments_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+gtest_discover_tests(deployments_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)

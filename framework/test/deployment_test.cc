@@ -239,6 +239,25 @@ TEST(DeploymentTest, HostsMustBeDeclaredAndUsed) {
   EXPECT_TRUE(Contains(v, "t.yaml:10: process 'b' names no host")) << Dump(v);
 }
 
+// Tests that network.lease_duration_s is read, and refused out of range with its name.
+TEST(DeploymentTest, LeaseDurationIsReadAndChecked) {
+  const std::string procs =
+      "processes:\n  - name: a\n    components:\n      - name: s\n"
+      "        plugin: ssg.util.sequence_source\n";
+  Deployment d = Deployment::Parse("network: {interfaces: [lo], lease_duration_s: 2}\n" + procs,
+                                   "t.yaml");
+  EXPECT_DOUBLE_EQ(d.network.lease_duration_s, 2.0);
+  EXPECT_DOUBLE_EQ(Deployment::Parse(procs, "t.yaml").network.lease_duration_s, 10.0);
+  try {
+    Deployment::Parse("network: {interfaces: [lo], lease_duration_s: 0.1}\n" + procs, "t.yaml");
+    ADD_FAILURE() << "a lease of 0.1 s was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("t.yaml:1: network.lease_duration_s 0.1 is out of range"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(DeploymentTest, InstantiateAppliesParametersRemapAndQos) {
   Deployment d = Deployment::Parse(
       "processes:\n  - name: a\n    components:\n      - name: s\n        plugin: ssg.util.sequence_source\n"

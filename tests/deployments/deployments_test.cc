@@ -107,18 +107,30 @@ json ReadRecord(const std::string& path) {
   return last.empty() ? json() : json::parse(last);
 }
 
-Trial RunTrial(const std::string& deployment, int domain, double timeout_s = 150) {
-  const std::string out = Dir() + "/" + deployment + ".jsonl";
-  std::remove(out.c_str());
-  const std::string file = WithRecorder(deployment, out);
-  const std::string log = Dir() + "/" + deployment + ".log";
-  const auto t0 = SteadyClock::now();
-  const pid_t pid = SsgBackground("run " + file + " --domain " + std::to_string(domain), log);
+// A started trial: `ssg run` of the deployment with a recorder, on its own domain.
+struct Started {
+  pid_t pid;
+  std::string out, log;
+  SteadyClock::time_point t0;
+};
+
+Started StartTrial(const std::string& deployment, int domain) {
+  Started s;
+  s.out = Dir() + "/" + deployment + ".jsonl";
+  std::remove(s.out.c_str());
+  const std::string file = WithRecorder(deployment, s.out);
+  s.log = Dir() + "/" + deployment + ".log";
+  s.t0 = SteadyClock::now();
+  s.pid = SsgBackground("run " + file + " --domain " + std::to_string(domain), s.log);
+  return s;
+}
+
+Trial FinishTrial(const Started& s, double timeout_s = 200) {
   Trial t;
-  t.exit_code = WaitExit(pid, timeout_s);
-  t.wall_s = std::chrono::duration<double>(SteadyClock::now() - t0).count();
-  t.record = ReadRecord(out);
-  t.log = Slurp(log);
+  t.exit_code = WaitExit(s.pid, timeout_s);
+  t.wall_s = std::chrono::duration<double>(SteadyClock::now() - s.t0).count();
+  t.record = ReadRecord(s.out);
+  t.log = Slurp(s.log);
   return t;
 }
 
@@ -184,9 +196,12 @@ std::vector<std::string> FirstAttemptUpToApproach(const json& record) {
 // within 1 s of simulated time (measured 0.03 to 1.5 mm, 0.004 to 0.13 deg, 0.02 to
 // 0.28 s).
 TEST(SimDeploymentsTest, MultiProcessTrialMatchesSingleProcess) {
-  const Trial one = RunTrial("sim", 171);
+  // Both at once (lock-step: the load does not change the trials, only their speed).
+  const Started started_one = StartTrial("sim", 171);
+  const Started started_five = StartTrial("sim-multiprocess", 172);
+  const Trial one = FinishTrial(started_one);
+  const Trial five = FinishTrial(started_five);
   ASSERT_FALSE(one.record.is_null()) << Brief(one);
-  const Trial five = RunTrial("sim-multiprocess", 172);
   ASSERT_FALSE(five.record.is_null()) << Brief(five);
   std::printf("single process: %.1f s wall, real-time factor %.2f; five processes: %.1f s wall, "
               "real-time factor %.2f\n",
