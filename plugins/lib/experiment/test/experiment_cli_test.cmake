@@ -25,6 +25,7 @@ expect_bad_args("reversed x range" "--x-range '0.8,0.7': A must be less than B" 
 expect_bad_args("non-numeric y range" "--y-range 'a,0.1': 'a' is not a number" ${common} --trials 1 --y-range a,0.1 --out ${OUT_DIR}/a)
 expect_bad_args("y range off the table" "y range -0.9,0.1: outside the allowed" ${common} --trials 1 --y-range -0.9,0.1 --out ${OUT_DIR}/a)
 expect_bad_args("yaw range of one number" "--yaw-range '1': not two" ${common} --trials 1 --yaw-range 1 --out ${OUT_DIR}/a)
+expect_bad_args("swap trials above trials" "--swap-trials 3: must be in 1..--trials \\(2\\)" ${common} --trials 2 --swap --swap-trials 3 --out ${OUT_DIR}/a)
 expect_bad_args("jobs 0" "--jobs 0: must be in 1..60" ${common} --trials 1 --jobs 0 --out ${OUT_DIR}/a)
 expect_bad_args("negative seed" "seed" --objects ${OBJECTS} --seed -1 --trials 1 --out ${OUT_DIR}/a)
 expect_bad_args("missing catalog" "--objects" --objects ${OUT_DIR}/none.yaml --trials 1 --out ${OUT_DIR}/a)

@@ -49,7 +49,7 @@ constexpr int kMaxJobs = 60;
 struct Args {
   std::string objects, out, x_range, y_range, yaw_range, grasp;
   std::vector<std::string> only;
-  int trials = 0, jobs = 1, images = 3, domain_base = 100;
+  int trials = 0, jobs = 1, images = 3, domain_base = 100, swap_trials = -1;
   int64_t seed = 1;
   double trial_timeout_s = 120.0, sim_timeout_s = 120.0;
   bool json = false, swap = false, resume = false;
@@ -272,6 +272,10 @@ int Run(const Args& a, const std::vector<std::string>& argv) {
   const auto t_start = std::chrono::steady_clock::now();
   // Arguments.
   if (a.trials <= 0) throw UsageError("--trials " + std::to_string(a.trials) + ": must be >= 1");
+  if (a.swap_trials != -1 && (a.swap_trials < 1 || a.swap_trials > a.trials))
+    throw UsageError("--swap-trials " + std::to_string(a.swap_trials) + ": must be in 1..--trials (" +
+                     std::to_string(a.trials) + ")");
+  const int swap_trials = a.swap_trials == -1 ? a.trials : a.swap_trials;
   if (a.jobs < 1 || a.jobs > kMaxJobs)
     throw UsageError("--jobs " + std::to_string(a.jobs) + ": must be in 1.." +
                      std::to_string(kMaxJobs));
@@ -373,6 +377,7 @@ int Run(const Args& a, const std::vector<std::string>& argv) {
     for (int t = 0; t < a.trials; ++t) {
       std::optional<ex::Placement> placement;
       for (const std::string& f : forced) {
+        if (!f.empty() && t >= swap_trials) continue;
         ++total;
         Job job;
         job.key = {spec.name, t, f};
@@ -505,6 +510,7 @@ int Run(const Args& a, const std::vector<std::string>& argv) {
                {"trials_per_object", a.trials},
                {"jobs", a.jobs},
                {"swap", a.swap},
+               {"swap_trials", a.swap ? swap_trials : 0},
                {"region", RegionText(region)},
                {"wall_time_s", wall_s},
                {"trials_run_now", jobs.size()},
@@ -561,6 +567,8 @@ int main(int argc, char** argv) {
   app.add_option("--object", a.only, "run only this catalog object-pose (repeatable)");
   app.add_flag("--swap", a.swap,
                "also the configuration swap of Table 5.1: C2 objects with C3 and the reverse");
+  app.add_option("--swap-trials", a.swap_trials,
+                 "swapped trials per object-pose, the first ones of --trials (default: all)");
   app.add_flag("--resume", a.resume, "continue the run in --out: only the missing trials");
   app.add_option("--trial-timeout", a.trial_timeout_s, "[s] wall-clock limit of one trial")
       ->check(CLI::Range(1.0, 3600.0))
