@@ -144,13 +144,16 @@ TEST(ClosureSignatureTest, ApplicationPointIsTheMeanOfAllTrackedPoints) {
 }
 
 // Table 3.3 against the model with the default geometry (finger bases on the palm face,
-// docs/hand.md). The targets of the issue (15° and 15 mm) are NOT met: these bounds are
-// the measured errors with a small margin, so a regression shows. C2's o_h z is the base
-// height by construction (its two tracks are antisymmetric about it).
+// the backbones 15 mm off the dovetail axes, docs/hand.md). The targets of the issue (15°
+// and 15 mm) are NOT met: these bounds are the measured errors with a small margin, so a
+// regression shows. Measured: C1 34.4° / 48.7 mm, C2 76.5° / 31.7 mm, C3 89.9° /
+// 38.7 mm; the dovetail offset made all three worse (without it: 29.3° / 42.1 mm,
+// 63.8° / 31.8 mm, 89.9° / 37.0 mm). C2's o_h z is the base height by construction (its
+// two tracks are antisymmetric about it, the offset too).
 TEST(ClosureSignatureTest, Table33WithinTheMeasuredError) {
   const HandModel model;
-  const double max_deg[] = {30.5, 65.0, 90.1};
-  const double max_mm[] = {45.0, 33.0, 38.0};
+  const double max_deg[] = {35.0, 77.0, 90.1};
+  const double max_mm[] = {49.5, 32.5, 39.5};
   int i = 0;
   for (const auto& row : ThesisTable33()) {
     const auto c = *FindConfiguration(row.name);
@@ -171,18 +174,20 @@ TEST(ClosureSignatureTest, Table33WithinTheMeasuredError) {
 
 TEST(ClosureSignatureTest, DerivedThresholdsOfTheDefaultGeometry) {
   const Thresholds t = DeriveThresholds(HandModel{});
-  // h_thold 8.1 cm against 9.7; l_thold 8.8 cm against 11.6 (text), 11.25 (its Table
-  // 3.3), 12.6 (experiments): the bases on the palm face keep o_h nearer the palm.
-  EXPECT_NEAR(t.h_thold_m, 0.0808, 0.002);
-  EXPECT_NEAR(t.l_thold_m, 0.0879, 0.002);
+  // h_thold 8.1 cm against 9.7; l_thold 8.6 cm (8.8 without the dovetail offset) against
+  // 11.6 (text), 11.25 (its Table 3.3), 12.6 (experiments): the bases on the palm face
+  // keep o_h nearer the palm.
+  EXPECT_NEAR(t.h_thold_m, 0.0808, 0.001);
+  EXPECT_NEAR(t.l_thold_m, 0.0862, 0.001);
 }
 
 // Tests the tension between Table 3.3 and the physical placement: left free, the
-// identification moves the finger bases 5 cm out of the palm (its bound) and above the
-// wrist (11.0 cm > 10.5 cm) and gets the o_h closer to Table 3.3 than the default
-// geometry (no geometry fixes C3's direction: its fingers stop on each other); with the
-// placement held, it lowers the bend until the C1 fingers no longer reach the Table 3.2
-// sphere.
+// identification moves the dovetail axes 4.9 cm out of the palm (near its 5 cm bound)
+// and above the wrist (11.0 cm > 10.5 cm) and gets the o_h much closer to Table 3.3 than
+// the default geometry (21.1 against 48.7 mm; no geometry fixes C3's direction: its
+// fingers stop on each other); with the placement held, it lowers the bend until the C1
+// fingers no longer reach the Table 3.2 sphere. (The dovetail offset is held at its
+// value in both.)
 TEST(ClosureSignatureTest, Table33IdentificationPullsTheBasesOutOfThePalm) {
   HandGeometry start;
   start.mid_plane_x_m = 0.0;
@@ -192,9 +197,10 @@ TEST(ClosureSignatureTest, Table33IdentificationPullsTheBasesOutOfThePalm) {
   start.flex_max_bend_rad = M_PI / 4;
   start.scoop_max_lift_rad = 0.3;
   const IdentificationResult free = IdentifyGeometryFromTable33(start);
-  EXPECT_NEAR(free.geometry.finger_base_y_m, 0.05, 1e-6);
+  EXPECT_GT(free.geometry.finger_base_y_m, 0.045);
+  EXPECT_LE(free.geometry.finger_base_y_m, 0.05 + 1e-9);
   EXPECT_GT(free.geometry.finger_base_z_m, start.wrist_height_m);
-  EXPECT_LT(free.max_point_error_m * 1000, 28.0);
+  EXPECT_LT(free.max_point_error_m * 1000, 22.0);
   const HandModel model;
   double default_deg = 0.0, default_mm = 0.0;
   for (const auto& row : ThesisTable33()) {
@@ -204,7 +210,7 @@ TEST(ClosureSignatureTest, Table33IdentificationPullsTheBasesOutOfThePalm) {
     default_mm = std::max(default_mm, (cs.application_point_m - row.o_h_m).norm() * 1000);
   }
   EXPECT_GT(default_deg, 89.0);
-  EXPECT_LT(free.max_point_error_m * 1000, default_mm - 10.0);
+  EXPECT_LT(free.max_point_error_m * 1000, default_mm - 20.0);
 
   HandGeometry placed = model.geometry();
   placed.flex_max_bend_rad = M_PI / 4;

@@ -133,9 +133,11 @@ TEST(ConfigSelectorTest, ClosureSignatureSelectorDiscardsInfeasibleSettings) {
     }
   }
   EXPECT_THROW(sel.Select({1.5, 1.5, 1.5}), HandError);
-  // Wider than the opening between the open fingers (spacing - thickness) from the side,
-  // taller than the finger bases from the top: nothing is feasible.
-  EXPECT_THROW(sel.Select({0.06, 0.06, 0.2}), HandError);
+  // Wider than the widest opening between the open fingers from the side (C3's: spacing
+  // + 2 dovetail offsets - thickness = 6.7 + 3.0 - 1.5 = 8.2 cm), taller than the finger
+  // bases from the top: nothing is feasible. Just under it, C3 takes it.
+  EXPECT_THROW(sel.Select({0.083, 0.083, 0.2}), HandError);
+  EXPECT_EQ(sel.Select({0.081, 0.081, 0.2}).config, "C3");
 }
 
 // Tests that a custom setting whose CS runs across the approach (along {H} x) is
@@ -151,7 +153,8 @@ TEST(ConfigSelectorTest, CrossApproachClosureSignatureNeedsNoTilt) {
 }
 
 // Tests the soft-finger allowance: the rigid model refuses the 9 cm Plastic Bottle
-// (wider than the 4.15 cm opening), a 2.5 cm yield per finger takes it from the side.
+// (wider than the 8.2 cm opening of C3, the widest), a 2.5 cm yield per finger takes it
+// from the side.
 TEST(ConfigSelectorTest, FingerYieldWidensTheOpening) {
   const BoxSize bottle{0.09, 0.09, 0.342};
   EXPECT_THROW(ClosureSignatureSelector(HandModel{}, SettingGrid{}).Select(bottle), HandError);

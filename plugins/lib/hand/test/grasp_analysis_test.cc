@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 namespace ssg::hand {
 namespace {
@@ -42,10 +43,13 @@ TEST(GraspAnalysisTest, FingerStopsOnTheSurface) {
 // Tests Table 3.2 with the default contact model (wrapped fingers, scoop and palm, hard
 // finger, G in mm): the best-ranked setting of each object is the thesis's choice.
 // Sphere: C1 first and the GII falls as the fingers turn, as in the thesis. Cylinder:
-// C2 first by a clear margin, because only there both fingers wrap it with two
-// phalanxes each. Cuboid: C3 first, but the four settings are within 1.1 % (its GII is
-// set by the 8 scoop and palm contacts; docs/hand.md): a tie, not a reproduction of the
-// thesis's 12 % lead, which the bounds below keep visible.
+// C2 first by 11 %, because its two fingertips touch the cylinder 10.6 cm apart in
+// height (the left finger bends up, the right one down). Without the dovetail offset it
+// led by 25 % with two phalanxes per finger; the offset carries the C2 fingers 10.6 mm
+// further out and only the distal phalanxes now reach it. Cuboid: C3 first, but the four
+// settings are within 1.1 % (its GII is set by the 8 scoop and palm contacts;
+// docs/hand.md): a tie, not a reproduction of the thesis's 12 % lead, which the bounds
+// below keep visible.
 TEST(GraspAnalysisTest, Table32BestSettingIsTheThesisChoiceForEachObject) {
   const auto rows = ReproduceTable32(HandModel{});
   ASSERT_EQ(rows.size(), 12u);
@@ -58,13 +62,13 @@ TEST(GraspAnalysisTest, Table32BestSettingIsTheThesisChoiceForEachObject) {
     EXPECT_LT(rows[i].gii, rows[i - 1].gii) << rows[i].setting_text;
   }
   EXPECT_EQ(rows[0].setting_text, "0, 0");
-  // Within 15 % of the thesis's 0.0304: the millimetre reading of SynGrasp's G.
-  EXPECT_NEAR(rows[0].gii, 0.0304, 0.15 * 0.0304);
+  // 0.0282, 7 % under the thesis's 0.0304: the millimetre reading of SynGrasp's G.
+  EXPECT_NEAR(rows[0].gii, 0.0304, 0.10 * 0.0304);
 
   EXPECT_EQ(rows[7].setting_text, "3π/4, -π/4");
-  for (int i = 4; i < 7; ++i) EXPECT_GT(rows[7].gii, 1.2 * rows[i].gii) << rows[i].setting_text;
-  EXPECT_EQ(rows[7].left_contacts, 2);
-  EXPECT_EQ(rows[7].right_contacts, 2);
+  for (int i = 4; i < 7; ++i) EXPECT_GT(rows[7].gii, 1.10 * rows[i].gii) << rows[i].setting_text;
+  EXPECT_EQ(rows[7].left_contacts, 1);
+  EXPECT_EQ(rows[7].right_contacts, 1);
 
   EXPECT_EQ(rows[8].setting_text, "π/2, -π/2");
   for (int i = 9; i < 12; ++i) {
@@ -73,25 +77,37 @@ TEST(GraspAnalysisTest, Table32BestSettingIsTheThesisChoiceForEachObject) {
   }
 }
 
-// Tests that the first version's single contact per finger, or G in metres, does not
-// give the thesis's cylinder and cuboid ranking: the wrapping contacts and the unit are
-// what the result rests on (docs/hand.md).
-TEST(GraspAnalysisTest, Table32WithoutWrappingOrInMetresDiffers) {
+// Tests what the ranking rests on. The unit does matter: in metres the cuboid's
+// (2π/3, -π/6) beats C3. Wrapping no longer does (it did without the dovetail offset,
+// when C2's fingers wrapped the cylinder with two phalanxes each and one contact per
+// finger cut C2's lead to < 1 %): every finger of Table 3.2 now touches with one
+// phalanx, one contact per finger keeps all three winners, C2's cylinder lead stays
+// above 5 % (9.9 %), and in metres C2 still wins the cylinder (docs/hand.md).
+TEST(GraspAnalysisTest, Table32InMetresDiffersWithoutWrappingDoesNot) {
+  const auto w = ReproduceTable32(HandModel{});
+  for (const auto& r : w) {
+    EXPECT_EQ(r.left_contacts, 1) << r.object << " " << r.setting_text;
+    EXPECT_EQ(r.right_contacts, 1) << r.object << " " << r.setting_text;
+  }
   ContactOptions metres;
   metres.length_unit_m = 1.0;
   const auto m = ReproduceTable32(HandModel{}, metres);
-  EXPECT_LT(m[7].gii, m[5].gii);   // cylinder: (7π/12, -5π/12) beats C2 in metres
   EXPECT_LT(m[8].gii, m[10].gii);  // cuboid: (2π/3, -π/6) beats C3 in metres
+  for (int i = 4; i < 7; ++i) EXPECT_GT(m[7].gii, m[i].gii) << m[i].setting_text;
   ContactOptions one;
   one.wrap_fingers = false;
   const auto o = ReproduceTable32(HandModel{}, one);
-  // One contact per finger: C2's lead over (7π/12, -5π/12) shrinks from 25 % to < 1 %.
-  EXPECT_LT(o[7].gii, 1.01 * o[5].gii);
+  for (int i = 1; i < 4; ++i) EXPECT_GT(o[0].gii, o[i].gii) << o[i].setting_text;
+  for (int i = 4; i < 7; ++i) EXPECT_GT(o[7].gii, 1.05 * o[i].gii) << o[i].setting_text;
+  for (int i = 9; i < 12; ++i) EXPECT_GT(o[8].gii, o[i].gii) << o[i].setting_text;
 }
 
 // Tests the wrapping finger: in free space it bends every module to the closed bend;
-// around the upright cylinder in C2 it touches with two phalanxes, stops on the object
-// (no phalanx more than 1 mm inside) and bends the blocked modules less.
+// around a 60 mm upright cylinder 45 mm out of the palm (the width of the Pasta Pack)
+// the C2 right finger touches with three phalanxes, stops on the object (no phalanx
+// more than 1 mm inside) and bends the blocked modules less. On the 40 mm cylinder of
+// Table 3.2 (35 mm out) only its distal phalanx reaches (two phalanxes without the
+// dovetail offset, which moves this finger 10.6 mm further out).
 TEST(GraspAnalysisTest, WrappedFingerTouchesWithEveryPhalanxThatReachesTheObject) {
   const HandModel model;
   const HandGeometry& g = model.geometry();
@@ -100,16 +116,21 @@ TEST(GraspAnalysisTest, WrappedFingerTouchesWithEveryPhalanxThatReachesTheObject
   EXPECT_FALSE(free.touched);
   for (double b : free.bends_rad) EXPECT_NEAR(b, g.flex_max_bend_rad, 1e-12);
 
-  const Shape cylinder = Shape::Cylinder({g.mid_plane_x_m, 0.035, 0.08}, 0.02, 0.16);
+  const Shape cylinder = Shape::Cylinder({g.mid_plane_x_m, 0.045, 0.08}, 0.03, 0.16);
   const FingerWrap w = WrapFingerOn(model, Side::kRight, -M_PI / 4, cylinder);
-  ASSERT_EQ(w.contacts.size(), 2u);
-  EXPECT_LT(w.phalanges[0], w.phalanges[1]);
+  ASSERT_EQ(w.contacts.size(), 3u);
+  EXPECT_EQ(w.phalanges, (std::vector<int>{1, 2, 3}));
   const FingerPose pose = model.FingerWithBends(Side::kRight, -M_PI / 4, w.bends_rad);
   for (const auto& q : model.SampleBackbone(pose, 0.001)) {
     EXPECT_GT(cylinder.SignedDistance(q), 0.5 * g.rigid_height_m - 0.001);
   }
   for (const auto& c : w.contacts) EXPECT_NEAR(cylinder.SignedDistance(c.position_m), 0.0, 1e-9);
   EXPECT_LT(w.bends_rad.front(), g.flex_max_bend_rad - 0.05);
+
+  const Shape table32 = Shape::Cylinder({g.mid_plane_x_m, 0.035, 0.08}, 0.02, 0.16);
+  const FingerWrap t = WrapFingerOn(model, Side::kRight, -M_PI / 4, table32);
+  ASSERT_TRUE(t.touched);
+  EXPECT_EQ(t.phalanges, (std::vector<int>{3}));
 }
 
 // Tests the support contacts: the cuboid (150 mm long) stands against the palm and on

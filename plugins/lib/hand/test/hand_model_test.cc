@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace ssg::hand {
@@ -9,11 +10,23 @@ namespace {
 
 TEST(HandModelTest, StraightFingerHasTheLengthOfTable31) {
   const HandModel model;
+  const HandGeometry& g = model.geometry();
   // 4 rigid modules of 23 mm and 3 flexible of 17.5 mm: 144.5 mm against the 144 mm of Table 3.1.
-  EXPECT_NEAR(model.geometry().FingerLength(), 0.1445, 1e-12);
-  const FingerPose open = model.Finger(Side::kLeft, 0.3, 0.0);
-  EXPECT_NEAR((open.tip_m - model.FingerBase(Side::kLeft)).norm(), 0.1445, 1e-12);
-  EXPECT_NEAR((open.tip_m - model.FingerBase(Side::kLeft)).normalized().y(), 1.0, 1e-12);
+  EXPECT_NEAR(g.FingerLength(), 0.1445, 1e-12);
+  // Measured along the backbone, from where it starts (FingerRoot), not from the dovetail
+  // axis: the backbone runs along y from the root whatever the dovetail angle.
+  const double theta = 0.3;
+  const FingerPose open = model.Finger(Side::kLeft, theta, 0.0);
+  const Eigen::Vector3d root = model.FingerRoot(Side::kLeft, theta);
+  EXPECT_LT((open.nodes_m.front() - root).norm(), 1e-15);
+  EXPECT_NEAR((open.tip_m - root).norm(), 0.1445, 1e-12);
+  EXPECT_NEAR((open.tip_m - root).normalized().y(), 1.0, 1e-12);
+  // The root is dovetail_offset_m (15 mm) off the dovetail axis, across the backbone,
+  // against the bend direction (docs/hand.md, "Dovetail offset").
+  const Eigen::Vector3d off = root - model.FingerBase(Side::kLeft);
+  EXPECT_NEAR(off.norm(), 0.015, 1e-12);
+  EXPECT_NEAR(off.y(), 0.0, 1e-15);
+  EXPECT_NEAR(off.dot(HandModel::BendDirection(theta)), -0.015, 1e-12);
 }
 
 // Tests that bending keeps every module's length (arcs have their arc length) and
@@ -31,8 +44,9 @@ TEST(HandModelTest, BendingPreservesModuleLengthsAndFollowsTheDovetailAngle) {
   const double beta = g.flex_max_bend_rad;
   const double chord = 2 * g.flex_length_m * std::sin(beta / 2) / beta;
   EXPECT_NEAR((closed.nodes_m[2] - closed.nodes_m[1]).norm(), chord, 1e-12);
-  // θ = π/2 bends the left finger towards +x, in the plane z = base z.
-  const Eigen::Vector3d d = closed.tip_m - model.FingerBase(Side::kLeft);
+  // θ = π/2 bends the left finger towards +x, in the plane z = base z (its root is
+  // 15 mm further out, at -x, in the same plane).
+  const Eigen::Vector3d d = closed.tip_m - model.FingerRoot(Side::kLeft, theta);
   EXPECT_GT(d.x(), 0.03);
   EXPECT_NEAR(d.z(), 0.0, 1e-12);
   EXPECT_NEAR(HandModel::BendDirection(0.0).z(), -1.0, 1e-15);
@@ -83,33 +97,57 @@ TEST(HandModelTest, TrackClosureStartsOpenAndEndsClosed) {
   ASSERT_EQ(tracks.points_m[0].size(), 11u);
   EXPECT_NEAR((tracks.points_m[0].front() - model.Finger(Side::kLeft, 0, 0).tip_m).norm(), 0,
               1e-12);
-  // Closed: the C1 fingers stop on the scoop (ClosureStops), not at full bend.
-  const HandModel::Stops stops = model.ClosureStops(c1.setting);
+  // Closed where each finger stops (ClosureStops), not at full bend: C3's fingers stop on
+  // each other. (C1's no longer stop on the scoop: FingersStopOnTheScoopAndOnEachOther.)
+  const auto c3 = *FindConfiguration("C3");
+  const HandModel::Stops stops = model.ClosureStops(c3.setting);
+  ASSERT_LT(stops.left, 1.0);
+  const ClosureTracks t3 = model.TrackClosure(c3.setting, c3.reference_points, 11);
   EXPECT_NEAR(
-      (tracks.points_m[0].back() - model.Finger(Side::kLeft, 0, stops.left).tip_m).norm(), 0,
+      (t3.points_m[0].back() - model.Finger(Side::kLeft, M_PI / 2, stops.left).tip_m).norm(), 0,
       1e-12);
 }
 
-// Tests the collisions of the closing motion: in C1 the fingers come down onto the scoop
-// plate and stop there; in C3 they bend towards each other and stop where they meet; in
-// C2 (bends at ±45° in parallel planes, opposite ways) they pass each other and close
-// fully.
+// Tests the collisions of the closing motion. With the default geometry the C1 fingers
+// (roots 15 mm above the dovetail axes, 112 mm above the scoop) curl fully without
+// reaching the scoop: closed, their backbone stays 27.5 mm from the plate (a 20 mm gap
+// to the 7.5 mm tube). The scoop stop is shown on the geometry without the dovetail
+// offset (the fingers 97 mm up, as before it): there they come down onto the plate and
+// stop at 63 % of their bend. In C3 they bend towards each other and stop where they
+// meet (21 % of their bend, 13 % without the offset: their roots are 97 mm apart,
+// not 67); in C2 (bends at ±45° in parallel planes, opposite ways) they pass each other
+// and close fully.
 TEST(HandModelTest, FingersStopOnTheScoopAndOnEachOther) {
+  auto min_plate_distance = [](const HandModel& m, const FingerPose& pose) {
+    const HandGeometry& g = m.geometry();
+    double min_d = 1.0;
+    for (const auto& n : m.SampleBackbone(pose, 0.001)) {
+      const double dy = std::max({0.0, n.y() - g.scoop_length_m, -n.y()});
+      min_d = std::min(min_d, std::hypot(dy, std::max(0.0, n.z())));
+    }
+    return min_d;
+  };
   const HandModel model;
   const HandGeometry& g = model.geometry();
   const HandModel::Stops c1 = model.ClosureStops({0.0, 0.0});
-  EXPECT_LT(c1.left, 1.0);
-  EXPECT_NEAR(c1.left, c1.right, 1e-12);
+  EXPECT_EQ(c1.left, 1.0);
+  EXPECT_EQ(c1.right, 1.0);
+  EXPECT_NEAR(min_plate_distance(model, model.Finger(Side::kLeft, 0.0, 1.0)), 0.0275, 0.001);
+
+  HandGeometry no_offset = g;
+  no_offset.dovetail_offset_m = 0.0;
+  const HandModel low(no_offset);
+  const HandModel::Stops c1_low = low.ClosureStops({0.0, 0.0});
+  EXPECT_NEAR(c1_low.left, 0.63, 0.01);
+  EXPECT_NEAR(c1_low.left, c1_low.right, 1e-12);
   // The backbone is half a module from the plate (its top face or its front edge).
-  double min_d = 1.0;
-  for (const auto& n : model.SampleBackbone(model.Finger(Side::kLeft, 0.0, c1.left), 0.001)) {
-    const double dy = std::max({0.0, n.y() - g.scoop_length_m, -n.y()});
-    min_d = std::min(min_d, std::hypot(dy, std::max(0.0, n.z())));
-  }
-  EXPECT_NEAR(min_d, 0.5 * g.rigid_height_m, 0.001);
+  EXPECT_NEAR(min_plate_distance(low, low.Finger(Side::kLeft, 0.0, c1_low.left)),
+              0.5 * g.rigid_height_m, 0.001);
 
   const HandModel::Stops c3 = model.ClosureStops({M_PI / 2, -M_PI / 2});
-  EXPECT_LT(c3.left, 1.0);
+  EXPECT_NEAR(c3.left, 0.21, 0.01);
+  EXPECT_NEAR(c3.left, c3.right, 1e-12);
+  EXPECT_NEAR(low.ClosureStops({M_PI / 2, -M_PI / 2}).left, 0.13, 0.01);
   const FingerPose l = model.Finger(Side::kLeft, M_PI / 2, c3.left);
   const FingerPose r = model.Finger(Side::kRight, -M_PI / 2, c3.right);
   double gap = 1.0;
@@ -134,6 +172,14 @@ TEST(HandModelTest, InvalidGeometryIsRefusedWithTheFieldName) {
   g = HandGeometry{};
   g.flex_max_bend_rad = std::nan("");
   EXPECT_THROW(HandModel{g}, HandError);
+  g = HandGeometry{};
+  g.dovetail_offset_m = -0.001;
+  try {
+    HandModel model(g);
+    FAIL() << "a negative dovetail offset was accepted";
+  } catch (const HandError& e) {
+    EXPECT_NE(std::string(e.what()).find("dovetail_offset_m"), std::string::npos) << e.what();
+  }
 }
 
 TEST(HandModelTest, NonFiniteSettingIsRefused) {
