@@ -2,10 +2,11 @@
 # five processes on one machine: the simulator, perception (segmenter), selection and
 # planning, control and gripper, and the task. All five run on the simulation clock:
 # the simulator steps only when every one of them has acknowledged the step (docs/sim.md,
-# "Lock-step"): the trial does not depend on the host's speed, and gives the result of
-# the single-process deployment (docs/deployments.md, "sim-multiprocess.yaml", says to
-# what precision and why not to the bit). Parameters as in deployments/sim.yaml, which
-# says why each is set.
+# "Lock-step"): the trial does not depend on the host's speed. With `dispatch: step`
+# every data sample is dispatched at the step after the one it was sent in, wherever
+# its sender runs, so the run is the run of deployments/sim.yaml with `dispatch: step`
+# on its process, to the bit (docs/deployments.md, "sim-multiprocess.yaml").
+# Parameters as in deployments/sim.yaml, which says why each is set.
 #
 #   ssg run deployments/sim-multiprocess.yaml      # from the repository root
 #
@@ -23,6 +24,7 @@ network:
 processes:
   - name: sim
     clock: sim
+    dispatch: step
     run_for_s: 300          # [s] of simulated time: a trial that hangs still ends
     components:
       - name: world
@@ -42,12 +44,14 @@ processes:
           start_timeout_s: 30
   - name: perception
     clock: sim
+    dispatch: step
     restart: on-failure
     components:
       - name: segmenter
         plugin: ssg.segmenter.tabletop
   - name: planning
     clock: sim
+    dispatch: step
     components:
       - name: selector
         plugin: ssg.selector.thesis
@@ -57,6 +61,7 @@ processes:
         remap: {configuration: plan_request, trajectory: planned_trajectory, status: planner_status}
   - name: control
     clock: sim
+    dispatch: step
     components:
       - name: controller
         plugin: ssg.controller.hybrid_force_velocity
@@ -69,6 +74,7 @@ processes:
         remap: {command: gripper_command, status: gripper_status}
   - name: task
     clock: sim
+    dispatch: step
     ends_run: true          # its end (exit_when_done) stops the other processes
     components:
       - name: task

@@ -26,6 +26,7 @@ processes:
   - name: perception
     host: perception_pc
     clock: sim
+    dispatch: step          # needs the hosts' clocks synchronised (docs/deployments.md)
     restart: on-failure
     components:
       - name: segmenter
@@ -35,6 +36,7 @@ processes:
   - name: robot
     host: robot_pc
     clock: sim
+    dispatch: step          # needs the hosts' clocks synchronised (docs/deployments.md)
     run_for_s: 300          # [s] of simulated time: a trial that hangs still ends
     components:
       - name: world

@@ -261,7 +261,7 @@ class Parser {
   ProcessSpec Process(const YAML::Node& n) {
     ProcessSpec p;
     p.where = At(n);
-    if (!Map(n, "a process", {"name", "host", "restart", "max_restarts", "clock", "run_for_s", "ends_run", "components"})) {
+    if (!Map(n, "a process", {"name", "host", "restart", "max_restarts", "clock", "run_for_s", "ends_run", "dispatch", "components"})) {
       return p;
     }
     if (!n["name"]) Problem(n, "process has no 'name'");
@@ -284,6 +284,14 @@ class Parser {
     }
     if (n["ends_run"]) {
       if (auto b = Bool(n["ends_run"], "ends_run")) p.ends_run = *b;
+    }
+    if (n["dispatch"]) {
+      p.step_dispatch = Choice(n["dispatch"], "dispatch", {"arrival", "step"}) == "step";
+      if (p.step_dispatch && p.clock != Clock::Source::kSim) {
+        Problem(n["dispatch"], fmt::format("process '{}': dispatch: step needs clock: sim (steps "
+                                           "are those of the simulation clock)",
+                                           p.name));
+      }
     }
     const auto& comps = n["components"];
     if (!comps) {

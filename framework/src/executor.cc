@@ -72,6 +72,7 @@ struct Executor::InputSlot {
   InputBase* port;
   dds_entity_t reader;
   dds::Entity condition;
+  bool deferred = false;  // step dispatch: detached until the next step start
 };
 
 struct Executor::MatchSlot {
@@ -263,7 +264,8 @@ void Executor::CreatePorts(Entry& e) {
 void Executor::ReleasePorts(Entry& e) {
   for (auto& slot : inputs_) {
     if (slot && slot->entry == &e && slot->condition) {
-      dds_waitset_detach(waitset_.get(), slot->condition.get());
+      if (!slot->deferred) dds_waitset_detach(waitset_.get(), slot->condition.get());
+      slot->deferred = false;
       slot->condition.reset();
       slot->reader = 0;
     }
@@ -315,6 +317,37 @@ void Executor::OnMatchChanged(MatchSlot& slot) {
   });
 }
 
+void Executor::DrainInputSentBefore(InputSlot& slot, int64_t before_ns) {
+  Entry& e = *slot.entry;
+  if (e.failed || !e.active || slot.reader == 0) return;
+  void* samples[kTakeBatch];
+  dds_sample_info_t infos[kTakeBatch];
+  for (;;) {
+    // Samples sit in arrival order; those sent before the clock come first (each was
+    // sent before its writer's acknowledgement, the clock after every one).
+    samples[0] = nullptr;
+    dds_return_t n = dds_read(slot.reader, samples, infos, kTakeBatch, kTakeBatch);
+    if (n <= 0) break;
+    int32_t due = 0;
+    while (due < n && infos[due].source_timestamp <= before_ns) ++due;
+    dds_return_loan(slot.reader, samples, n);
+    if (due == 0) break;
+    samples[0] = nullptr;
+    n = dds_take(slot.reader, samples, infos, static_cast<size_t>(due), static_cast<uint32_t>(due));
+    if (n <= 0) break;
+    const int64_t now = clock_.NowNs();
+    bool ok = true;
+    for (dds_return_t i = 0; i < n && ok; ++i) {
+      if (!infos[i].valid_data) continue;
+      SampleInfo info{infos[i].source_timestamp, now};
+      ok = Guarded(e, "callback of input", [&] { slot.port->Dispatch(samples[i], info); });
+      if (!ok) e.failure = fmt::format("input '{}': {}", slot.port->name(), e.failure);
+    }
+    dds_return_loan(slot.reader, samples, n);
+    if (!ok || due < kTakeBatch || stop_.load()) break;
+  }
+}
+
 void Executor::DrainClock() {
   void* samples[kTakeBatch];
   dds_sample_info_t infos[kTakeBatch];
@@ -329,6 +362,7 @@ void Executor::DrainClock() {
         clock_step_ = c->step;
         clock_advanced_ = true;
         clock_writer_ = infos[i].publication_handle;
+        clock_source_ns_ = infos[i].source_timestamp;
         if (!clock_started_) {
           clock_started_ = true;
           // A process that joins a running simulation (started late, or restarted by
@@ -495,6 +529,7 @@ int Executor::Run() {
       Stop(1, "waitset failure");
       break;
     }
+    const bool step_dispatch = options_.step_dispatch && clock_.source() == Clock::Source::kSim;
     for (dds_return_t i = 0; i < n && !stop_.load(); ++i) {
       dds_attach_t a = triggered[i];
       if (a == kGuardArg) {
@@ -502,9 +537,28 @@ int Executor::Run() {
       } else if (a == kClockArg) {
         DrainClock();
       } else if (a < inputs_.size()) {
-        DrainInput(*inputs_[a]);
+        InputSlot& slot = *inputs_[a];
+        if (!step_dispatch || slot.port->topic() == "clock_ack") {
+          DrainInput(slot);
+        } else if (slot.condition && !slot.deferred) {
+          // Until the next step start: detached, or its waiting samples would wake the
+          // loop again and again.
+          dds_waitset_detach(waitset_.get(), slot.condition.get());
+          slot.deferred = true;
+        }
       } else if (a >= kMatchArgBase && a - kMatchArgBase < match_slots_.size()) {
         OnMatchChanged(*match_slots_[a - kMatchArgBase]);
+      }
+    }
+    if (step_dispatch && clock_advanced_ && !stop_.load()) {
+      for (size_t k = 0; k < inputs_.size() && !stop_.load(); ++k) {
+        InputSlot& slot = *inputs_[k];
+        if (slot.port->topic() == "clock_ack") continue;
+        DrainInputSentBefore(slot, clock_source_ns_);
+        if (slot.deferred && slot.condition) {
+          dds_waitset_attach(waitset_.get(), slot.condition.get(), static_cast<dds_attach_t>(k));
+          slot.deferred = false;
+        }
       }
     }
     FireTimers();

@@ -47,8 +47,24 @@ std::string Slurp(const std::string& path) {
 
 // A copy of deployments/<name>.yaml with a trial recorder process appended (the
 // process list is the last key of every simulation deployment).
-std::string WithRecorder(const std::string& name, const std::string& out_file) {
-  const std::string text = Slurp(std::string(SSG_SOURCE_DIR) + "/deployments/" + name + ".yaml");
+std::string WithRecorder(const std::string& name, const std::string& out_file,
+                         bool step_dispatch = false) {
+  std::string text = Slurp(std::string(SSG_SOURCE_DIR) + "/deployments/" + name + ".yaml");
+  if (step_dispatch) {
+    // `dispatch: step` on every sim-clock process that does not say it already.
+    std::string with;
+    std::istringstream lines(text);
+    std::string line;
+    bool next_has_it = false;
+    std::vector<std::string> all;
+    while (std::getline(lines, line)) all.push_back(line);
+    for (size_t i = 0; i < all.size(); ++i) {
+      with += all[i] + "\n";
+      next_has_it = i + 1 < all.size() && all[i + 1].rfind("    dispatch:", 0) == 0;
+      if (all[i].rfind("    clock: sim", 0) == 0 && !next_has_it) with += "    dispatch: step\n";
+    }
+    text = with;
+  }
   EXPECT_FALSE(text.empty()) << name;
   EXPECT_NE(text.rfind("\nprocesses:\n"), std::string::npos) << name;
   const std::string path = Dir() + "/" + name + ".yaml";
@@ -114,11 +130,11 @@ struct Started {
   SteadyClock::time_point t0;
 };
 
-Started StartTrial(const std::string& deployment, int domain) {
+Started StartTrial(const std::string& deployment, int domain, bool step_dispatch = false) {
   Started s;
   s.out = Dir() + "/" + deployment + ".jsonl";
   std::remove(s.out.c_str());
-  const std::string file = WithRecorder(deployment, s.out);
+  const std::string file = WithRecorder(deployment, s.out, step_dispatch);
   s.log = Dir() + "/" + deployment + ".log";
   s.t0 = SteadyClock::now();
   s.pid = SsgBackground("run " + file + " --domain " + std::to_string(domain), s.log);
@@ -167,6 +183,18 @@ double RealTimeFactor(const std::string& log) {
   return at == std::string::npos ? -1 : std::atof(log.c_str() + at + 17);
 }
 
+// Every status with its stamp, without the planner's own timing ("planned in 0.10 ms").
+std::vector<std::string> Statuses(const json& record) {
+  std::vector<std::string> out;
+  for (const auto& s : record.at("statuses")) {
+    std::string t = s.get<std::string>();
+    const auto planned = t.find(", planned in ");
+    if (planned != std::string::npos) t = t.substr(0, planned);
+    out.push_back(t);
+  }
+  return out;
+}
+
 // The status details of attempt 1 up to the approach, without their stamps and the
 // planner's own timing ("planned in 0.10 ms"), which differ between runs.
 std::vector<std::string> FirstAttemptUpToApproach(const json& record) {
@@ -183,19 +211,15 @@ std::vector<std::string> FirstAttemptUpToApproach(const json& record) {
   return out;
 }
 
-// Tests that deployments/sim-multiprocess.yaml (five lock-step processes) gives the
-// trial of deployments/sim.yaml (one process) for the same seed, as far as the
-// lock-step makes it so (docs/deployments.md, "sim-multiprocess.yaml"): the first
-// attempt's perception, selection and plan (the same frame, boxes, configuration and
-// path), the configuration, a finished trial in both and exit codes that match the
-// verdicts. The verdict and the cube's final pose are printed, not required: a stage the
-// task enters from a data callback can start one step apart across processes, and the
-// grasp of this scene changes verdict under a 1 ms shift (measured in the single
-// process with a 0.501 s start delay); measured over five pairs: one identical to the
-// bit, three within 0.25-1.5 mm, one with the cube held turned by 93 deg (4.7 mm).
+// Tests that deployments/sim-multiprocess.yaml (five lock-step processes, `dispatch:
+// step`) gives the trial of deployments/sim.yaml (one process, with `dispatch: step`
+// added) for the same seed to the bit: the same verdict, configuration and attempts,
+// every task status at the same simulated time, the outcome at the same time and the
+// cube's final pose equal in all 17 digits (docs/deployments.md, "sim-multiprocess.yaml":
+// measured identical in every pair run; without step dispatch one pair in five was).
 TEST(SimDeploymentsTest, MultiProcessTrialMatchesSingleProcess) {
   // Both at once (lock-step: the load does not change the trials, only their speed).
-  const Started started_one = StartTrial("sim", 171);
+  const Started started_one = StartTrial("sim", 171, /*step_dispatch=*/true);
   const Started started_five = StartTrial("sim-multiprocess", 172);
   const Trial one = FinishTrial(started_one);
   const Trial five = FinishTrial(started_five);
@@ -206,34 +230,27 @@ TEST(SimDeploymentsTest, MultiProcessTrialMatchesSingleProcess) {
               one.wall_s, RealTimeFactor(one.log), five.wall_s, RealTimeFactor(five.log));
   ASSERT_TRUE(one.record.at("outcome").get<bool>()) << Brief(one);
   ASSERT_TRUE(five.record.at("outcome").get<bool>()) << Brief(five);
+  std::printf("one process: %s %s in %d attempt(s), config %s; five: %s %s in %d attempt(s)\n",
+              one.record.at("success").get<bool>() ? "success" : "failure",
+              one.record.at("failure").get<std::string>().c_str(),
+              one.record.at("attempts").get<int>(), one.record.at("config").get<std::string>().c_str(),
+              five.record.at("success").get<bool>() ? "success" : "failure",
+              five.record.at("failure").get<std::string>().c_str(),
+              five.record.at("attempts").get<int>());
   // The run's exit code is the task's verdict (0 success, 3 failed).
   EXPECT_EQ(one.exit_code, one.record.at("success").get<bool>() ? 0 : 3) << Brief(one);
   EXPECT_EQ(five.exit_code, five.record.at("success").get<bool>() ? 0 : 3) << Brief(five);
-  const std::vector<std::string> first_one = FirstAttemptUpToApproach(one.record);
-  EXPECT_EQ(first_one.size(), 5u) << one.record.dump();
-  EXPECT_EQ(first_one, FirstAttemptUpToApproach(five.record));
+  EXPECT_EQ(FirstAttemptUpToApproach(one.record).size(), 5u) << one.record.dump();
+  EXPECT_EQ(one.record.at("success"), five.record.at("success"));
+  EXPECT_EQ(one.record.at("failure"), five.record.at("failure"));
   EXPECT_EQ(one.record.at("config"), five.record.at("config"));
+  EXPECT_EQ(one.record.at("attempts"), five.record.at("attempts"));
+  EXPECT_EQ(Statuses(one.record), Statuses(five.record));
+  EXPECT_EQ(one.record.at("outcome_stamp_ns"), five.record.at("outcome_stamp_ns"));
   const CubePose a = Cube(one.record), b = Cube(five.record);
-  const double mm = DistanceMm(a, b), deg = AngleDeg(a, b);
-  const double dt_s = std::abs(one.record.at("outcome_stamp_ns").get<double>() -
-                               five.record.at("outcome_stamp_ns").get<double>()) * 1e-9;
-  const bool same_verdict = one.record.at("success") == five.record.at("success") &&
-                            one.record.at("failure") == five.record.at("failure") &&
-                            one.record.at("attempts") == five.record.at("attempts");
-  std::printf("one process: %s %s in %d attempt(s); five: %s %s in %d attempt(s); cube %.4f mm "
-              "and %.4f deg apart, outcomes %.3f s apart in simulated time\n",
-              one.record.at("success").get<bool>() ? "success" : "failure",
-              one.record.at("failure").get<std::string>().c_str(),
-              one.record.at("attempts").get<int>(),
-              five.record.at("success").get<bool>() ? "success" : "failure",
-              five.record.at("failure").get<std::string>().c_str(),
-              five.record.at("attempts").get<int>(), mm, deg, dt_s);
-  if (mm == 0 && deg == 0 && dt_s == 0 && same_verdict) {
-    std::printf("identical to the bit\n");
-  } else if (!same_verdict) {
-    std::printf("the verdicts differ: the grasp of this scene is not robust to a one-step "
-                "shift (docs/deployments.md)\n");
-  }
+  std::printf("cube %.6f mm and %.6f deg apart\n", DistanceMm(a, b), AngleDeg(a, b));
+  EXPECT_EQ(a.p, b.p);  // to the bit (printed with 17 digits)
+  EXPECT_EQ(a.q, b.q);
 }
 
 // The pid of the supervised child `ssg run ... --process NAME` whose parent is `parent`.

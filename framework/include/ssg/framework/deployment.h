@@ -62,6 +62,7 @@ struct ProcessSpec {
   Clock::Source clock = Clock::Source::kWall;
   double run_for_s = 0.0;
   bool ends_run = false;  ///< its clean end stops the other processes
+  bool step_dispatch = false;  ///< `dispatch: step` (Executor::Options::step_dispatch)
   std::vector<ComponentSpec> components;
   SourceLocation where;
 };

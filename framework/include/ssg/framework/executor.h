@@ -30,6 +30,12 @@ class Executor final : public ComponentHost {
     Clock::Source clock = Clock::Source::kWall;
     /// [s] stop after this long on the framework clock; 0 = run until asked to stop.
     double run_for_s = 0.0;
+    /// On the simulation clock: dispatch each data sample at a step fixed by when it was
+    /// sent, not by when it arrived (deployment key `dispatch: step`): at each step
+    /// start, the samples sent before that step's clock, input by input in the order
+    /// the ports were created; later ones wait for the next step. `clock_ack` samples
+    /// are dispatched at once (they drive the simulator). docs/sim.md, "Lock-step".
+    bool step_dispatch = false;
   };
 
   explicit Executor(Options options);
@@ -81,6 +87,8 @@ class Executor final : public ComponentHost {
   bool Guarded(Entry& e, const char* what, Fn&& fn);
   void Fail(Entry& e, const std::string& what, const std::string& message);
   void DrainInput(InputSlot& slot);
+  /// Step dispatch: the samples of `slot` sent before `before_ns` (source time stamp).
+  void DrainInputSentBefore(InputSlot& slot, int64_t before_ns);
   void OnMatchChanged(MatchSlot& slot);
   void DrainClock();
   /// Writes the pending clock acknowledgement once the ack writer is matched with the
@@ -109,6 +117,7 @@ class Executor final : public ComponentHost {
   uint64_t clock_step_ = 0;
   bool clock_advanced_ = false;
   bool clock_started_ = false;
+  int64_t clock_source_ns_ = 0;  // source time stamp of the clock sample that advanced
   bool ack_pending_ = false;
   // The writer of the last clock sample, and the one whose participant's ack reader is
   // known to be matched (0: none yet).
