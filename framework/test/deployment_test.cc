@@ -258,6 +258,26 @@ TEST(DeploymentTest, LeaseDurationIsReadAndChecked) {
   }
 }
 
+// Tests that `dispatch: step` is read for a sim-clock process and refused on the wall
+// clock, with what to change.
+TEST(DeploymentTest, StepDispatchNeedsTheSimulationClock) {
+  const std::string comps =
+      "    components:\n      - name: s\n        plugin: ssg.util.sequence_source\n";
+  Deployment d = Deployment::Parse(
+      "processes:\n  - name: a\n    clock: sim\n    dispatch: step\n" + comps, "t.yaml");
+  EXPECT_TRUE(d.processes.at(0).step_dispatch);
+  EXPECT_FALSE(Deployment::Parse("processes:\n  - name: a\n" + comps, "t.yaml")
+                   .processes.at(0)
+                   .step_dispatch);
+  try {
+    Deployment::Parse("processes:\n  - name: a\n    dispatch: step\n" + comps, "t.yaml");
+    ADD_FAILURE() << "dispatch: step accepted on the wall clock";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("dispatch: step needs clock: sim"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(DeploymentTest, InstantiateAppliesParametersRemapAndQos) {
   Deployment d = Deployment::Parse(
       "processes:\n  - name: a\n    components:\n      - name: s\n        plugin: ssg.util.sequence_source\n"

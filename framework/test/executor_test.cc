@@ -360,5 +360,96 @@ TEST(ExecutorTest, MatchedReaderCallbackSeesReadersComeAndGo) {
   EXPECT_EQ(w->counts.back(), 0);
 }
 
+// Tests step dispatch: a sample written after the clock of step 1 is not dispatched
+// during step 1, however long it waits, but at the start of step 2, before the process
+// acknowledges step 2 (a relay passes it on in its callback).
+TEST(ExecutorTest, StepDispatchHoldsASampleSentAfterTheClockUntilTheNextStep) {
+  Executor::Options o = Opts(0);
+  o.clock = Clock::Source::kSim;
+  o.step_dispatch = true;
+  Executor ex(o);
+  auto relay = Make("ssg.util.relay");
+  const std::string in_topic = UniqueTopic("held_in"), out_topic = UniqueTopic("held_out");
+  relay->FindPort("in")->set_topic(in_topic);
+  relay->FindPort("out")->set_topic(out_topic);
+  ex.Add(std::move(relay), "relay", "ssg.util.relay");
+
+  int relayed_during_step_1 = -1, relayed_by_ack_2 = -1;
+  std::thread driver([&] {
+    dds::Participant p(TestDomain());
+    dds::Entity clock_topic = dds::CreateTopic(p, &ssg_core_Clock_desc, "clock");
+    dds::Entity clock = dds::CreateWriter(p, clock_topic.get(), Qos::Reliable(100));
+    dds::Entity ack_topic = dds::CreateTopic(p, &ssg_core_ClockAck_desc, "clock_ack");
+    dds::Entity acks = dds::CreateReader(p, ack_topic.get(), Qos::Reliable(100));
+    dds::Entity in_t = dds::CreateTopic(p, &ssg_core_Blob_desc, in_topic);
+    dds::Entity in = dds::CreateWriter(p, in_t.get(), Qos::Reliable(100));
+    dds::Entity out_t = dds::CreateTopic(p, &ssg_core_Blob_desc, out_topic);
+    dds::Entity out = dds::CreateReader(p, out_t.get(), Qos::Reliable(100));
+    auto matched = [](dds_entity_t w) {
+      dds_publication_matched_status_t st{};
+      for (int i = 0; i < 300 && st.current_count == 0; ++i) {
+        dds_get_publication_matched_status(w, &st);
+        if (st.current_count == 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+      return st.current_count > 0;
+    };
+    auto take_count = [](dds_entity_t r) {
+      int count = 0;
+      void* samples[8] = {nullptr};
+      dds_sample_info_t info[8];
+      dds_return_t n;
+      while ((n = dds_take(r, samples, info, 8, 8)) > 0) {
+        for (dds_return_t i = 0; i < n; ++i) count += info[i].valid_data ? 1 : 0;
+        dds_return_loan(r, samples, n);
+        samples[0] = nullptr;
+      }
+      return count;
+    };
+    auto wait_ack = [&](uint64_t step) {
+      for (int i = 0; i < 3000; ++i) {
+        void* samples[1] = {nullptr};
+        dds_sample_info_t info[1];
+        if (dds_take(acks.get(), samples, info, 1, 1) == 1) {
+          const bool it = info[0].valid_data &&
+                          static_cast<const ssg_core_ClockAck*>(samples[0])->step == step;
+          dds_return_loan(acks.get(), samples, 1);
+          if (it) return true;
+        } else {
+          std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        }
+      }
+      return false;
+    };
+    // The relay's output matches our reader once the executor has created its ports.
+    for (int i = 0; i < 300; ++i) {
+      dds_subscription_matched_status_t st{};
+      dds_get_subscription_matched_status(out.get(), &st);
+      if (st.current_count > 0) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    if (matched(clock.get()) && matched(in.get())) {
+      ssg_core_Clock c1{1'000'000, 1};
+      dds_write(clock.get(), &c1);
+      if (wait_ack(1)) {
+        ssg_core_Blob b{};
+        dds_write(in.get(), &b);  // sent during step 1
+        std::this_thread::sleep_for(std::chrono::milliseconds(300));
+        relayed_during_step_1 = take_count(out.get());
+        ssg_core_Clock c2{2'000'000, 2};
+        dds_write(clock.get(), &c2);
+        if (wait_ack(2)) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(50));
+          relayed_by_ack_2 = take_count(out.get());
+        }
+      }
+    }
+    ex.Stop(0, "driver done");
+  });
+  EXPECT_EQ(ex.Run(), 0);
+  driver.join();
+  EXPECT_EQ(relayed_during_step_1, 0) << "dispatched before the next step";
+  EXPECT_EQ(relayed_by_ack_2, 1) << "not dispatched at the next step";
+}
+
 }  // namespace
 }  // namespace ssg
