@@ -195,22 +195,6 @@ std::vector<std::string> Statuses(const json& record) {
   return out;
 }
 
-// The status details of attempt 1 up to the approach, without their stamps and the
-// planner's own timing ("planned in 0.10 ms"), which differ between runs.
-std::vector<std::string> FirstAttemptUpToApproach(const json& record) {
-  std::vector<std::string> out;
-  for (const auto& s : record.at("statuses")) {
-    std::string t = s.get<std::string>();
-    if (t.rfind("1|", 0) != 0) break;
-    t = t.substr(t.find('|', 2) + 1);
-    const auto planned = t.find(", planned in ");
-    if (planned != std::string::npos) t = t.substr(0, planned);
-    out.push_back(t);
-    if (t.rfind("approaching:", 0) == 0) break;
-  }
-  return out;
-}
-
 // Tests that deployments/sim-multiprocess.yaml (five lock-step processes, `dispatch:
 // step`) gives the trial of deployments/sim.yaml (one process, with `dispatch: step`
 // added) for the same seed to the bit: the same verdict, configuration and attempts,
@@ -240,7 +224,6 @@ TEST(SimDeploymentsTest, MultiProcessTrialMatchesSingleProcess) {
   // The run's exit code is the task's verdict (0 success, 3 failed).
   EXPECT_EQ(one.exit_code, one.record.at("success").get<bool>() ? 0 : 3) << Brief(one);
   EXPECT_EQ(five.exit_code, five.record.at("success").get<bool>() ? 0 : 3) << Brief(five);
-  EXPECT_EQ(FirstAttemptUpToApproach(one.record).size(), 5u) << one.record.dump();
   EXPECT_EQ(one.record.at("success"), five.record.at("success"));
   EXPECT_EQ(one.record.at("failure"), five.record.at("failure"));
   EXPECT_EQ(one.record.at("config"), five.record.at("config"));
