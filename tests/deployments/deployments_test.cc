@@ -202,6 +202,15 @@ std::vector<std::string> Statuses(const json& record) {
 // cube's final pose equal in all 17 digits (docs/deployments.md, "sim-multiprocess.yaml":
 // measured identical in every pair run; without step dispatch one pair in five was).
 TEST(SimDeploymentsTest, MultiProcessTrialMatchesSingleProcess) {
+  // With the kernel's default cap the receiver drops fragments of a 2.6 MB frame and
+  // Cyclone repairs them after the next clock: the frame then comes a step late and the
+  // runs part (docs/deployments.md, "Large samples across processes").
+  const long rmem_max = std::atol(Slurp("/proc/sys/net/core/rmem_max").c_str());
+  if (rmem_max < 4194304) {
+    GTEST_SKIP() << "net.core.rmem_max is " << rmem_max
+                 << ": a 2.6 MB depth frame cannot arrive whole before the next clock; raise "
+                    "it (sysctl -w net.core.rmem_max=4194304) to run this test";
+  }
   // Both at once (lock-step: the load does not change the trials, only their speed).
   const Started started_one = StartTrial("sim", 171, /*step_dispatch=*/true);
   const Started started_five = StartTrial("sim-multiprocess", 172);
