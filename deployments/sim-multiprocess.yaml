@@ -79,4 +79,4 @@ processes:
     components:
       - name: task
         plugin: ssg.task.scoop_grasp
-        parameters: {exit_when_done: true, capture_period_s: 0.25, held_torque_nm: 0.4}
+        parameters: {exit_when_done: true, capture_period_s: 0.25, held_torque_nm: 0.1}

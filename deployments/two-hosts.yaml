@@ -67,4 +67,4 @@ processes:
         remap: {command: gripper_command, status: gripper_status}
       - name: task
         plugin: ssg.task.scoop_grasp
-        parameters: {exit_when_done: true, capture_period_s: 0.25, held_torque_nm: 0.4}
+        parameters: {exit_when_done: true, capture_period_s: 0.25, held_torque_nm: 0.1}

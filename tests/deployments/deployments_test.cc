@@ -17,6 +17,7 @@
 #include <cstdlib>
 #include <dirent.h>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -193,6 +194,52 @@ std::vector<std::string> Statuses(const json& record) {
     out.push_back(t);
   }
   return out;
+}
+
+// Each component of a deployment file as text without comments and blanks: "name" ->
+// its plugin, parameters and remaps, minus the keys `skip` names.
+std::map<std::string, std::string> ComponentBlocks(const std::string& file,
+                                                   const std::vector<std::string>& skip) {
+  std::map<std::string, std::string> blocks;
+  std::istringstream in(Slurp(std::string(SSG_SOURCE_DIR) + "/deployments/" + file));
+  std::string line, name;
+  while (std::getline(in, line)) {
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line = line.substr(0, hash);
+    if (line.rfind("      - name: ", 0) == 0) {
+      name = line.substr(14);
+      name.erase(name.find_last_not_of(' ') + 1);
+      continue;
+    }
+    if (line.rfind("  - name: ", 0) == 0) name.clear();  // a process: its keys are not a component's
+    if (name.empty()) continue;
+    bool skipped = false;
+    for (const std::string& k : skip) skipped = skipped || line.find(k) != std::string::npos;
+    if (skipped) continue;
+    for (char c : line) {
+      if (c != ' ') blocks[name] += c;
+    }
+  }
+  return blocks;
+}
+
+// Tests that the split deployments run the components of deployments/sim.yaml with the
+// same plugins, parameters and remaps (only the simulator's start-up keys added), so
+// that a change to sim.yaml that is not carried over is caught here, by name.
+TEST(SimDeploymentsTest, SplitDeploymentsRunTheComponentsOfSimYaml) {
+  const std::vector<std::string> startup = {"wait_for_clock_readers", "start_timeout_s"};
+  const auto one = ComponentBlocks("sim.yaml", startup);
+  ASSERT_EQ(one.size(), 7u);
+  for (const std::string split : {"sim-multiprocess.yaml", "two-hosts.yaml"}) {
+    const auto other = ComponentBlocks(split, startup);
+    EXPECT_EQ(other.size(), one.size()) << split;
+    for (const auto& [name, block] : one) {
+      const auto it = other.find(name);
+      ASSERT_NE(it, other.end()) << split << " has no component '" << name << "'";
+      EXPECT_EQ(it->second, block) << "component '" << name << "' differs between sim.yaml and "
+                                   << split;
+    }
+  }
 }
 
 // Tests that deployments/sim-multiprocess.yaml (five lock-step processes, `dispatch:
