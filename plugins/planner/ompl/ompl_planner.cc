@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "ssg/arm/arm_error.h"
+#include "ssg/arm/gripper_geometry.h"
 #include "ssg/arm_msgs/joint_trajectory_msg.h"
 #include "ssg/framework/registry.h"
 #include "ssg/msgs/eigen.h"
@@ -143,6 +144,8 @@ void OmplPlanner::OnConfiguration(const ssg_msgs_GraspConfiguration& msg) {
   }
   objects_ = d->objects;
   try {
+    // The open fingers of this configuration are part of the hand on the way there.
+    world_->SetFingerShapes(arm::OpenFingerShapes(msg.theta_left_rad, msg.theta_right_rad));
     const arm::GraspPlan plan =
         arm::PlanToPreGrasp(config, objects_, target, arm::HomePosition(), scene_, planner_options_,
                             {}, world_.get(), planner_.get());
@@ -161,6 +164,8 @@ void OmplPlanner::OnTaskStatus(const ssg_msgs_TaskStatus& msg) {
     return;
   }
   try {
+    // Closed around the object: the carried box stands for both.
+    world_->SetFingerShapes({});
     const arm::GraspPlan plan =
         arm::PlanCarryToFinal(last_config_, objects_, last_target_, current_, scene_,
                               planner_options_, world_.get(), planner_.get());

@@ -64,7 +64,8 @@ RobotGeometry MakeRobotGeometry(int body, const Shape& s, double pad) {
 struct CollisionWorld::Impl {
   const RobotModel* model;
   CollisionOptions options;
-  std::vector<RobotGeometry> robot;  // fixed part, from the model and the gripper
+  std::vector<RobotGeometry> robot;  // from the model and the gripper, then the fingers
+  size_t n_without_fingers = 0;      // robot[n_without_fingers..] are the finger shapes
   std::vector<RobotGeometry> attached;
   std::vector<Geometry> environment;
   // Candidate pairs in the order they are checked: environment against the distal
@@ -158,6 +159,19 @@ CollisionWorld::CollisionWorld(const RobotModel& model, const CollisionOptions& 
   for (Shape s : GripperShapes()) {
     s.X_body_shape = model.X_7_hand() * s.X_body_shape;
     impl_->robot.push_back(MakeRobotGeometry(kNumBodies - 1, s, options.robot_padding_m));
+  }
+  impl_->n_without_fingers = impl_->robot.size();
+  impl_->RebuildPairs();
+}
+
+void CollisionWorld::SetFingerShapes(const std::vector<Shape>& shapes_in_hand) {
+  impl_->robot.resize(impl_->n_without_fingers);
+  for (Shape s : shapes_in_hand) {
+    if (!s.X_body_shape.matrix().allFinite() || !s.size_m.allFinite())
+      throw ArmError("finger shape '" + s.name + "' needs a finite pose and size");
+    s.X_body_shape = impl_->model->X_7_hand() * s.X_body_shape;
+    impl_->robot.push_back(
+        MakeRobotGeometry(kNumBodies - 1, s, impl_->options.finger_padding_m));
   }
   impl_->RebuildPairs();
 }

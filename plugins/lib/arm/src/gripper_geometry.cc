@@ -1,5 +1,7 @@
 #include "ssg/arm/gripper_geometry.h"
 
+#include <Eigen/Geometry>
+
 #ifdef SSG_ARM_HAVE_HAND
 #include "ssg/hand/hand_model.h"
 #endif
@@ -68,6 +70,32 @@ std::vector<Shape> GripperSelfFilterShapes() {
   fingers.X_body_shape.translation() =
       Eigen::Vector3d(d.mid_plane_x_m, (y_lo + y_hi) / 2, (z_lo + z_hi) / 2);
   out.push_back(fingers);
+  return out;
+}
+
+std::vector<Shape> OpenFingerShapes(double theta_left_rad, double theta_right_rad) {
+  std::vector<Shape> out;
+#ifdef SSG_ARM_HAVE_HAND
+  const ssg::hand::HandModel hand;
+  const ssg::hand::HandGeometry& g = hand.geometry();
+  for (const auto side : {ssg::hand::Side::kLeft, ssg::hand::Side::kRight}) {
+    const bool left = side == ssg::hand::Side::kLeft;
+    const double theta = left ? theta_left_rad : theta_right_rad;
+    Shape f;
+    f.name = left ? "gripper_finger_left" : "gripper_finger_right";
+    f.type = Shape::Type::kBox;
+    // Across the bending plane x finger length x thickness, in the dovetail's frame: its
+    // -z is the bend direction (sin θ, 0, -cos θ), i.e. {H} turned by -θ about y.
+    f.size_m = Eigen::Vector3d(g.finger_width_m, g.FingerLength(), g.rigid_height_m);
+    f.X_body_shape.linear() = Eigen::AngleAxisd(-theta, Eigen::Vector3d::UnitY()).matrix();
+    f.X_body_shape.translation() =
+        hand.FingerRoot(side, theta) + Eigen::Vector3d(0, g.FingerLength() / 2, 0);
+    out.push_back(f);
+  }
+#else
+  (void)theta_left_rad;
+  (void)theta_right_rad;
+#endif
   return out;
 }
 

@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "ssg/arm/arm_error.h"
+#include "ssg/arm/gripper_geometry.h"
 #include "ssg/arm/scene.h"
 
 namespace ssg::arm {
@@ -96,6 +98,42 @@ TEST_F(CollisionWorldTest, AttachedObjectMovesWithHand) {
   EXPECT_NE(world.DescribeCollision(q).find("carried"), std::string::npos);
   world.DetachFromHand();
   EXPECT_TRUE(world.IsCollisionFree(q));
+}
+
+// Tests the open fingers on the hand: a thin post where the C2 left finger lies, 10 cm
+// out of the palm, collides once the fingers are set, not before, and not after they
+// are cleared; and C3's fingers, 82 mm apart, pass either side of a 5 cm post on the
+// centre plane.
+TEST_F(CollisionWorldTest, OpenFingersCollideWhereTheyLie) {
+  const std::vector<Shape> c2 = OpenFingerShapes(3 * M_PI / 4, -M_PI / 4);
+  if (c2.empty()) GTEST_SKIP() << "built without the hand library";
+  ASSERT_EQ(c2.size(), 2u);
+  CollisionWorld world(model_);
+  const JointVector q = HomePosition();
+  const Eigen::Isometry3d X_base_hand = model_.CalcHandPose(q);
+  auto post_at = [&](const Eigen::Vector3d& p_hand, double side_m) {
+    EnvironmentBox b;
+    b.name = "post";
+    b.X_base_box.linear() = X_base_hand.linear();
+    b.X_base_box.translation() = X_base_hand * p_hand;
+    b.size_m = Eigen::Vector3d(side_m, side_m, side_m);
+    return b;
+  };
+  // The left finger's axis point 10 cm out: its root plus 0.1 m along {H} y.
+  const Eigen::Vector3d on_left = c2[0].X_body_shape.translation() + Eigen::Vector3d(0, 0.028, 0);
+  world.SetEnvironment({post_at(on_left, 0.01)});
+  EXPECT_TRUE(world.IsCollisionFree(q));
+  world.SetFingerShapes(c2);
+  EXPECT_NE(world.DescribeCollision(q).find("gripper_finger_left"), std::string::npos);
+  world.SetFingerShapes({});
+  EXPECT_TRUE(world.IsCollisionFree(q));
+
+  const double mid = GripperMidPlaneX();
+  world.SetFingerShapes(OpenFingerShapes(M_PI / 2, -M_PI / 2));
+  world.SetEnvironment({post_at({mid, 0.1, 0.097}, 0.05)});
+  EXPECT_TRUE(world.IsCollisionFree(q)) << world.DescribeCollision(q);
+  world.SetEnvironment({post_at({mid, 0.1, 0.097}, 0.09)});
+  EXPECT_NE(world.DescribeCollision(q).find("gripper_finger"), std::string::npos);
 }
 
 TEST_F(CollisionWorldTest, RefusesBadBox) {

@@ -26,6 +26,10 @@ struct CollisionOptions {
   /// per 0.01 rad of joint-space distance (Σ lever arms² ≈ 1.73² m²), so with checks
   /// every 0.01 rad a 1 cm padding keeps the real, unpadded arm free in between.
   double robot_padding_m = 0.01;
+  /// [m] padding of the finger shapes (SetFingerShapes). Not robot_padding_m: at the
+  /// pre-grasp the open C2 fingers pass 6 mm beside a 5 cm bottle, which the 5 mm target
+  /// margin of the scene already takes.
+  double finger_padding_m = 0.0;
   bool self_collision = true;
   /// Shape pairs (by shape name) never checked against each other. The default: link 5
   /// against link 7, the F/T sensor and the adapter. The real iiwa bends joint 6 to
@@ -50,6 +54,10 @@ class CollisionWorld {
 
   /// Replaces the environment. Throws ArmError for a non-finite or non-positive box.
   void SetEnvironment(const std::vector<EnvironmentBox>& boxes);
+  /// Puts these shapes, given in {H}, on the hand in place of any set before (the open
+  /// fingers of the configuration being planned, OpenFingerShapes; {} = none). They are
+  /// padded by CollisionOptions::finger_padding_m only.
+  void SetFingerShapes(const std::vector<Shape>& shapes_in_hand);
   /// Attaches a box given in {H} to the hand (the grasped object), replacing any other.
   void AttachToHand(const EnvironmentBox& box_in_hand);
   void DetachFromHand();

@@ -13,6 +13,13 @@ namespace ssg::arm {
 /// ssg::hand::HandGeometry when the hand library is built, else Table 3.1's.
 std::vector<Shape> GripperShapes();
 
+/// The two open (straight) fingers in {H} at dovetail angles theta_left, theta_right
+/// [rad]: one box per finger, as ssg::hand::HandModel places them (FingerRoot, the
+/// dovetail's rotation). For the planner's collision model of the approach: without
+/// them a path swept a C2 finger through a 5 cm bottle. Empty when the hand library is
+/// not built.
+std::vector<Shape> OpenFingerShapes(double theta_left_rad, double theta_right_rad);
+
 /// GripperShapes() plus one box around the space the fingers can take in {H}, open or
 /// closed, in any dovetail setting: for the self-filter of the segmenter, which must
 /// not report the fingers (or what they hold) as objects. Not for collision checking:
