@@ -227,7 +227,8 @@ std::string ConfigFigure(const Summary& s, const std::string& config, const std:
       succ.values.push_back(o->rates.success_rate());
       scoop.values.push_back(o->rates.scoop_rate());
       const ThesisObject* t = FindThesisObject(o->name);
-      const bool thesis_config = t && t->config == config;
+      // Table 5.1 has both C2 and C3 for its ten object-poses.
+      const bool thesis_config = t != nullptr;
       tsucc.values.push_back(!thesis_config ? std::nullopt
                                             : FromPercent(config == "C2" ? t->succ_c2
                                                           : config == "C3" ? t->succ_c3
@@ -247,10 +248,11 @@ std::string ConfigFigure(const Summary& s, const std::string& config, const std:
     const size_t p = svg.find("width=\"");
     return std::stoi(svg.substr(p + 7));
   };
-  const int wa = width_of(a), wb = width_of(b);
+  // One above the other: with many objects side by side they outgrow a page.
+  const int w = std::max(width_of(a), width_of(b));
   std::ostringstream out;
-  out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << wa + wb << "\" height=\"320\">\n"
-      << "<svg x=\"0\" y=\"0\"" << a.substr(4) << "<svg x=\"" << wa << "\" y=\"0\"" << b.substr(4)
+  out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w << "\" height=\"640\">\n"
+      << "<svg x=\"0\" y=\"0\"" << a.substr(4) << "<svg x=\"0\" y=\"320\"" << b.substr(4)
       << "</svg>\n";
   return out.str();
 }
@@ -394,6 +396,18 @@ void WriteReport(const std::string& dir, const Summary& s, const ReportInputs& i
        "5.1, the 130/150 and 109/130 figures) of the thesis, typed into "
        "<code>plugins/lib/experiment/src/thesis_results.cc</code>; Figs. 4.3-4.6 carry no numbers "
        "in the text, so only Table 5.1's values are drawn beside ours.</p>\n";
+  if (!in.invocations.empty()) {
+    o << "<table id=\"invocations\"><tr><th class=\"l\">run</th><th class=\"l\">date</th>"
+         "<th class=\"l\">commit</th><th>trials run</th><th>jobs</th><th>wall time [s]</th></tr>\n";
+    for (size_t i = 0; i < in.invocations.size(); ++i) {
+      const auto& v = in.invocations[i];
+      o << "<tr><td class=\"l\">" << (i == 0 ? "first" : "resume") << "</td><td class=\"l\">"
+        << HtmlEscape(v.date_utc) << "</td><td class=\"l\"><code>" << HtmlEscape(v.commit)
+        << "</code></td><td>" << v.trials_run << "</td><td>" << v.jobs << "</td><td>"
+        << Fmt(v.wall_time_s, 1) << "</td></tr>\n";
+    }
+    o << "</table>\n";
+  }
 
   o << "<h2>Overall</h2>\n<table id=\"overall\"><tr><th class=\"l\"></th><th>trials</th>"
        "<th>successes</th><th>success rate</th><th>with the scoop</th><th>scoop rate "
@@ -432,9 +446,10 @@ void WriteReport(const std::string& dir, const Summary& s, const ReportInputs& i
   for (const ObjectSummary& ob : s.per_object) {
     if (ob.forced) continue;
     const ThesisObject* t = FindThesisObject(ob.name);
+    // The thesis's rates of this object-pose with this configuration (Table 5.1).
     std::optional<double> ts, tc;
-    if (t && t->config == "C2") ts = t->succ_c2, tc = t->scoop_c2;
-    if (t && t->config == "C3") ts = t->succ_c3, tc = t->scoop_c3;
+    if (t && ob.config == "C2") ts = t->succ_c2, tc = t->scoop_c2;
+    if (t && ob.config == "C3") ts = t->succ_c3, tc = t->scoop_c3;
     o << "<tr><td>" << (t ? std::to_string(t->id) : "") << "</td><td class=\"l\">"
       << HtmlEscape(Pretty(ob.name)) << "</td><td>" << Fmt(ob.mass_kg * 1000, 0) << "</td><td>"
       << Fmt(ob.w_m * 100) << " × " << Fmt(ob.l_m * 100) << " × " << Fmt(ob.h_m * 100)

@@ -327,7 +327,7 @@ int Run(const Args& a, const std::vector<std::string>& argv) {
   fs::create_directories(a.out + "/images", ec);
   const std::string log_path = a.out + "/trials.jsonl";
   const std::string run_path = a.out + "/run.json";
-  const json run_info = {{"seed", a.seed},
+  json run_info = {{"seed", a.seed},
                          {"objects", fs::absolute(a.objects).lexically_normal().string()},
                          {"region",
                           {region.x_min_m, region.x_max_m, region.y_min_m, region.y_max_m,
@@ -352,7 +352,10 @@ int Run(const Args& a, const std::vector<std::string>& argv) {
                          " now): the records would mix two experiments");
       }
     }
+    if (prev.contains("invocations") && prev["invocations"].is_array())
+      run_info["invocations"] = prev["invocations"];
   }
+  if (!run_info.contains("invocations")) run_info["invocations"] = json::array();
   {
     std::ofstream f(run_path);
     f << run_info.dump(2) << "\n";
@@ -523,6 +526,22 @@ int Run(const Args& a, const std::vector<std::string>& argv) {
     f << sj.dump(2) << "\n";
     if (!f) throw ex::ExperimentError(a.out + "/summary.json: cannot be written");
   }
+  // Every invocation of this run, for the report's wall times (a resume adds one).
+  run_info["invocations"].push_back({{"date", NowUtc()},
+                                     {"commit", Commit()},
+                                     {"wall_time_s", wall_s},
+                                     {"trials_run", jobs.size()},
+                                     {"jobs", a.jobs},
+                                     {"command", command}});
+  {
+    std::ofstream f(run_path);
+    f << run_info.dump(2) << "\n";
+  }
+  sj["run"]["invocations"] = run_info["invocations"];
+  {
+    std::ofstream f(a.out + "/summary.json");
+    f << sj.dump(2) << "\n";
+  }
   ex::ReportInputs in;
   in.title = "ssg experiment: scoop grasps in simulation";
   in.objects_file = a.objects;
@@ -534,6 +553,9 @@ int Run(const Args& a, const std::vector<std::string>& argv) {
   in.jobs = a.jobs;
   in.wall_time_s = wall_s;
   in.region_text = RegionText(region);
+  for (const json& i : run_info["invocations"])
+    in.invocations.push_back({i.value("date", ""), i.value("commit", ""), i.value("wall_time_s", 0.0),
+                              i.value("trials_run", 0), i.value("jobs", 0)});
   for (const auto& [cfg, v] : images.items())
     in.images[cfg] = {v.value("file", ""), v.value("caption", "")};
   ex::WriteReport(a.out, summary, in);

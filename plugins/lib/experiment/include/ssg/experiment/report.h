@@ -40,6 +40,14 @@ struct ReportInputs {
   int trials_per_object = 0, jobs = 0;
   double wall_time_s = 0;
   std::string region_text;
+  /// Every invocation that added trials to the run (the first, then each --resume).
+  struct Invocation {
+    std::string date_utc, commit;
+    double wall_time_s = 0;
+    size_t trials_run = 0;
+    int jobs = 0;
+  };
+  std::vector<Invocation> invocations;
   /// Configuration -> (PNG file name relative to the report, caption).
   std::map<std::string, std::pair<std::string, std::string>> images;
 };
