@@ -51,7 +51,10 @@ processes:
         # ~0.1 s by raising the hand: 23 N on the cube, 34-41 N on the lying water bottle
         # (which aborted at 40 N, then succeeded with the limit out of the way). It is the
         # grip, not a collision; collisions on the way home were seen at 59 N and more.
-        parameters: {tilt_gain: 0, force_limit_n: 60, object_force_n: 0.15}
+        # A 2 cm overrun past the detected face counts as the object met too: the 12 g
+        # candy tube pushes back with 0.05 N, under object_force_n.
+        parameters: {tilt_gain: 0, force_limit_n: 60, object_force_n: 0.15,
+                     vision_contact_overrun_m: 0.02}
         remap: {trajectory: arm_trajectory, command: controller_command, close_gripper: gripper_command}
       - name: gripper
         plugin: ssg.gripper.ssg

@@ -58,7 +58,7 @@ processes:
         remap: {configuration: plan_request, trajectory: planned_trajectory, status: planner_status}
       - name: controller
         plugin: ssg.controller.hybrid_force_velocity
-        parameters: {tilt_gain: 0, force_limit_n: 60, object_force_n: 0.15}
+        parameters: {tilt_gain: 0, force_limit_n: 60, object_force_n: 0.15, vision_contact_overrun_m: 0.02}
         remap: {trajectory: arm_trajectory, command: controller_command, close_gripper: gripper_command}
       - name: gripper
         plugin: ssg.gripper.ssg

@@ -155,6 +155,9 @@ HybridForceVelocityComponent::HybridForceVelocityComponent() {
   DeclareDouble("object_force_n", l.object_force_n, 0.01, 10.0, "N",
                 "object contact: rise of the force against the slide above its baseline");
   DeclareDouble("object_debounce_s", l.object_debounce_s, 0.0, 1.0, "s", "time the rise must last");
+  DeclareDouble("vision_contact_overrun_m", l.vision_contact_overrun_m, 0.0, 0.3, "m",
+                "> 0: the object also counts as met once the scoop tip is this far past "
+                "object_distance_m (for objects too light to push back); 0 = force only");
   DeclareDouble("object_blanking_s", l.object_blanking_s, 0.0, 10.0, "s",
                 "no object detection this soon after the slide starts");
   DeclareDouble("baseline_tau_s", l.baseline_tau_s, 0.0, 10.0, "s",
@@ -280,6 +283,7 @@ void HybridForceVelocityComponent::OnConfigure() {
   lp.contact_debounce_s = p.GetDouble("contact_debounce_s");
   lp.object_force_n = p.GetDouble("object_force_n");
   lp.object_debounce_s = p.GetDouble("object_debounce_s");
+  lp.vision_contact_overrun_m = p.GetDouble("vision_contact_overrun_m");
   lp.object_blanking_s = p.GetDouble("object_blanking_s");
   lp.baseline_tau_s = p.GetDouble("baseline_tau_s");
   lp.post_contact_slide_s = p.GetDouble("post_contact_slide_s");
@@ -823,7 +827,9 @@ void HybridForceVelocityComponent::StepGrasp(double dt_s, const Kinematics& k,
     c.command = ssg_msgs_GRIPPER_CLOSE;
     close_gripper_->Publish(c);
     close_sent_ = true;
-    Info("object contact after {:.4f} m of slide: GRIPPER_CLOSE sent", law_->slide_distance_m());
+    Info("object contact after {:.4f} m of slide{}: GRIPPER_CLOSE sent", law_->slide_distance_m(),
+         law_->object_met_by_distance() ? " (by distance: the scoop is under the detected box)"
+                                        : "");
   }
   const Law::Phase after = law_->phase();
   if (after != before) {

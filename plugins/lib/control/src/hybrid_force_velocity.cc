@@ -56,10 +56,11 @@ HybridForceVelocityController::HybridForceVelocityController(const Params& param
       object_contact_(params.object_force_n, params.object_force_n, params.object_debounce_s) {
   if (!(params.force_gain_mps_per_n > 0) || !(params.slide_gain_mps_per_n > 0) ||
       !(params.max_normal_accel_mps2 > 0) || !(params.max_slide_accel_mps2 > 0) ||
-      !(params.max_angular_accel_radps2 > 0) || !(params.min_tilt_distance_m > 0)) {
+      !(params.max_angular_accel_radps2 > 0) || !(params.min_tilt_distance_m > 0) ||
+      !(params.vision_contact_overrun_m >= 0)) {
     throw std::invalid_argument(
         "HybridForceVelocityController: gains, acceleration limits and min_tilt_distance_m "
-        "must be > 0");
+        "must be > 0, vision_contact_overrun_m >= 0");
   }
 }
 
@@ -80,6 +81,7 @@ void HybridForceVelocityController::Start(const Goal& goal) {
   goal_.approach_B.normalize();
   failure_ = Failure::kNone;
   slide_distance_m_ = 0.0;
+  object_met_by_distance_ = false;
   normal_force_filtered_n_ = 0.0;
   along_force_filtered_n_ = 0.0;
   along_baseline_n_ = 0.0;
@@ -149,7 +151,10 @@ HybridForceVelocityController::Output HybridForceVelocityController::Step(double
         const double rise = along_force_filtered_n_ - along_baseline_n_;
         const bool armed = phase_time_s_ >= p.object_blanking_s;
         const bool object = object_contact_.Step(dt_s, armed ? rise : 0.0);
-        if (object) {
+        const bool by_distance = armed && p.vision_contact_overrun_m > 0 &&
+                                 in.distance_to_go_m < -p.vision_contact_overrun_m;
+        if (object || by_distance) {
+          object_met_by_distance_ = !object;
           Enter(Phase::kPostContactSlide);
         } else {
           // Track the friction only while nothing is pushing back, so that a slow

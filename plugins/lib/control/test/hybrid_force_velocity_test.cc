@@ -72,11 +72,14 @@ struct Trace {
   std::vector<Phase> phase;
   double table_touch_s = -1, table_detect_s = -1, object_touch_s = -1, object_detect_s = -1;
   double alpha_at_object_contact = 0;
+  double x_at_object_detect_m = 0;
 };
 
 Trace RunGrasp(Plant& plant, HybridForceVelocityController& c, double duration_s,
-               double spike_at_s = -1, double spike_n = 0, double spike_len_s = 0) {
+               double spike_at_s = -1, double spike_n = 0, double spike_len_s = 0,
+               bool vision_distance = false) {
   const double dt = 0.001;
+  const double object_x_seen_m = plant.object_x_m;  // where the camera saw it
   Trace tr;
   Twist6 twist = Twist6::Zero();
   for (int k = 0; k * dt < duration_s; ++k) {
@@ -88,7 +91,7 @@ Trace RunGrasp(Plant& plant, HybridForceVelocityController& c, double duration_s
     in.f_ext_B_n = f;
     in.height_m = plant.z_m;
     in.alpha_rad = plant.alpha_rad;
-    in.distance_to_go_m = plant.object_x_m - plant.x_m;
+    in.distance_to_go_m = (vision_distance ? object_x_seen_m : plant.object_x_m) - plant.x_m;
     const auto out = c.Step(dt, in);
     twist = out.twist_B;
     if (tr.table_touch_s < 0 && plant.z_m < 0) tr.table_touch_s = t;
@@ -97,6 +100,7 @@ Trace RunGrasp(Plant& plant, HybridForceVelocityController& c, double duration_s
     if (tr.object_detect_s < 0 && out.phase == Phase::kPostContactSlide) {
       tr.object_detect_s = t;
       tr.alpha_at_object_contact = plant.alpha_rad;
+      tr.x_at_object_detect_m = plant.x_m;
     }
     tr.t.push_back(t);
     tr.phase.push_back(out.phase);
@@ -213,6 +217,42 @@ TEST(HybridForceVelocityTest, FailsWithATypedReasonWhenNoObjectIsMet) {
   EXPECT_EQ(tr.phase.back(), Phase::kFailed);
   EXPECT_EQ(c.failure(), HybridForceVelocityController::Failure::kObjectNotFound);
   EXPECT_NEAR(plant.x_m, 0.3, 0.01);
+}
+
+// Tests the contact by distance for an object too light to push back (0.05 N, under the
+// 0.6 N threshold): with vision_contact_overrun_m the slide counts it as met 2 cm past
+// where it was seen; without, the slide pushes it to max_slide_distance_m and fails.
+TEST(HybridForceVelocityTest, LightObjectIsMetByDistanceWhenAsked) {
+  for (double overrun : {0.0, 0.02}) {
+    Plant plant;
+    plant.object_slip_n = 0.05;
+    HybridForceVelocityController::Params p = Defaults();
+    p.vision_contact_overrun_m = overrun;
+    HybridForceVelocityController c(p);
+    c.Start(Goal(0.0));
+    const double seen_m = plant.object_x_m;
+    const Trace tr = RunGrasp(plant, c, 60.0, -1, 0, 0, /*vision_distance=*/true);
+    if (overrun == 0.0) {
+      EXPECT_EQ(c.failure(), HybridForceVelocityController::Failure::kObjectNotFound);
+      EXPECT_LT(tr.object_detect_s, 0);
+      continue;
+    }
+    ASSERT_GT(tr.object_detect_s, 0) << "never met";
+    EXPECT_TRUE(c.object_met_by_distance());
+    EXPECT_EQ(tr.phase.back(), Phase::kDone);
+    // Met when the tip was 2 cm past the seen face (within 1 mm), pushing the light
+    // object ahead all the while.
+    EXPECT_NEAR(tr.x_at_object_detect_m, seen_m + 0.02, 0.001);
+  }
+  // A heavy object still goes by the force.
+  Plant heavy;
+  HybridForceVelocityController::Params p = Defaults();
+  p.vision_contact_overrun_m = 0.02;
+  HybridForceVelocityController c(p);
+  c.Start(Goal(0.0));
+  const Trace tr = RunGrasp(heavy, c, 60.0, -1, 0, 0, true);
+  ASSERT_GT(tr.object_detect_s, 0);
+  EXPECT_FALSE(c.object_met_by_distance());
 }
 
 TEST(HybridForceVelocityTest, FailsWhenTheTableIsNeverFound) {

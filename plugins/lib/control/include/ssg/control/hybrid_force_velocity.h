@@ -77,6 +77,10 @@ class HybridForceVelocityController {
     double post_contact_slide_s = 2.0;     ///< [s] slide after the object contact (section 3.3.3)
     double max_descent_time_s = 20.0;      ///< [s] kFailed/kTableNotFound after this
     double max_slide_distance_m = 0.3;     ///< [m] kFailed/kObjectNotFound after this much slide
+    /// [m] > 0: also take the object as met once the scoop tip is this far past where
+    /// vision put the object's face (Input::distance_to_go_m < -this), for objects too
+    /// light to push back (a 12 g tube resists with 0.05 N). 0 = force only (the thesis).
+    double vision_contact_overrun_m = 0.0;
     double tilt_gain = 1.0;                ///< [-] k_alpha of eq. 3.3.9 (1 = the thesis)
     double min_tilt_distance_m = 0.005;    ///< [m] floor of d in eq. 3.3.9
     double max_angular_speed_radps = 0.5;  ///< [rad/s]
@@ -126,6 +130,8 @@ class HybridForceVelocityController {
   double phase_time_s() const { return phase_time_s_; }
   /// [m] distance slid so far (commanded).
   double slide_distance_m() const { return slide_distance_m_; }
+  /// Whether the last object contact came from vision_contact_overrun_m, not the force.
+  bool object_met_by_distance() const { return object_met_by_distance_; }
   const Params& params() const { return params_; }
 
  private:
@@ -138,6 +144,7 @@ class HybridForceVelocityController {
   Failure failure_ = Failure::kNone;
   double phase_time_s_ = 0.0;
   double slide_distance_m_ = 0.0;
+  bool object_met_by_distance_ = false;
   double normal_force_filtered_n_ = 0.0;
   double along_force_filtered_n_ = 0.0;
   double along_baseline_n_ = 0.0;
