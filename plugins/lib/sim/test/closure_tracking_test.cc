@@ -168,12 +168,13 @@ TEST(ClosureTrackingCompareTest, C3FingersSlidePastEachOtherWhereTheKinematicMod
   EXPECT_LT(kin.points_m[0].back().x(), kin.points_m[1].back().x());
 
   const Eigen::Vector3d& v = s.signature.direction;
-  // Measured with the 15 mm dovetail offset (docs/hand.md): 0.75, -0.51, -0.41.
-  EXPECT_NEAR(std::abs(v.x()), 0.75, 0.03);
-  EXPECT_NEAR(v.y(), -0.51, 0.03);
-  EXPECT_NEAR(v.z(), -0.41, 0.03);
-  EXPECT_NEAR(hand::AxisAngle(v, Kinematic("C3").direction), 41 * kDeg, 3 * kDeg);
-  EXPECT_NEAR(hand::AxisAngle(v, hand::ThesisTable33()[2].v_cs), 58.5 * kDeg, 3 * kDeg);
+  // Measured with the 15 mm dovetail offset and the axes at 82 mm (docs/hand.md):
+  // 0.71, -0.54, -0.44.
+  EXPECT_NEAR(std::abs(v.x()), 0.71, 0.03);
+  EXPECT_NEAR(v.y(), -0.54, 0.03);
+  EXPECT_NEAR(v.z(), -0.44, 0.03);
+  EXPECT_NEAR(hand::AxisAngle(v, Kinematic("C3").direction), 44.4 * kDeg, 3 * kDeg);
+  EXPECT_NEAR(hand::AxisAngle(v, hand::ThesisTable33()[2].v_cs), 56.3 * kDeg, 3 * kDeg);
 }
 
 // Tests that the free closing never looks like a contact to the gripper's state

@@ -356,7 +356,7 @@ TEST(PhysicsTest, BlockedFingerLetsTheOtherGoOn) {
   };
   auto close = [&](const hand::FingerSetting& setting, double box_x) {
     // In C1 the box's top is 27 mm under the open left finger, wherever its dovetail
-    // puts it; for the free closing it lies 10 cm to the side, clear of both fingers.
+    // puts it; for the free closing it lies 25 cm to the side, clear of both fingers.
     ObjectOnScoop f(setting, {box_x, 0.078}, {0.04, 0.15, 0.07 + g.dovetail_offset_m}, 1.0);
     f.world->SetServoGoal(gripper::Motor::kFinger, 3.0, 1.0);
     Bends b;
@@ -368,7 +368,7 @@ TEST(PhysicsTest, BlockedFingerLetsTheOtherGoOn) {
     b.right = FingerBend(*f.world, "right");
     return b;
   };
-  const Bends free_b = close({-M_PI / 2, M_PI / 2}, x_left - 0.1);
+  const Bends free_b = close({-M_PI / 2, M_PI / 2}, x_left - 0.25);
   const Bends blocked = close({0.0, M_PI / 2}, x_left);
   std::printf(
       "both free: left %.3f rad, right %.3f rad; left on the box: left %.3f -> %.3f, "

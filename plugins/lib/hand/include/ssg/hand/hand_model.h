@@ -42,10 +42,11 @@ struct HandGeometry {
   double scoop_width_m = 0.101;   ///< [m] along x
   double scoop_length_m = 0.070;  ///< [m] along y, hinge to edge
 
-  // Not given by the thesis (docs/hand.md, "Choices"): the finger bases on the palm face
-  // (y = 0) at the height of C2's o_h (9.7 cm, Table 3.3: C2's two tracks bend
-  // antisymmetrically about the base height, so their mean z is the base z), inside the
-  // 105 mm wrist; the spacing inside the window [62, 72] mm where the wrapping contact
+  // Not given by the thesis (docs/hand.md, "Choices"): the dovetail axes on the palm face
+  // (y = 0) at 8.2 cm, so that C1's open fingers (dovetail_offset_m above the axes) lie
+  // at 9.7 cm, the height of Table 3.3's o_h2 and h_thold, and reach the scoop when they
+  // close (with the axes at 9.7 cm the simulated C1 fingers missed a 33 mm banana); C2's
+  // o_h z is the axis height, 8.2 cm, not Table 3.3's 9.7; the spacing inside the window [62, 72] mm where the wrapping contact
   // model ranks the thesis's settings first for the three objects of Table 3.2 (one
   // global value, `ssg gii --spacing-sweep`). The mid-plane x (an offset of the
   // thesis's {H}), the bend at closure and the scoop lift are the Table 3.3
@@ -53,10 +54,10 @@ struct HandGeometry {
   double mid_plane_x_m = 0.0320;      ///< [m] x of the plane midway between the finger bases
   double finger_spacing_m = 0.0670;   ///< [m] distance between the finger bases along x
   double finger_base_y_m = 0.0;       ///< [m] y of the finger bases (0 = palm face)
-  double finger_base_z_m = 0.0970;    ///< [m] height of the finger bases above the scoop
+  double finger_base_z_m = 0.0820;    ///< [m] height of the finger bases above the scoop
   /// [m] distance of a finger's backbone from its dovetail's rotation axis, on the side
   /// away from its bend direction (docs/hand.md, "Dovetail offset"): turning the dovetail
-  /// carries the finger around the axis, so C1's fingers sit this much above the base
+  /// carries the finger around the axis, so C1's fingers sit this much above the axis
   /// and C3's this much further apart, the opening a tall object passes through.
   double dovetail_offset_m = 0.015;
   double flex_max_bend_rad = 0.934;   ///< [rad] bend of each flexible module when closed
