@@ -199,8 +199,13 @@ std::vector<ClosureSignatureSelector::Evaluation> ClosureSignatureSelector::Eval
     e.selection = Describe(model_, c.name, c.setting, c.cs, box);
     const FingerContact& l = finger(e.selection, Side::kLeft, c.setting.theta_left_rad);
     const FingerContact& r = finger(e.selection, Side::kRight, c.setting.theta_right_rad);
+    // The open fingers run along y at their roots' height (FingerRoot: the dovetail
+    // axis moved by the dovetail offset against the bend direction, so a top-closing
+    // finger sits above its axis); the box must pass under the lower one.
     const double under_fingers_m =
-        model_.geometry().finger_base_z_m - 0.5 * model_.geometry().rigid_height_m;
+        std::min(model_.FingerRoot(Side::kLeft, c.setting.theta_left_rad).z(),
+                 model_.FingerRoot(Side::kRight, c.setting.theta_right_rad).z()) -
+        0.5 * model_.geometry().rigid_height_m;
     if (e.selection.approach == ApproachAxis::kObjectX && box.h_m > under_fingers_m) {
       e.why_not = "too tall to be closed on from the top (fingers' reach)";
     } else if (l.collides_when_open || r.collides_when_open) {

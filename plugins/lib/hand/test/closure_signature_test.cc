@@ -144,16 +144,19 @@ TEST(ClosureSignatureTest, ApplicationPointIsTheMeanOfAllTrackedPoints) {
 }
 
 // Table 3.3 against the model with the default geometry (finger bases on the palm face,
-// the backbones 15 mm off the dovetail axes, docs/hand.md). The targets of the issue (15°
-// and 15 mm) are NOT met: these bounds are the measured errors with a small margin, so a
-// regression shows. Measured: C1 34.4° / 48.7 mm, C2 76.5° / 31.7 mm, C3 89.9° /
-// 38.7 mm; the dovetail offset made all three worse (without it: 29.3° / 42.1 mm,
-// 63.8° / 31.8 mm, 89.9° / 37.0 mm). C2's o_h z is the base height by construction (its
-// two tracks are antisymmetric about it, the offset too).
+// the backbones 15 mm off the dovetail axes, the axes at 82 mm, docs/hand.md). The
+// targets of the issue (15° and 15 mm) are NOT met: these bounds are the measured errors
+// with a small margin, so a regression shows. Measured: C1 29.3° / 42.1 mm, C2 76.5° /
+// 35.1 mm, C3 89.9° / 47.4 mm. C1 is back to its value without the offset (its fingers
+// at 97 mm, as then); C2's and C3's o_h moved down with the axes, 15 and 10 mm (the axes
+// at 97 mm: C1 34.4° / 48.7 mm, C2 76.5° / 31.7 mm, C3 89.9° / 38.7 mm). C2's o_h z is
+// the axis height by construction (its two tracks are antisymmetric about it, the
+// offset too): 8.2 cm, no longer Table 3.3's 9.7 cm (it was, with the axes at 9.7 cm);
+// the 15 mm adds to its 32 mm in y.
 TEST(ClosureSignatureTest, Table33WithinTheMeasuredError) {
   const HandModel model;
-  const double max_deg[] = {35.0, 77.0, 90.1};
-  const double max_mm[] = {49.5, 32.5, 39.5};
+  const double max_deg[] = {30.0, 77.0, 90.1};
+  const double max_mm[] = {43.0, 36.0, 48.0};
   int i = 0;
   for (const auto& row : ThesisTable33()) {
     const auto c = *FindConfiguration(row.name);
@@ -162,7 +165,8 @@ TEST(ClosureSignatureTest, Table33WithinTheMeasuredError) {
     EXPECT_LT((cs.application_point_m - row.o_h_m).norm() * 1000, max_mm[i]) << row.name;
     EXPECT_NEAR(cs.direction.norm(), 1.0, 1e-12);
     if (row.name == "C2") {
-      EXPECT_NEAR(cs.application_point_m.z(), row.o_h_m.z(), 1e-3);
+      EXPECT_NEAR(cs.application_point_m.z(), model.geometry().finger_base_z_m, 1e-9);
+      EXPECT_NEAR(row.o_h_m.z() - cs.application_point_m.z(), 0.015, 1e-9);
     }
     if (row.name == "C3") {
       // The fingers stop on each other: a pinch along x, 90° from the thesis's -y.
@@ -174,20 +178,22 @@ TEST(ClosureSignatureTest, Table33WithinTheMeasuredError) {
 
 TEST(ClosureSignatureTest, DerivedThresholdsOfTheDefaultGeometry) {
   const Thresholds t = DeriveThresholds(HandModel{});
-  // h_thold 8.1 cm against 9.7; l_thold 8.6 cm (8.8 without the dovetail offset) against
-  // 11.6 (text), 11.25 (its Table 3.3), 12.6 (experiments): the bases on the palm face
-  // keep o_h nearer the palm.
-  EXPECT_NEAR(t.h_thold_m, 0.0808, 0.001);
+  // h_thold 6.8 cm against 9.7: the mean of o_h2,z (the axis height, 8.2 cm) and o_h3,z
+  // (5.5 cm: the two C3 tips at 8.2 cm and the scoop edge at 0); 8.1 cm with the axes
+  // at 9.7 cm. l_thold 8.6 cm (the axis height does not move it; 8.8 without the dovetail
+  // offset) against 11.6 (text), 11.25 (its Table 3.3), 12.6 (experiments): the bases on
+  // the palm face keep o_h nearer the palm.
+  EXPECT_NEAR(t.h_thold_m, 0.0683, 0.001);
   EXPECT_NEAR(t.l_thold_m, 0.0862, 0.001);
 }
 
 // Tests the tension between Table 3.3 and the physical placement: left free, the
 // identification moves the dovetail axes 4.9 cm out of the palm (near its 5 cm bound)
 // and above the wrist (11.0 cm > 10.5 cm) and gets the o_h much closer to Table 3.3 than
-// the default geometry (21.1 against 48.7 mm; no geometry fixes C3's direction: its
-// fingers stop on each other); with the placement held, it lowers the bend until the C1
-// fingers no longer reach the Table 3.2 sphere. (The dovetail offset is held at its
-// value in both.)
+// the default geometry (21.1 against 47.4 mm; no geometry fixes C3's direction: its
+// fingers stop on each other); with the placement held (the axes at 8.2 cm), it lowers
+// the bend (0.556 rad) until the C1 fingers no longer reach the Table 3.2 sphere. (The
+// dovetail offset is held at its value in both.)
 TEST(ClosureSignatureTest, Table33IdentificationPullsTheBasesOutOfThePalm) {
   HandGeometry start;
   start.mid_plane_x_m = 0.0;

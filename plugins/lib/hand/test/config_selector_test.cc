@@ -113,7 +113,7 @@ TEST(ConfigSelectorTest, ClosureSignatureSelectorDiscardsInfeasibleSettings) {
       EXPECT_EQ(e.selection.approach, ApproachAxis::kObjectY) << e.selection.config;
     }
   }
-  // A 3 cm box lies below the finger bases (9.7 cm): a side setting can only reach it
+  // A 3 cm box lies below the finger bases (8.2 cm): a side setting can only reach it
   // with a finger that bends downwards (bend direction (sin θ, 0, -cos θ), cos θ > 0).
   for (const auto& e : sel.EvaluateAll({0.05, 0.15, 0.03})) {
     if (e.feasible && e.selection.approach == ApproachAxis::kObjectY) {
@@ -138,6 +138,34 @@ TEST(ConfigSelectorTest, ClosureSignatureSelectorDiscardsInfeasibleSettings) {
   // bases from the top: nothing is feasible. Just under it, C3 takes it.
   EXPECT_THROW(sel.Select({0.083, 0.083, 0.2}), HandError);
   EXPECT_EQ(sel.Select({0.081, 0.081, 0.2}).config, "C3");
+}
+
+// Tests the top-closing reach: a box must pass under the open fingers, which run at
+// their roots' height (FingerRoot), not at the dovetail axes' (finger_base_z_m, 8.2 cm):
+// C1's roots are the 1.5 cm dovetail offset above the axes (9.7 cm), (π/6, -π/6)'s
+// 1.5 cos 30° = 1.3 cm (9.5 cm); minus half a finger (0.75 cm), 8.95 and 8.75 cm. (The
+// rule used the axes' height until the dovetail offset: 7.45 cm, which refused an
+// 8.5 cm box that C1's fingers clear.)
+TEST(ConfigSelectorTest, TopClosingReachIsTheOpenFingersHeight) {
+  const ClosureSignatureSelector sel(HandModel{}, SettingGrid{});
+  const std::string too_tall = "too tall to be closed on from the top (fingers' reach)";
+  auto why = [&](double h, const std::string& config, double theta_left) {
+    for (const auto& e : sel.EvaluateAll({0.05, 0.05, h})) {
+      if (e.selection.config == config &&
+          std::abs(e.selection.setting.theta_left_rad - theta_left) < 1e-9 &&
+          std::abs(e.selection.setting.theta_right_rad + theta_left) < 1e-9) {
+        EXPECT_EQ(e.selection.approach, ApproachAxis::kObjectX) << config << " " << h;
+        return e.why_not;
+      }
+    }
+    ADD_FAILURE() << config << " " << theta_left << " not among the candidates";
+    return std::string();
+  };
+  EXPECT_NE(why(0.085, "C1", 0.0), too_tall);
+  EXPECT_NE(why(0.089, "C1", 0.0), too_tall);
+  EXPECT_EQ(why(0.091, "C1", 0.0), too_tall);
+  EXPECT_NE(why(0.085, "custom", M_PI / 6), too_tall);
+  EXPECT_EQ(why(0.089, "custom", M_PI / 6), too_tall);
 }
 
 // Tests that a custom setting whose CS runs across the approach (along {H} x) is

@@ -43,11 +43,13 @@ TEST(GraspAnalysisTest, FingerStopsOnTheSurface) {
 // Tests Table 3.2 with the default contact model (wrapped fingers, scoop and palm, hard
 // finger, G in mm): the best-ranked setting of each object is the thesis's choice.
 // Sphere: C1 first and the GII falls as the fingers turn, as in the thesis. Cylinder:
-// C2 first by 11 %, because its two fingertips touch the cylinder 10.6 cm apart in
-// height (the left finger bends up, the right one down). Without the dovetail offset it
-// led by 25 % with two phalanxes per finger; the offset carries the C2 fingers 10.6 mm
-// further out and only the distal phalanxes now reach it. Cuboid: C3 first, but the four
-// settings are within 1.1 % (its GII is set by the 8 scoop and palm contacts;
+// C2 first by 16 %, because its two fingertips touch the cylinder 10.6 cm apart in
+// height (the left finger bends up, the right one down), about the cylinder's centre
+// (z 0.135 and 0.029 around 0.080). With the dovetail axes at 97 mm it led by 11 % (the
+// same spread, 15 mm higher); without the dovetail offset by 25 % with two phalanxes
+// per finger (the offset carries the C2 fingers 10.6 mm further out and only the distal
+// phalanxes now reach it). Cuboid: C3 first, but the four settings are within 1.8 % and
+// C3 leads (7π/12, -5π/12) by 0.01 % (its GII is set by the 8 scoop and palm contacts;
 // docs/hand.md): a tie, not a reproduction of the thesis's 12 % lead, which the bounds
 // below keep visible.
 TEST(GraspAnalysisTest, Table32BestSettingIsTheThesisChoiceForEachObject) {
@@ -62,19 +64,22 @@ TEST(GraspAnalysisTest, Table32BestSettingIsTheThesisChoiceForEachObject) {
     EXPECT_LT(rows[i].gii, rows[i - 1].gii) << rows[i].setting_text;
   }
   EXPECT_EQ(rows[0].setting_text, "0, 0");
-  // 0.0282, 7 % under the thesis's 0.0304: the millimetre reading of SynGrasp's G.
-  EXPECT_NEAR(rows[0].gii, 0.0304, 0.10 * 0.0304);
+  // 0.0263, 13 % under the thesis's 0.0304 (the value without the offset: the C1 fingers
+  // are where they were then; 0.0282 with the axes at 97 mm): the millimetre reading of
+  // SynGrasp's G.
+  EXPECT_NEAR(rows[0].gii, 0.0304, 0.15 * 0.0304);
 
   EXPECT_EQ(rows[7].setting_text, "3π/4, -π/4");
-  for (int i = 4; i < 7; ++i) EXPECT_GT(rows[7].gii, 1.10 * rows[i].gii) << rows[i].setting_text;
+  for (int i = 4; i < 7; ++i) EXPECT_GT(rows[7].gii, 1.15 * rows[i].gii) << rows[i].setting_text;
   EXPECT_EQ(rows[7].left_contacts, 1);
   EXPECT_EQ(rows[7].right_contacts, 1);
 
   EXPECT_EQ(rows[8].setting_text, "π/2, -π/2");
   for (int i = 9; i < 12; ++i) {
     EXPECT_GT(rows[8].gii, rows[i].gii) << rows[i].setting_text;
-    EXPECT_LT(rows[8].gii, 1.011 * rows[i].gii) << rows[i].setting_text;
+    EXPECT_LT(rows[8].gii, 1.02 * rows[i].gii) << rows[i].setting_text;
   }
+  EXPECT_LT(rows[8].gii, 1.001 * rows[9].gii);  // (7π/12, -5π/12): within 0.1 %
 }
 
 // Tests what the ranking rests on. The unit does matter: in metres the cuboid's
@@ -82,7 +87,8 @@ TEST(GraspAnalysisTest, Table32BestSettingIsTheThesisChoiceForEachObject) {
 // when C2's fingers wrapped the cylinder with two phalanxes each and one contact per
 // finger cut C2's lead to < 1 %): every finger of Table 3.2 now touches with one
 // phalanx, one contact per finger keeps all three winners, C2's cylinder lead stays
-// above 5 % (9.9 %), and in metres C2 still wins the cylinder (docs/hand.md).
+// above 10 % (14.8 %; 9.9 % with the dovetail axes at 97 mm), and in metres C2 still
+// wins the cylinder (docs/hand.md).
 TEST(GraspAnalysisTest, Table32InMetresDiffersWithoutWrappingDoesNot) {
   const auto w = ReproduceTable32(HandModel{});
   for (const auto& r : w) {
@@ -98,7 +104,7 @@ TEST(GraspAnalysisTest, Table32InMetresDiffersWithoutWrappingDoesNot) {
   one.wrap_fingers = false;
   const auto o = ReproduceTable32(HandModel{}, one);
   for (int i = 1; i < 4; ++i) EXPECT_GT(o[0].gii, o[i].gii) << o[i].setting_text;
-  for (int i = 4; i < 7; ++i) EXPECT_GT(o[7].gii, 1.05 * o[i].gii) << o[i].setting_text;
+  for (int i = 4; i < 7; ++i) EXPECT_GT(o[7].gii, 1.10 * o[i].gii) << o[i].setting_text;
   for (int i = 9; i < 12; ++i) EXPECT_GT(o[8].gii, o[i].gii) << o[i].setting_text;
 }
 

@@ -98,7 +98,7 @@ TEST(HandModelTest, TrackClosureStartsOpenAndEndsClosed) {
   EXPECT_NEAR((tracks.points_m[0].front() - model.Finger(Side::kLeft, 0, 0).tip_m).norm(), 0,
               1e-12);
   // Closed where each finger stops (ClosureStops), not at full bend: C3's fingers stop on
-  // each other. (C1's no longer stop on the scoop: FingersStopOnTheScoopAndOnEachOther.)
+  // each other (C1's on the scoop: FingersStopOnTheScoopAndOnEachOther).
   const auto c3 = *FindConfiguration("C3");
   const HandModel::Stops stops = model.ClosureStops(c3.setting);
   ASSERT_LT(stops.left, 1.0);
@@ -108,15 +108,15 @@ TEST(HandModelTest, TrackClosureStartsOpenAndEndsClosed) {
       1e-12);
 }
 
-// Tests the collisions of the closing motion. With the default geometry the C1 fingers
-// (roots 15 mm above the dovetail axes, 112 mm above the scoop) curl fully without
-// reaching the scoop: closed, their backbone stays 27.5 mm from the plate (a 20 mm gap
-// to the 7.5 mm tube). The scoop stop is shown on the geometry without the dovetail
-// offset (the fingers 97 mm up, as before it): there they come down onto the plate and
-// stop at 63 % of their bend. In C3 they bend towards each other and stop where they
-// meet (21 % of their bend, 13 % without the offset: their roots are 97 mm apart,
-// not 67); in C2 (bends at ±45° in parallel planes, opposite ways) they pass each other
-// and close fully.
+// Tests the collisions of the closing motion. In C1 the fingers come down onto the scoop
+// plate and stop there, at 63 % of their bend: their roots are the 15 mm dovetail offset
+// above the dovetail axes (82 mm), at 97 mm, where they were before the offset, and they
+// close exactly as on the geometry without the offset with the axes at 97 mm. (With the
+// axes at 97 mm and the offset, the roots at 112 mm, they curled fully 27.5 mm above the
+// plate; the simulated C1 fingers then missed the 33 mm banana.) In C3 they bend towards
+// each other and stop where they meet (21 % of their bend, 13 % without the offset:
+// their roots are 97 mm apart, not 67); in C2 (bends at ±45° in parallel planes,
+// opposite ways) they pass each other and close fully.
 TEST(HandModelTest, FingersStopOnTheScoopAndOnEachOther) {
   auto min_plate_distance = [](const HandModel& m, const FingerPose& pose) {
     const HandGeometry& g = m.geometry();
@@ -129,20 +129,22 @@ TEST(HandModelTest, FingersStopOnTheScoopAndOnEachOther) {
   };
   const HandModel model;
   const HandGeometry& g = model.geometry();
+  EXPECT_NEAR(model.FingerRoot(Side::kLeft, 0.0).z(), 0.097, 1e-12);
   const HandModel::Stops c1 = model.ClosureStops({0.0, 0.0});
-  EXPECT_EQ(c1.left, 1.0);
-  EXPECT_EQ(c1.right, 1.0);
-  EXPECT_NEAR(min_plate_distance(model, model.Finger(Side::kLeft, 0.0, 1.0)), 0.0275, 0.001);
+  EXPECT_NEAR(c1.left, 0.63, 0.01);
+  EXPECT_NEAR(c1.left, c1.right, 1e-12);
+  // The backbone is half a module from the plate (its top face or its front edge).
+  EXPECT_NEAR(min_plate_distance(model, model.Finger(Side::kLeft, 0.0, c1.left)),
+              0.5 * g.rigid_height_m, 0.001);
 
+  // Without the offset and with the axes where C1's roots now are: the same C1 finger.
   HandGeometry no_offset = g;
   no_offset.dovetail_offset_m = 0.0;
+  no_offset.finger_base_z_m = g.finger_base_z_m + g.dovetail_offset_m;
   const HandModel low(no_offset);
-  const HandModel::Stops c1_low = low.ClosureStops({0.0, 0.0});
-  EXPECT_NEAR(c1_low.left, 0.63, 0.01);
-  EXPECT_NEAR(c1_low.left, c1_low.right, 1e-12);
-  // The backbone is half a module from the plate (its top face or its front edge).
-  EXPECT_NEAR(min_plate_distance(low, low.Finger(Side::kLeft, 0.0, c1_low.left)),
-              0.5 * g.rigid_height_m, 0.001);
+  const HandModel::Stops c1_no_offset = low.ClosureStops({0.0, 0.0});
+  EXPECT_NEAR(c1_no_offset.left, c1.left, 1e-12);
+  EXPECT_NEAR(c1_no_offset.right, c1.right, 1e-12);
 
   const HandModel::Stops c3 = model.ClosureStops({M_PI / 2, -M_PI / 2});
   EXPECT_NEAR(c3.left, 0.21, 0.01);

@@ -77,7 +77,7 @@ TEST(ThesisSelectorPluginTest, PublishesTheThesisConfigurationsAndSkipsBadObject
 TEST(ThesisSelectorPluginTest, DerivedThresholdsComeFromTheHandModel) {
   auto c = Make();
   c->mutable_parameters().Set("thresholds", std::string("derived"));
-  // h = 0.09 m is below the thesis's 9.7 cm (C1) but above the model's derived 8.1 cm
+  // h = 0.09 m is below the thesis's 9.7 cm (C1) but above the model's derived 6.8 cm
   // (docs/hand.md), so the derived thresholds send it to a side configuration.
   const auto got =
       testing::RunSelector(std::move(c), "ssg.selector.thesis", {{Box(7, 0.05, 0.2, 0.09)}}, 1);
