@@ -46,9 +46,10 @@ struct HandGeometry {
   // (y = 0) at 8.2 cm, so that C1's open fingers (dovetail_offset_m above the axes) lie
   // at 9.7 cm, the height of Table 3.3's o_h2 and h_thold, and reach the scoop when they
   // close (with the axes at 9.7 cm the simulated C1 fingers missed a 33 mm banana); C2's
-  // o_h z is the axis height, 8.2 cm, not Table 3.3's 9.7; the spacing inside the window [62, 72] mm where the wrapping contact
-  // model ranks the thesis's settings first for the three objects of Table 3.2 (one
-  // global value, `ssg gii --spacing-sweep`). The mid-plane x (an offset of the
+  // o_h z is the axis height, 8.2 cm, not Table 3.3's 9.7; the spacing at the upper edge
+  // of the window [45, 67] mm where the wrapping contact model ranks the thesis's
+  // settings first for the three objects of Table 3.2 (one global value, `ssg gii
+  // --spacing-sweep`). The mid-plane x (an offset of the
   // thesis's {H}), the bend at closure and the scoop lift are the Table 3.3
   // identification of the first version (`ssg cs --identify`), kept.
   double mid_plane_x_m = 0.0320;      ///< [m] x of the plane midway between the finger bases
