@@ -292,17 +292,24 @@ void Executor::DrainInput(InputSlot& slot) {
     samples[0] = nullptr;
     dds_return_t n = dds_take(slot.reader, samples, infos, kTakeBatch, kTakeBatch);
     if (n <= 0) break;
-    int64_t now = clock_.NowNs();
-    bool ok = true;
-    for (dds_return_t i = 0; i < n && ok; ++i) {
-      if (!infos[i].valid_data) continue;
-      SampleInfo info{infos[i].source_timestamp, now};
-      ok = Guarded(e, "callback of input", [&] { slot.port->Dispatch(samples[i], info); });
-      if (!ok) e.failure = fmt::format("input '{}': {}", slot.port->name(), e.failure);
-    }
-    dds_return_loan(slot.reader, samples, n);
+    const bool ok = DispatchTaken(slot, samples, infos, n);
     if (!ok || n < kTakeBatch || stop_.load()) break;
   }
+}
+
+bool Executor::DispatchTaken(InputSlot& slot, void** samples, const dds_sample_info_t* infos,
+                             dds_return_t n) {
+  Entry& e = *slot.entry;
+  const int64_t now = clock_.NowNs();
+  bool ok = true;
+  for (dds_return_t i = 0; i < n && ok; ++i) {
+    if (!infos[i].valid_data) continue;
+    SampleInfo info{infos[i].source_timestamp, now};
+    ok = Guarded(e, "callback of input", [&] { slot.port->Dispatch(samples[i], info); });
+    if (!ok) e.failure = fmt::format("input '{}': {}", slot.port->name(), e.failure);
+  }
+  dds_return_loan(slot.reader, samples, n);
+  return ok;
 }
 
 void Executor::OnMatchChanged(MatchSlot& slot) {
@@ -335,15 +342,7 @@ void Executor::DrainInputSentBefore(InputSlot& slot, int64_t before_ns) {
     samples[0] = nullptr;
     n = dds_take(slot.reader, samples, infos, static_cast<size_t>(due), static_cast<uint32_t>(due));
     if (n <= 0) break;
-    const int64_t now = clock_.NowNs();
-    bool ok = true;
-    for (dds_return_t i = 0; i < n && ok; ++i) {
-      if (!infos[i].valid_data) continue;
-      SampleInfo info{infos[i].source_timestamp, now};
-      ok = Guarded(e, "callback of input", [&] { slot.port->Dispatch(samples[i], info); });
-      if (!ok) e.failure = fmt::format("input '{}': {}", slot.port->name(), e.failure);
-    }
-    dds_return_loan(slot.reader, samples, n);
+    const bool ok = DispatchTaken(slot, samples, infos, n);
     if (!ok || due < kTakeBatch || stop_.load()) break;
   }
 }

@@ -87,6 +87,10 @@ class Executor final : public ComponentHost {
   bool Guarded(Entry& e, const char* what, Fn&& fn);
   void Fail(Entry& e, const std::string& what, const std::string& message);
   void DrainInput(InputSlot& slot);
+  /// Dispatches `n` samples taken from `slot`'s reader and returns their loan; false if
+  /// a callback threw.
+  bool DispatchTaken(InputSlot& slot, void** samples, const dds_sample_info_t* infos,
+                     dds_return_t n);
   /// Step dispatch: the samples of `slot` sent before `before_ns` (source time stamp).
   void DrainInputSentBefore(InputSlot& slot, int64_t before_ns);
   void OnMatchChanged(MatchSlot& slot);

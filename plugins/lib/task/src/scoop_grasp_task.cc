@@ -217,13 +217,14 @@ void ScoopGraspTask::OnJointState(double /*now_s*/, const arm::JointVector& q) {
   if (q.allFinite()) q_ = q;
 }
 
+bool ScoopGraspTask::OnTable(const DetectedBox& b) const {
+  const double bottom = b.X_base_box.translation().z() - 0.5 * b.size_m.z();
+  return std::abs(bottom - params_.table_top_z_m) < params_.on_table_tolerance_m;
+}
+
 size_t ScoopGraspTask::CountOnTable(const std::vector<DetectedBox>& boxes) const {
-  size_t n = 0;
-  for (const auto& b : boxes) {
-    const double bottom = b.X_base_box.translation().z() - 0.5 * b.size_m.z();
-    if (std::abs(bottom - params_.table_top_z_m) < params_.on_table_tolerance_m) ++n;
-  }
-  return n;
+  return static_cast<size_t>(std::count_if(boxes.begin(), boxes.end(),
+                                           [this](const DetectedBox& b) { return OnTable(b); }));
 }
 
 void ScoopGraspTask::OnDetection(double now_s, double stamp_s,
@@ -259,10 +260,8 @@ void ScoopGraspTask::OnDetection(double now_s, double stamp_s,
   // Verifying: the object must not be where it was, on the table...
   const Eigen::Vector2d place = target_->X_base_box.translation().head<2>();
   for (const auto& b : boxes) {
-    const Eigen::Vector3d c = b.X_base_box.translation();
-    const double bottom = c.z() - 0.5 * b.size_m.z();
-    if ((c.head<2>() - place).norm() < params_.left_behind_radius_m &&
-        std::abs(bottom - params_.table_top_z_m) < params_.on_table_tolerance_m) {
+    if ((b.X_base_box.translation().head<2>() - place).norm() < params_.left_behind_radius_m &&
+        OnTable(b)) {
       Fail(now_s, Failure::kObjectLost, "the object is still on the table");
       return;
     }

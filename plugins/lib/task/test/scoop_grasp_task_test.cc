@@ -75,6 +75,23 @@ struct Harness {
     Advance(0.1);
     ASSERT_EQ(task.stage(), Stage::kPlanning);
   }
+  // From the plan request to the verification: the plan, the approach, the fingers
+  // closed on something (2 N*m), the grasp motion, the lift, the plan and the carry to
+  // q_final (with the default 0-rad pitch of Base(): no pitch move).
+  void ToVerifying() {
+    ToPlanning();
+    task.OnPlan(t, true, 1.0, "", "");
+    task.OnController(t, ControllerEvent::kTrajectoryDone, "");
+    task.OnGripper(t, GripperPhase::kReadyToBeExtended, 2.0);
+    task.OnController(t, ControllerEvent::kGraspDone, "");
+    Collect();
+    ASSERT_EQ(task.stage(), Stage::kLifting);
+    task.OnController(t, ControllerEvent::kTrajectoryDone, "");
+    task.OnPlan(t, true, 1.0, "", "");
+    task.OnController(t, ControllerEvent::kTrajectoryDone, "");
+    Collect();
+    ASSERT_EQ(task.stage(), Stage::kVerifying);
+  }
   double t = 0.0;
   ScoopGraspTask task;
   std::vector<Action> actions;
@@ -285,18 +302,7 @@ TEST(ScoopGraspTask, ObjectLeftOnTheTableIsLost) {
   Params p = Base();
   p.max_attempts = 1;
   Harness h(p);
-  h.ToPlanning();
-  h.task.OnPlan(h.t, true, 1.0, "", "");
-  h.task.OnController(h.t, ControllerEvent::kTrajectoryDone, "");
-  h.task.OnGripper(h.t, GripperPhase::kReadyToBeExtended, 2.0);
-  h.task.OnController(h.t, ControllerEvent::kGraspDone, "");
-  h.Collect();
-  ASSERT_EQ(h.task.stage(), Stage::kLifting);
-  h.task.OnController(h.t, ControllerEvent::kTrajectoryDone, "");
-  h.task.OnPlan(h.t, true, 1.0, "", "");
-  h.task.OnController(h.t, ControllerEvent::kTrajectoryDone, "");
-  h.Collect();
-  ASSERT_EQ(h.task.stage(), Stage::kVerifying);
+  ASSERT_NO_FATAL_FAILURE(h.ToVerifying());
   h.Advance(0.5);
   h.task.OnDetection(h.t, h.t, {Box(0, 0.61, 0.09)});
   h.Collect();
@@ -310,17 +316,7 @@ TEST(ScoopGraspTask, ObjectPushedAwayIsLostEvenWithLoadedFingers) {
   Params p = Base();
   p.max_attempts = 1;
   Harness h(p);
-  h.ToPlanning();
-  h.task.OnPlan(h.t, true, 1.0, "", "");
-  h.task.OnController(h.t, ControllerEvent::kTrajectoryDone, "");
-  h.task.OnGripper(h.t, GripperPhase::kReadyToBeExtended, 2.0);
-  h.task.OnController(h.t, ControllerEvent::kGraspDone, "");
-  h.Collect();
-  h.task.OnController(h.t, ControllerEvent::kTrajectoryDone, "");
-  h.task.OnPlan(h.t, true, 1.0, "", "");
-  h.task.OnController(h.t, ControllerEvent::kTrajectoryDone, "");
-  h.Collect();
-  ASSERT_EQ(h.task.stage(), Stage::kVerifying);
+  ASSERT_NO_FATAL_FAILURE(h.ToVerifying());
   h.Advance(0.5);
   // 17 cm from its place (0.6, 0.1), lying: 0.06 m high.
   h.task.OnDetection(h.t, h.t, {Box(0, 0.6, 0.27)});

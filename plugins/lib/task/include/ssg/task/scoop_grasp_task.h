@@ -214,7 +214,8 @@ class ScoopGraspTask {
  private:
   void Enter(double now_s, Stage stage, const std::string& detail);
   void Fail(double now_s, Failure failure, const std::string& detail);
-  /// Boxes whose bottom is within on_table_tolerance_m of the table top.
+  /// Whether the box's bottom is within on_table_tolerance_m of the table top.
+  bool OnTable(const DetectedBox& b) const;
   size_t CountOnTable(const std::vector<DetectedBox>& boxes) const;
   /// Ends the run as failed (no more attempts), keeping the failure already recorded.
   void GiveUp(double now_s, const std::string& detail);
