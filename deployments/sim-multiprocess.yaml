@@ -57,7 +57,7 @@ processes:
         plugin: ssg.selector.thesis
       - name: planner
         plugin: ssg.planner.ompl
-        parameters: {velocity_scale: 0.2}
+        parameters: {velocity_scale: 0.5}   # as sim.yaml
         remap: {configuration: plan_request, trajectory: planned_trajectory, status: planner_status}
   - name: control
     clock: sim

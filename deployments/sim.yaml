@@ -31,9 +31,10 @@ processes:
         plugin: ssg.selector.thesis
       - name: planner
         plugin: ssg.planner.ompl
-        # 20 % of the joint speed limits: faster carries of a held object ended blocked
-        # (0.56 rad tracking error) in the simulation.
-        parameters: {velocity_scale: 0.2}
+        # Half the joint speed limits to the pre-grasp (the hand at most ~0.65 m/s); the
+        # carry of the grasped object at most 10 cm/s at the hand, as in the thesis's
+        # trials (chapter 4), `carry_hand_speed_mps` (default 0.10).
+        parameters: {velocity_scale: 0.5}
         remap: {configuration: plan_request, trajectory: planned_trajectory, status: planner_status}
       - name: controller
         plugin: ssg.controller.hybrid_force_velocity

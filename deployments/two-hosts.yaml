@@ -54,7 +54,7 @@ processes:
           start_timeout_s: 60         # the other machine may start later
       - name: planner
         plugin: ssg.planner.ompl
-        parameters: {velocity_scale: 0.2}
+        parameters: {velocity_scale: 0.5}   # as sim.yaml
         remap: {configuration: plan_request, trajectory: planned_trajectory, status: planner_status}
       - name: controller
         plugin: ssg.controller.hybrid_force_velocity

@@ -58,6 +58,11 @@ OmplPlanner::OmplPlanner() {
   DeclareDouble(
       "velocity_scale", 0.5, 0.01, 1.0, "",
       "share of the joint velocity limits (98-180 deg/s, appendix A.2) the trajectory uses");
+  DeclareDouble("carry_velocity_scale", 0.5, 0.01, 1.0, "",
+                "the same share for the carry of the grasped object to q_final");
+  DeclareDouble("carry_hand_speed_mps", 0.10, 0.0, 2.0, "m/s",
+                "largest speed of the hand on the carry (thesis ch. 4: about 10 cm/s); 0 = "
+                "joint limits only");
   DeclareDouble("acceleration_radps2", 2.0, 0.01, 20.0, "rad/s^2", "joint acceleration limit");
   DeclareDouble("sample_period_s", 0.02, 1e-3, 1.0, "s", "time between trajectory points");
   DeclareDouble("table_height_m", -0.02, -1.0, 1.0, "m", "table top in the base frame");
@@ -85,6 +90,8 @@ void OmplPlanner::OnConfigure() {
   planner_options_.simplify = p.GetString("simplify");
   planner_options_.try_direct = p.GetBool("try_direct");
   velocity_limits_ = model_->velocity_limits() * p.GetDouble("velocity_scale");
+  carry_velocity_limits_ = model_->velocity_limits() * p.GetDouble("carry_velocity_scale");
+  carry_hand_speed_mps_ = p.GetDouble("carry_hand_speed_mps");
   acceleration_limits_ = arm::JointVector::Constant(p.GetDouble("acceleration_radps2"));
   sample_period_s_ = p.GetDouble("sample_period_s");
   scene_.table_height_m = p.GetDouble("table_height_m");
@@ -151,7 +158,7 @@ void OmplPlanner::OnConfiguration(const ssg_msgs_GraspConfiguration& msg) {
                             {}, world_.get(), planner_.get());
     last_target_ = target;
     last_config_ = config;
-    Report(plan, "home -> pre-grasp (" + config + ")");
+    Report(plan, "home -> pre-grasp (" + config + ")", velocity_limits_);
   } catch (const arm::ArmError& e) {
     Fail("bad_request", e.what());
   }
@@ -169,22 +176,32 @@ void OmplPlanner::OnTaskStatus(const ssg_msgs_TaskStatus& msg) {
     const arm::GraspPlan plan =
         arm::PlanCarryToFinal(last_config_, objects_, last_target_, current_, scene_,
                               planner_options_, world_.get(), planner_.get());
-    Report(plan, std::string("current -> final") +
-                     (have_current_ ? "" : " (no joint state received: from q_home)"));
+    Report(plan,
+           std::string("current -> final") +
+               (have_current_ ? "" : " (no joint state received: from q_home)"),
+           carry_velocity_limits_, carry_hand_speed_mps_);
   } catch (const arm::ArmError& e) {
     Fail("bad_request", e.what());
   }
 }
 
-void OmplPlanner::Report(const arm::GraspPlan& plan, const std::string& what) {
+void OmplPlanner::Report(const arm::GraspPlan& plan, const std::string& what,
+                         const arm::JointVector& velocity_limits, double hand_speed_mps) {
   if (!plan.success) {
     Fail(plan.failure, what + ": " + plan.detail);
     return;
   }
-  PublishTrajectory(plan.plan.path);
+  const arm::HandSpeedLimit hand_speed{hand_speed_mps > 0 ? model_.get() : nullptr,
+                                      hand_speed_mps};
+  const auto timed = arm::TimeParameterize(plan.plan.path, velocity_limits, acceleration_limits_,
+                                           sample_period_s_, hand_speed);
+  arm_msgs::JointTrajectoryMsg m(timed, joint_names_, frame_id_);
+  trajectory_->Publish(m.msg());
   const std::string detail = fmt::format(
-      "{}: {} waypoints, {:.3f} rad, planned in {:.2f} ms ({} collision checks){}", what,
-      plan.plan.path.size(), plan.plan.path_length_rad, plan.plan.planning_time_s * 1e3,
+      "{}: {} waypoints, {:.3f} rad, {:.2f} s, hand at most {:.2f} m/s, planned in {:.2f} ms ({} "
+      "collision checks){}",
+      what, plan.plan.path.size(), plan.plan.path_length_rad, timed.back().time_s,
+      arm::PeakHandSpeed(*model_, timed), plan.plan.planning_time_s * 1e3,
       plan.plan.collision_checks,
       plan.pre_grasp.success ? fmt::format(", {} side", arm::ToString(plan.pre_grasp.side)) : "");
   Info("{}", detail);
@@ -207,12 +224,6 @@ void OmplPlanner::Fail(const std::string& failure, const std::string& detail) {
   status_->Publish(s);
 }
 
-void OmplPlanner::PublishTrajectory(const std::vector<arm::JointVector>& path) {
-  arm_msgs::JointTrajectoryMsg m(
-      arm::TimeParameterize(path, velocity_limits_, acceleration_limits_, sample_period_s_),
-      joint_names_, frame_id_);
-  trajectory_->Publish(m.msg());
-}
 
 }  // namespace ssg::planner
 

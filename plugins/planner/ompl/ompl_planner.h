@@ -46,9 +46,11 @@ class OmplPlanner final : public Component {
   void OnConfiguration(const ssg_msgs_GraspConfiguration& msg);
   void OnJointState(const ssg_msgs_JointState& msg);
   void OnTaskStatus(const ssg_msgs_TaskStatus& msg);
-  void Report(const arm::GraspPlan& plan, const std::string& what);
+  // Publishes the plan's trajectory, timed within `velocity_limits` (and the hand within
+  // `hand_speed_mps` when > 0), or its failure.
+  void Report(const arm::GraspPlan& plan, const std::string& what,
+              const arm::JointVector& velocity_limits, double hand_speed_mps = 0);
   void Fail(const std::string& failure, const std::string& detail);
-  void PublishTrajectory(const std::vector<arm::JointVector>& path);
 
   Output<ssg_msgs_JointTrajectory>* trajectory_;
   Output<ssg_msgs_TaskStatus>* status_;
@@ -58,7 +60,9 @@ class OmplPlanner final : public Component {
   arm::PlannerOptions planner_options_;
   arm::SceneOptions scene_;
   arm::JointVector acceleration_limits_;
-  arm::JointVector velocity_limits_;
+  arm::JointVector velocity_limits_;        // to the pre-grasp
+  arm::JointVector carry_velocity_limits_;  // holding the object, to q_final
+  double carry_hand_speed_mps_ = 0;
   double sample_period_s_ = 0.02;
   // The recent detections by stamp: a configuration is planned with the detection it
   // was selected from (its header stamp), not whichever came last, since box axes can

@@ -42,12 +42,40 @@ Profile MakeProfile(double v_max, double a_max) {
   return p;
 }
 
+// [m] per unit of path parameter: {H}'s origin's largest |dp/ds| along q0 + s d, s in
+// [0, 1] (central differences of the forward kinematics at 32 points).
+double HandPathGain(const RobotModel& model, const JointVector& q0, const JointVector& d) {
+  constexpr int kPoints = 32;
+  constexpr double kH = 1e-4;
+  double gain = 0;
+  for (int k = 0; k < kPoints; ++k) {
+    const double s = (k + 0.5) / kPoints;
+    const Eigen::Vector3d a = model.CalcHandPose(q0 + d * (s - kH)).translation();
+    const Eigen::Vector3d b = model.CalcHandPose(q0 + d * (s + kH)).translation();
+    gain = std::max(gain, (b - a).norm() / (2 * kH));
+  }
+  return gain;
+}
+
 }  // namespace
+
+double PeakHandSpeed(const RobotModel& model, const std::vector<TrajectoryPoint>& trajectory) {
+  constexpr double kH = 1e-4;  // [s]
+  double peak = 0;
+  for (const auto& p : trajectory) {
+    const Eigen::Vector3d a = model.CalcHandPose(p.q - p.qd * kH).translation();
+    const Eigen::Vector3d b = model.CalcHandPose(p.q + p.qd * kH).translation();
+    peak = std::max(peak, (b - a).norm() / (2 * kH));
+  }
+  return peak;
+}
 
 std::vector<TrajectoryPoint> TimeParameterize(const std::vector<JointVector>& path,
                                               const JointVector& v_lim, const JointVector& a_lim,
-                                              double dt) {
+                                              double dt, const HandSpeedLimit& hand_speed) {
   if (!(dt > 0)) throw ArmError("time parameterization: sample period must be > 0 s");
+  if (hand_speed.model != nullptr && !(hand_speed.max_mps > 0 && std::isfinite(hand_speed.max_mps)))
+    throw ArmError("time parameterization: the hand speed limit must be finite and > 0 m/s");
   if (!((v_lim.array() > 0).all() && v_lim.allFinite() && (a_lim.array() > 0).all() &&
         a_lim.allFinite()))
     throw ArmError(
@@ -68,6 +96,10 @@ std::vector<TrajectoryPoint> TimeParameterize(const std::vector<JointVector>& pa
       if (std::abs(d[j]) < 1e-12) continue;
       v = std::min(v, v_lim[j] / std::abs(d[j]));
       a = std::min(a, a_lim[j] / std::abs(d[j]));
+    }
+    if (hand_speed.model != nullptr) {
+      const double gain = HandPathGain(*hand_speed.model, path[i - 1], d);
+      if (gain > 0) v = std::min(v, hand_speed.max_mps / gain);
     }
     const Profile p = MakeProfile(v, a);
     const int n = std::max(1, static_cast<int>(std::ceil(p.t_total / dt)));

@@ -51,6 +51,28 @@ TEST(TimeParameterizationTest, SaturatesTheLimitingJoint) {
   EXPECT_NEAR(vmax, kVel[0], 1e-9);
 }
 
+// Tests the bound on {H}'s speed: a carry-like path from the thesis's home pose is timed
+// so that the hand moves at most 0.10 m/s (within 1 %: the gain is sampled, not exact),
+// where the joint limits alone let it move several times faster, and the limit binds
+// (the peak is within 10 % of it).
+TEST(TimeParameterizationTest, HandSpeedLimitBoundsTheHandsSpeed) {
+  const RobotModel model = RobotModel::LoadDefault();
+  const JointVector home = (JointVector() << 0, 0.3, 0, -1.5, 0, 1.2, 0.7).finished();
+  const std::vector<JointVector> path = {
+      home, (JointVector() << 0.9, 0.6, 0.1, -1.0, 0.2, 1.4, 0.7).finished(),
+      (JointVector() << 0.9, 0.2, 0.1, -1.6, 0.2, 1.1, 0.4).finished()};
+  const auto free = TimeParameterize(path, kVel * 0.5, kAcc, 0.01);
+  const double free_peak = PeakHandSpeed(model, free);
+  ASSERT_GT(free_peak, 0.3) << "the test needs a path the joint limits let run fast";
+  const auto slow = TimeParameterize(path, kVel * 0.5, kAcc, 0.01, {&model, 0.10});
+  const double peak = PeakHandSpeed(model, slow);
+  EXPECT_LE(peak, 0.10 * 1.01);
+  EXPECT_GE(peak, 0.10 * 0.9);
+  EXPECT_EQ(slow.back().q, path.back());
+  EXPECT_GT(slow.back().time_s, free.back().time_s * 2);
+  EXPECT_THROW(TimeParameterize(path, kVel, kAcc, 0.01, {&model, 0.0}), ArmError);
+}
+
 TEST(TimeParameterizationTest, RefusesBadLimits) {
   EXPECT_THROW(TimeParameterize(Path(), -kVel, kAcc, 0.01), ArmError);
   EXPECT_THROW(TimeParameterize(Path(), kVel, kAcc, 0.0), ArmError);

@@ -834,12 +834,13 @@ std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
     << "      <site site=\"scoop_shaft\"/>\n      <site site=\"scoop_guide\"/>\n"
     << "      <site site=\"scoop_anchor\"/>\n    </spatial>\n  </tendon>\n";
 
-  // Actuators: the arm's joint torques; the servos' torques on their shafts.
+  // Actuators: the arm's joint torques; the servos' torques on their shafts. The arm's
+  // are not limited here: the servo's D term is the joints' damping, which the actuator
+  // compensates on top of the effort-limited net torque (World's Control()).
   x << "  <actuator>\n";
   for (int i = 0; i < arm::kNumJoints; ++i) {
     x << "    <motor name=\"" << ArmActuator(i) << "\" joint=\"" << joints[i].name
-      << "\" gear=\"1\" ctrlrange=\"" << F(-joints[i].effort_nm) << " " << F(joints[i].effort_nm)
-      << "\"/>\n";
+      << "\" gear=\"1\" ctrllimited=\"false\"/>\n";
   }
   x << "    <motor name=\"" << names::kFingerMotor << "\" joint=\"" << names::kFingerShaft
     << "\" gear=\"1\"/>\n";

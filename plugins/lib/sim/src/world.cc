@@ -164,12 +164,17 @@ struct World::Impl {
       const double q_d =
           std::clamp(q_cmd[i] + qd_cmd[i] * std::max(0.0, ahead), lower[i], upper[i]);
       const double q = d->qpos[arm_qpos[i]], qd = d->qvel[arm_dof[i]];
-      // The servo's D term -kd qd is the joint's damping (implicit in the integrator).
-      const double ctrl = std::clamp(spec.arm_servo.kp_nm_per_rad[i] * (q_d - q) +
-                                         kd[i] * qd_cmd[i] + d->qfrc_bias[arm_dof[i]],
-                                     -effort[i], effort[i]);
-      d->ctrl[arm_act[i]] = ctrl;
-      tau[i] = ctrl - kd[i] * qd;
+      // The servo's D term -kd qd is the joint's damping (implicit in the integrator),
+      // so the actuator adds kd qd back: the effort limit bounds the servo's net torque
+      // kp e + kd (qd_d - qd) + bias, not the actuator's share. (Clamping the share
+      // held joint 2 under 0.69 rad/s, WorldTest.JointServoFollowsAFastMotion, and the
+      // planner's trajectories at 0.4-0.5 x the velocity limits ended 0.13-0.63 rad
+      // behind.)
+      const double net = std::clamp(spec.arm_servo.kp_nm_per_rad[i] * (q_d - q) +
+                                        kd[i] * (qd_cmd[i] - qd) + d->qfrc_bias[arm_dof[i]],
+                                    -effort[i], effort[i]);
+      d->ctrl[arm_act[i]] = net + kd[i] * qd;
+      tau[i] = net;
     }
     for (int k = 0; k < 2; ++k)
       d->ctrl[servo_act[k]] = servos[k].Update(d->qpos[shaft_qpos[k]], d->qvel[shaft_dof[k]]);

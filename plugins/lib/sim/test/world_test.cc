@@ -225,6 +225,44 @@ TEST(WorldTest, JointTargetsAreClampedToTheLimits) {
   EXPECT_NEAR(w.q()[6], robot.upper_limits()[6], 1e-3);
 }
 
+// Tests that the joint servo follows a fast motion: joint 2 through 0.8 rad at 0.8 x its
+// 1.71 rad/s limit (2 rad/s^2 ramps, as the planner's trajectories). The servo's D term
+// is the joints' damping; with the effort limit on the actuator's share (kd qd_d) the
+// arm could not pass effort / kd, 0.44 rad/s at this joint, and fell 0.13-0.63 rad
+// behind the planner's trajectories at 0.4-0.5 x the limits.
+TEST(WorldTest, JointServoFollowsAFastMotion) {
+  WorldSpec spec;
+  spec.q_initial_rad = kHome;
+  World w(spec);
+  const arm::RobotModel robot = arm::RobotModel::LoadDefault();
+  const double v = 0.8 * robot.velocity_limits()[1], a = 2.0, dist = 0.8;
+  const double t_ramp = v / a, t_cruise = (dist - v * t_ramp) / v, t_end = 2 * t_ramp + t_cruise;
+  double max_lag = 0, max_speed = 0;
+  arm::JointVector target = kHome, speed = arm::JointVector::Zero();
+  for (int k = 0; k <= static_cast<int>(t_end * 1000) + 300; ++k) {
+    const double t = std::min(k * 1e-3, t_end);
+    double s, sd;  // trapezoid: position and speed along the motion
+    if (t < t_ramp) {
+      s = 0.5 * a * t * t, sd = a * t;
+    } else if (t < t_ramp + t_cruise) {
+      s = 0.5 * a * t_ramp * t_ramp + v * (t - t_ramp), sd = v;
+    } else {
+      const double r = t_end - t;
+      s = dist - 0.5 * a * r * r, sd = a * r;
+    }
+    target[1] = kHome[1] + s;
+    speed[1] = sd;
+    w.CommandJoints(target, speed);
+    w.Step(1);
+    max_lag = std::max(max_lag, std::abs(target[1] - w.q()[1]));
+    max_speed = std::max(max_speed, std::abs(w.qd()[1]));
+    ASSERT_LE(w.tau().cwiseAbs().maxCoeff(), 176.0 + 1e-6) << "beyond the effort limit";
+  }
+  EXPECT_NEAR(max_speed, v, 0.05 * v);
+  EXPECT_LT(max_lag, 0.02) << "rad behind the commanded motion";
+  EXPECT_NEAR(w.q()[1], kHome[1] + dist, 1e-3);
+}
+
 TEST(WorldTest, FingerSettingChangesOnlyWithTheHandOpen) {
   WorldSpec spec;
   spec.q_initial_rad = kHome;
