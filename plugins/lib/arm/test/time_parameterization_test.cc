@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "ssg/arm/arm_error.h"
 
 namespace ssg::arm {
@@ -66,6 +68,8 @@ TEST(TimeParameterizationTest, HandSpeedLimitBoundsTheHandsSpeed) {
   ASSERT_GT(free_peak, 0.3) << "the test needs a path the joint limits let run fast";
   const auto slow = TimeParameterize(path, kVel * 0.5, kAcc, 0.01, {&model, 0.10});
   const double peak = PeakHandSpeed(model, slow);
+  std::printf("hand peak %.3f m/s with the joint limits alone, %.4f m/s with the bound\n",
+              free_peak, peak);
   EXPECT_LE(peak, 0.10 * 1.01);
   EXPECT_GE(peak, 0.10 * 0.9);
   EXPECT_EQ(slow.back().q, path.back());
