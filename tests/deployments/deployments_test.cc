@@ -12,6 +12,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -49,7 +50,7 @@ std::string Slurp(const std::string& path) {
 // A copy of deployments/<name>.yaml with a trial recorder process appended (the
 // process list is the last key of every simulation deployment).
 std::string WithRecorder(const std::string& name, const std::string& out_file,
-                         bool step_dispatch = false) {
+                         bool step_dispatch = false, const std::string& extra_parameters = "") {
   std::string text = Slurp(std::string(SSG_SOURCE_DIR) + "/deployments/" + name + ".yaml");
   if (step_dispatch) {
     // `dispatch: step` on every sim-clock process that does not say it already.
@@ -75,7 +76,7 @@ std::string WithRecorder(const std::string& name, const std::string& out_file,
                          "      - name: recorder\n"
                          "        plugin: ssg.util.trial_recorder\n"
                          "        parameters: {object: cbox, out_file: "
-                      << out_file << "}\n";
+                      << out_file << extra_parameters << "}\n";
   return path;
 }
 
@@ -330,19 +331,61 @@ bool WaitForLog(const std::string& log, const std::string& text, double timeout_
   return false;
 }
 
-// Tests the fault of issue 8: the perception process is killed (SIGKILL) during the
-// scoop. The simulator's barrier waits for the dead process until its lease expires
-// (2 s in sim-multiprocess.yaml), then goes on without it; the supervisor restarts it
-// (restart: on-failure) and it joins the lock-step; the task reports perception_lost
-// and perception_restored on task_status, and the trial still succeeds, verifying with
-// the restarted segmenter.
-TEST(SimDeploymentsTest, KilledPerceptionIsReportedRestartedAndTheTrialSucceeds) {
-  const std::string out = Dir() + "/fault.jsonl";
+// A status line of the recorder: "<attempt>|<stamp [s]>|<stage>: <text>".
+struct Status {
+  int attempt = 0;
+  double stamp_s = 0;
+  std::string stage, text;
+};
+std::vector<Status> ParseStatuses(const json& record) {
+  std::vector<Status> out;
+  for (const auto& j : record.at("statuses")) {
+    const std::string t = j.get<std::string>();
+    const auto bar1 = t.find('|'), bar2 = t.find('|', bar1 + 1), colon = t.find(": ", bar2);
+    Status s;
+    s.attempt = std::atoi(t.substr(0, bar1).c_str());
+    s.stamp_s = std::atof(t.substr(bar1 + 1, bar2 - bar1 - 1).c_str());
+    s.stage = t.substr(bar2 + 1, colon - bar2 - 1);
+    s.text = colon == std::string::npos ? "" : t.substr(colon + 2);
+    out.push_back(s);
+  }
+  return out;
+}
+
+bool MovingStage(const std::string& stage) {
+  for (const char* m : {"approaching", "scooping", "closing", "lifting", "returning"}) {
+    if (stage == m) return true;
+  }
+  return false;
+}
+
+// The fault of issue 8: sim-multiprocess.yaml with a recorder that also keeps the
+// controller's phases and the fastest joint's speed every 10 ms of simulated time; the
+// perception process is SIGKILLed `kill_delay_s` of wall time after the task's log holds
+// `kill_at`, and the arm must then turn a joint at `min_speed_radps` at least (measured:
+// the stop is tested on a moving arm). The simulator's
+// barrier waits for the dead process until its lease expires (2 s), then goes on
+// without it; the supervisor restarts it (restart: on-failure) and it joins the
+// lock-step. The task reports perception_lost (when the lease expires: in simulated
+// time the arm has not moved since the kill) and must: stop the arm (HOLD), end the
+// attempt in progress with perception_lost, hold until the arm is at rest and
+// perception is back (the replacement is usually there already), then recover and
+// succeed in a later attempt, with exactly one trial record.
+void KillPerceptionAndCheck(const std::string& kill_at, double kill_delay_s,
+                            double min_speed_radps, int domain) {
+  const std::string name = "fault" + std::to_string(domain);
+  const std::string out = Dir() + "/" + name + ".jsonl";
   std::remove(out.c_str());
-  const std::string file = WithRecorder("sim-multiprocess", out);
-  const std::string log = Dir() + "/fault.log";
-  const pid_t run = SsgBackground("run " + file + " --domain 173", log);
-  ASSERT_TRUE(WaitForLog(log, "scooping: descend", 120)) << Slurp(log);
+  const std::string file = Dir() + "/" + name + ".yaml";
+  {
+    const std::string made = WithRecorder("sim-multiprocess", out, false,
+                                          ", joint_speed_period_s: 0.01");
+    ASSERT_EQ(std::rename(made.c_str(), file.c_str()), 0);
+  }
+  const std::string log = Dir() + "/" + name + ".log";
+  const pid_t run = SsgBackground("run " + file + " --domain " + std::to_string(domain), log);
+  ASSERT_TRUE(WaitForLog(log, kill_at, 120)) << Slurp(log);
+  std::this_thread::sleep_for(std::chrono::duration<double>(kill_delay_s));
   // `sh -c exec ssg ...`: `run` is the supervisor itself.
   const pid_t perception = FindChild(run, "perception");
   ASSERT_GT(perception, 0) << "no child '--process perception' of " << run;
@@ -350,27 +393,139 @@ TEST(SimDeploymentsTest, KilledPerceptionIsReportedRestartedAndTheTrialSucceeds)
   ASSERT_EQ(kill(perception, SIGKILL), 0);
   const int code = WaitExit(run, 150);
   const std::string text = Slurp(log);
-  const json record = ReadRecord(out);
-  ASSERT_FALSE(record.is_null()) << text;
   std::printf("run ended %.1f s after the kill\n",
               std::chrono::duration<double>(SteadyClock::now() - killed_at).count());
+  // Exactly one trial record: none lost, none duplicated (the restart does not touch
+  // the recorder, and the task's outcome is published once).
+  int lines = 0;
+  {
+    std::ifstream in(out);
+    std::string line;
+    while (std::getline(in, line)) lines += line.empty() ? 0 : 1;
+  }
+  EXPECT_EQ(lines, 1) << Slurp(out);
+  const json record = ReadRecord(out);
+  ASSERT_FALSE(record.is_null()) << text;
+  ASSERT_TRUE(record.at("outcome").get<bool>()) << record.dump();
   // The supervisor saw the kill and restarted the process.
   EXPECT_NE(text.find("[supervisor] process 'perception' was killed by SIGKILL"), std::string::npos) << text;
   // The barrier went on without the dead reader (and says after how long).
   const auto went = text.find("reader(s) of 'clock' went away while step");
   ASSERT_NE(went, std::string::npos) << text;
   std::printf("%s\n", text.substr(went, text.find('\n', went) - went).c_str());
-  bool lost = false, restored = false;
-  for (const auto& s : record.at("statuses")) {
-    const std::string t = s.get<std::string>();
-    lost = lost || t.find("perception_lost: ") != std::string::npos;
-    restored = restored || (lost && t.find("perception_restored: ") != std::string::npos);
-    if (t.find("perception_") != std::string::npos) std::printf("task_status: %s\n", t.c_str());
+
+  const std::vector<Status> st = ParseStatuses(record);
+  for (const Status& s : st) {
+    if (s.text.find("perception_") != std::string::npos || s.text.find("arm at rest") == 0) {
+      std::printf("task_status: %d|%.3f|%s: %s\n", s.attempt, s.stamp_s, s.stage.c_str(),
+                  s.text.c_str());
+    }
   }
-  EXPECT_TRUE(lost) << record.dump();
-  EXPECT_TRUE(restored) << record.dump();
+  // The loss, reported during an attempt that moved the arm.
+  size_t lost = st.size();
+  for (size_t i = 0; i < st.size() && lost == st.size(); ++i) {
+    if (st[i].text.rfind("perception_lost: ", 0) == 0) lost = i;
+  }
+  ASSERT_LT(lost, st.size()) << record.dump();
+  const Status& loss = st[lost];
+  ASSERT_TRUE(MovingStage(loss.stage)) << "lost in " << loss.stage << ": " << record.dump();
+  // The attempt in progress ended with perception_lost, at once.
+  ASSERT_LT(lost + 1, st.size());
+  const Status& failed = st[lost + 1];
+  EXPECT_EQ(failed.stage, "recovering");
+  EXPECT_EQ(failed.attempt, loss.attempt);
+  const std::string ended = "attempt " + std::to_string(loss.attempt) + " failed: perception_lost: ";
+  EXPECT_EQ(failed.text.rfind(ended, 0), 0u) << failed.text;
+  EXPECT_NE(failed.text.find("arm stopped in " + loss.stage), std::string::npos) << failed.text;
+  EXPECT_NEAR(failed.stamp_s, loss.stamp_s, 1e-9);
+  // Perception back, then the recovery went on from rest.
+  double t_restored = -1;
+  const Status* resumed = nullptr;
+  for (size_t i = lost; i < st.size() && resumed == nullptr; ++i) {
+    if (t_restored < 0 && st[i].text.rfind("perception_restored: ", 0) == 0) {
+      t_restored = st[i].stamp_s;
+    }
+    if (st[i].text.rfind("arm at rest, held ", 0) == 0) resumed = &st[i];
+  }
+  ASSERT_GE(t_restored, 0) << record.dump();
+  ASSERT_NE(resumed, nullptr) << record.dump();
+  EXPECT_NE(resumed->text.find("perception back: recovering"), std::string::npos) << resumed->text;
+  const double t_loss = loss.stamp_s, t_resume = resumed->stamp_s;
+  // The task holds rest_settle_s (0.1 s) at least, and until perception is back; the
+  // stop itself takes well under 0.5 s.
+  EXPECT_GE(t_resume - t_loss, 0.1 - 1e-6);
+  EXPECT_GE(t_resume, t_restored - 1e-9);
+  EXPECT_LT(t_resume - std::max(t_loss + 0.1, t_restored), 0.5);
+
+  // The controller, measured: HOLD (asked by the task) within 20 ms of simulated time
+  // of the loss, and no other phase until the recovery moves the arm.
+  double t_hold = -1, t_after_hold = -1;
+  std::string after_hold;
+  for (const auto& j : record.at("controller_phases")) {
+    const std::string p = j.get<std::string>();
+    const double t = std::atof(p.c_str());
+    if (t_hold < 0 && t >= t_loss - 1e-9 &&
+        p.find("|HOLD|HOLD command: task: perception lost") != std::string::npos) {
+      t_hold = t;
+    } else if (t_hold >= 0 && t_after_hold < 0) {
+      t_after_hold = t;
+      after_hold = p;
+    }
+  }
+  ASSERT_GE(t_hold, 0) << record.at("controller_phases").dump();
+  std::printf("loss %.3f s, HOLD %.3f s, recovery %.3f s, next phase %s\n", t_loss, t_hold,
+              t_resume, after_hold.c_str());
+  EXPECT_LE(t_hold - t_loss, 0.02);
+  EXPECT_GE(t_after_hold, t_resume - 1e-9) << after_hold;
+
+  // The arm, measured: the fastest joint from the loss to the recovery. It must come
+  // below 0.01 rad/s (the task's rest_speed_radps; moving, the slowest stage, the
+  // descent, turns joints at a few 0.01 rad/s) within 0.5 s of the loss and stay
+  // there until the recovery moves it.
+  const double kRest = 0.01, kBound = 0.5;
+  int samples = 0;
+  double first_speed = -1, max_speed = 0, rest_from = -1;
+  for (const auto& j : record.at("joint_speeds")) {
+    const double t = j.at(0).get<double>(), v = j.at(1).get<double>();
+    if (t < t_loss - 1e-9 || t > t_resume + 1e-9) continue;
+    ++samples;
+    if (first_speed < 0) first_speed = v;
+    max_speed = std::max(max_speed, v);
+    if (v >= kRest) {
+      rest_from = -1;
+    } else if (rest_from < 0) {
+      rest_from = t;
+    }
+  }
+  std::printf("fastest joint: %.4f rad/s at the loss, at most %.4f rad/s until the recovery; "
+              "below %.2f rad/s from %.3f s after the loss (%d samples)\n",
+              first_speed, max_speed, kRest, rest_from - t_loss, samples);
+  EXPECT_GE(samples, 5) << "the recorder missed the arm's joint states";
+  EXPECT_GE(first_speed, min_speed_radps) << "the arm was not moving when perception was lost";
+  ASSERT_GE(rest_from, 0) << "the arm was not at rest when the recovery moved it";
+  EXPECT_LE(rest_from - t_loss, kBound);
+
+  // A later attempt succeeded.
   EXPECT_TRUE(record.at("success").get<bool>()) << record.dump() << "\n" << text;
+  EXPECT_GT(record.at("attempts").get<int>(), loss.attempt) << record.dump();
+  ASSERT_FALSE(st.empty());
+  EXPECT_EQ(st.back().stage, "succeeded");
+  EXPECT_GT(st.back().attempt, loss.attempt);
   EXPECT_EQ(code, 0) << text;
+}
+
+// Tests the fault of issue 8 with the perception process killed once the scoop begins
+// (the controller takes the sensor bias at rest, then descends).
+TEST(SimDeploymentsTest, KilledPerceptionIsReportedRestartedAndTheTrialSucceeds) {
+  KillPerceptionAndCheck("scooping: descend", 0.0, 0.0, 173);
+}
+
+// Tests the fault of issue 8 with the perception process killed while the arm moves to
+// the pre-grasp at speed: 0.4 s of wall time into the 3.9 s approach (at the 1.4-3.7x
+// real time measured for this deployment, 0.6-1.5 s of simulated time, past the 0.25 s
+// ramp: the fastest joint cruises at 0.49 rad/s). The arm is stopped and held.
+TEST(SimDeploymentsTest, KilledPerceptionDuringTheApproachStopsTheArm) {
+  KillPerceptionAndCheck("approaching: to the pre-grasp", 0.4, 0.2, 183);
 }
 
 }  // namespace

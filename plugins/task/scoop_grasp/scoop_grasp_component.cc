@@ -135,9 +135,17 @@ ScoopGraspComponent::ScoopGraspComponent() {
                 "a trajectory that ends farther than this from its last point was blocked");
   DeclareDouble("recovery_lift_m", d.recovery_lift_m, 0.0, 0.5, "m",
                 "after a failure near the table, lift this much before the joint move home");
+  DeclareDouble("recovery_release_s", d.recovery_release_s, 0.0, 10.0, "s",
+                "after a failure, the hand opens this long before the recovery moves the arm");
   DeclareDouble("perception_timeout_s", 2.0, 0.0, 600.0, "s",
                 "while detecting or verifying, no detection this long -> perception_lost "
                 "reported (a detecting attempt fails); 0 = only a writer going away counts");
+  DeclareDouble("rest_speed_radps", d.rest_speed_radps, 1e-4, 1.0, "rad/s",
+                "after a stop for lost perception, the arm is at rest below this joint speed");
+  DeclareDouble("rest_settle_s", d.rest_settle_s, 0.0, 10.0, "s",
+                "... for this long; then the recovery may move it");
+  DeclareDouble("perception_restore_timeout_s", d.perception_restore_timeout_s, 0.1, 3600.0, "s",
+                "after a stop for lost perception, recover without it after this long");
   DeclareString("urdf_file", "", {}, "robot model; empty = the installed iiwa7_ssg.urdf");
   DeclareString("frame_id", "base", {}, "frame of the published headers");
   DeclareBool("exit_when_done", false,
@@ -171,6 +179,10 @@ void ScoopGraspComponent::OnConfigure() {
   p.velocity_scale = ps.GetDouble("velocity_scale");
   p.acceleration_radps2 = ps.GetDouble("acceleration_radps2");
   p.recovery_lift_m = ps.GetDouble("recovery_lift_m");
+  p.recovery_release_s = ps.GetDouble("recovery_release_s");
+  p.rest_speed_radps = ps.GetDouble("rest_speed_radps");
+  p.rest_settle_s = ps.GetDouble("rest_settle_s");
+  p.perception_restore_timeout_s = ps.GetDouble("perception_restore_timeout_s");
   max_tracking_error_rad_ = ps.GetDouble("max_tracking_error_rad");
   const std::string urdf = ps.GetString("urdf_file");
   try {
@@ -233,12 +245,16 @@ void ScoopGraspComponent::WatchPerception(double now) {
   if (!lost.empty()) {
     perception_lost_ = true;
     PublishStatus(stage, task_->attempt(), "perception_lost: " + lost);
-    task_->OnPerceptionLost(now, lost);
+    // At once: a moving arm is stopped in this period.
+    if (task_->OnPerceptionLost(now, lost)) {
+      for (const Action& a : task_->Step(now)) Apply(a);
+    }
   }
   // A restarted process can be back by the time its predecessor's lease expires.
   if (perception_lost_ && appeared > 0) {
     perception_lost_ = false;
-    PublishStatus(stage, task_->attempt(),
+    task_->OnPerceptionRestored(now);
+    PublishStatus(task_->stage(), task_->attempt(),
                   fmt::format("perception_restored: a writer of '{}' appeared", topic));
   }
 }
@@ -316,7 +332,9 @@ void ScoopGraspComponent::Apply(const Action& a) {
   switch (a.kind) {
     case Action::Kind::kStatus:
       PublishStatus(a.stage, a.attempt, a.detail);
-      if (a.stage == Stage::kRecovering && controller_aborted_) {
+      break;
+    case Action::Kind::kResetController:
+      if (controller_aborted_) {
         // Leave the abort so the recovery can move the arm.
         ssg_msgs_ControllerCommand c{};
         dds::Borrow(c.header.frame_id, frame_id_);
@@ -325,6 +343,7 @@ void ScoopGraspComponent::Apply(const Action& a) {
         dds::Borrow(c.reason, why);
         controller_command_->Publish(c);
         controller_aborted_ = false;
+        reset_sent_ = true;
       }
       break;
     case Action::Kind::kSetFingers: {
@@ -372,6 +391,18 @@ void ScoopGraspComponent::Apply(const Action& a) {
     case Action::Kind::kRequestReturnPlan:
       planned_.clear();
       break;  // the kReturning status (TASK_RETURNING) is the request
+    case Action::Kind::kStopArm: {
+      ssg_msgs_ControllerCommand c{};
+      dds::Borrow(c.header.frame_id, frame_id_);
+      c.command = ssg_msgs_CONTROLLER_CMD_HOLD;
+      const std::string why = "task: perception lost";
+      dds::Borrow(c.reason, why);
+      controller_command_->Publish(c);
+      // The HOLD status that follows still names the interrupted command: it is not
+      // that command's end.
+      awaiting_ = Awaiting::kNothing;
+      break;
+    }
   }
 }
 
@@ -387,6 +418,7 @@ void ScoopGraspComponent::OnObjects(const ssg_msgs_DetectedObjects& msg) {
   last_objects_s_ = Now();
   if (perception_lost_) {
     perception_lost_ = false;
+    task_->OnPerceptionRestored(Now());
     PublishStatus(task_->stage(), task_->attempt(),
                   fmt::format("perception_restored: detections on '{}' again", objects_in_->topic()));
   }
@@ -498,12 +530,18 @@ void ScoopGraspComponent::OnControllerStatus(const ssg_msgs_ControllerStatus& m)
   const std::string reason = Str(m.reason);
   const std::string detail = Str(m.detail);
   if (m.phase == ssg_msgs_CONTROLLER_ABORTED) {
-    if (!controller_aborted_) {
+    // After a RESET, statuses the controller sent before it took the RESET still say
+    // ABORTED: they are not a second abort (one made the recovery give up at once).
+    if (!controller_aborted_ && !reset_sent_) {
       controller_aborted_ = true;
       task_->OnController(Now(), ControllerEvent::kAborted, reason + ": " + detail);
       awaiting_ = Awaiting::kNothing;
     }
-  } else if (awaiting_ != Awaiting::kNothing && m.command_stamp_ns == awaited_stamp_ns_) {
+  } else if (reset_sent_) {
+    reset_sent_ = false;  // out of ABORTED: an abort from now on is a new one
+  }
+  if (m.phase != ssg_msgs_CONTROLLER_ABORTED && awaiting_ != Awaiting::kNothing &&
+      m.command_stamp_ns == awaited_stamp_ns_) {
     if (awaiting_ == Awaiting::kTrajectory && m.phase == ssg_msgs_CONTROLLER_HOLD) {
       awaiting_ = Awaiting::kNothing;
       if (m.tracking_error_rad > max_tracking_error_rad_) {
@@ -540,9 +578,14 @@ void ScoopGraspComponent::OnGripperStatus(const ssg_msgs_GripperMotorStatus& m) 
 
 void ScoopGraspComponent::OnJointStates(const ssg_msgs_JointState& m) {
   if (!task_ || m.position_rad._length != arm::kNumJoints) return;
-  arm::JointVector q;
+  arm::JointVector q, qd;
   for (int i = 0; i < arm::kNumJoints; ++i) q[i] = m.position_rad._buffer[i];
-  task_->OnJointState(Now(), q);
+  std::optional<arm::JointVector> velocity;
+  if (m.velocity_radps._length == arm::kNumJoints) {
+    for (int i = 0; i < arm::kNumJoints; ++i) qd[i] = m.velocity_radps._buffer[i];
+    velocity = qd;
+  }
+  task_->OnJointState(Now(), q, velocity);
 }
 
 }  // namespace ssg::task

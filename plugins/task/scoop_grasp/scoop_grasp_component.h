@@ -95,6 +95,7 @@ class ScoopGraspComponent final : public Component {
   int64_t awaited_stamp_ns_ = -1;
   enum class Awaiting { kNothing, kTrajectory, kGrasp } awaiting_ = Awaiting::kNothing;
   bool controller_aborted_ = false;
+  bool reset_sent_ = false;  // RESET sent, the controller not seen out of ABORTED since
   double max_tracking_error_rad_ = 0.05;
 };
 

@@ -1,5 +1,7 @@
 #include "trial_recorder.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -46,6 +48,15 @@ TrialRecorder::TrialRecorder() {
   DeclareOptionalInput<msgs::TaskStatus>(
       "task_status", Qos::Reliable(50),
       [this](const msgs::TaskStatus& m, const SampleInfo&) { OnStatus(m); });
+  DeclareOptionalInput<msgs::ControllerStatus>(
+      "controller_status", Qos::Reliable(64),
+      [this](const msgs::ControllerStatus& m, const SampleInfo&) { OnControllerStatus(m); });
+  DeclareOptionalInput<msgs::JointState>(
+      "joint_states", Qos::Sensor(),
+      [this](const msgs::JointState& m, const SampleInfo&) { OnJointState(m); });
+  DeclareDouble("joint_speed_period_s", 0.0, 0.0, 10.0, "s",
+                "record the fastest joint's speed (joint_states) this often in simulated "
+                "time; 0 = not at all");
   DeclareString("object", "", {},
                 "ground-truth object to report (catalog name); empty = every object");
   DeclareString("out_file", "", {},
@@ -57,6 +68,7 @@ void TrialRecorder::OnConfigure() {
   object_ = parameters().GetString("object");
   out_file_ = parameters().GetString("out_file");
   stop_on_outcome_ = parameters().GetBool("stop_on_outcome");
+  joint_speed_period_s_ = parameters().GetDouble("joint_speed_period_s");
   if (!out_file_.empty()) {
     std::ofstream probe(out_file_, std::ios::app);
     if (!probe) {
@@ -89,6 +101,51 @@ void TrialRecorder::OnStatus(const msgs::TaskStatus& m) {
   statuses_.push_back(fmt::format("{}|{:.3f}|{}", m.attempt, m.header.stamp_ns * 1e-9, Str(m.detail)));
 }
 
+void TrialRecorder::OnControllerStatus(const msgs::ControllerStatus& m) {
+  if (static_cast<int>(m.phase) == last_phase_) return;
+  last_phase_ = static_cast<int>(m.phase);
+  controller_phases_.push_back(
+      fmt::format("{:.3f}|{}|{}", m.header.stamp_ns * 1e-9, msgs::ToString(m.phase),
+                  Str(m.detail)));
+}
+
+void TrialRecorder::OnJointState(const msgs::JointState& m) {
+  if (joint_speed_period_s_ <= 0 || m.velocity_radps._buffer == nullptr ||
+      m.header.stamp_ns < next_speed_ns_) {
+    return;
+  }
+  double speed = 0;
+  for (uint32_t i = 0; i < m.velocity_radps._length; ++i) {
+    speed = std::max(speed, std::abs(m.velocity_radps._buffer[i]));
+  }
+  joint_speeds_.emplace_back(m.header.stamp_ns * 1e-9, speed);
+  next_speed_ns_ = m.header.stamp_ns + static_cast<int64_t>(joint_speed_period_s_ * 1e9);
+}
+
+std::string TrialRecorder::Tail() const {
+  std::string out = "\"statuses\": [";
+  for (size_t i = 0; i < statuses_.size(); ++i) {
+    out += (i == 0 ? "" : ", ") + JsonString(statuses_[i]);
+  }
+  out += "]";
+  if (!controller_phases_.empty()) {
+    out += ", \"controller_phases\": [";
+    for (size_t i = 0; i < controller_phases_.size(); ++i) {
+      out += (i == 0 ? "" : ", ") + JsonString(controller_phases_[i]);
+    }
+    out += "]";
+  }
+  if (joint_speed_period_s_ > 0) {
+    out += ", \"joint_speeds\": [";
+    for (size_t i = 0; i < joint_speeds_.size(); ++i) {
+      out += fmt::format("{}[{:.3f}, {:.6g}]", i == 0 ? "" : ", ", joint_speeds_[i].first,
+                         joint_speeds_[i].second);
+    }
+    out += "]";
+  }
+  return out;
+}
+
 void TrialRecorder::OnOutcome(const msgs::TaskOutcome& m) {
   if (written_) return;
   // The latest ground truth at or before the outcome's simulated time: the state the
@@ -111,18 +168,13 @@ void TrialRecorder::OnOutcome(const msgs::TaskOutcome& m) {
     }
   }
   objects += "]";
-  std::string statuses = "[";
-  for (size_t i = 0; i < statuses_.size(); ++i) {
-    statuses += (i == 0 ? "" : ", ") + JsonString(statuses_[i]);
-  }
-  statuses += "]";
   Write(fmt::format(
       "{{\"outcome\": true, \"success\": {}, \"failure\": {}, \"detail\": {}, \"attempts\": {}, "
       "\"config\": {}, \"outcome_stamp_ns\": {}, \"objects_stamp_ns\": {}, \"objects\": {}, "
-      "\"statuses\": {}}}",
+      "{}}}",
       m.success, JsonString(Str(m.failure)), JsonString(Str(m.detail)), m.attempts,
       JsonString(Str(m.config)), m.header.stamp_ns, at != nullptr ? at->stamp_ns : -1, objects,
-      statuses));
+      Tail()));
   if (stop_on_outcome_) RequestShutdown(0, "trial recorded");
 }
 
@@ -131,11 +183,7 @@ void TrialRecorder::OnDeactivate() {
   // The outcome may be in the reader already: the run is being stopped around it.
   outcome_in_->Poll();
   if (written_) return;
-  std::string statuses = "[";
-  for (size_t i = 0; i < statuses_.size(); ++i) {
-    statuses += (i == 0 ? "" : ", ") + JsonString(statuses_[i]);
-  }
-  Write(fmt::format("{{\"outcome\": false, \"statuses\": {}]}}", statuses));
+  Write(fmt::format("{{\"outcome\": false, {}}}", Tail()));
 }
 
 void TrialRecorder::Write(const std::string& json) {

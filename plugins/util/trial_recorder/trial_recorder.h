@@ -41,6 +41,10 @@ class TrialRecorder final : public Component {
   void OnOutcome(const msgs::TaskOutcome& m);
   void OnObjectStates(const msgs::ObjectStates& m);
   void OnStatus(const msgs::TaskStatus& m);
+  void OnControllerStatus(const msgs::ControllerStatus& m);
+  void OnJointState(const msgs::JointState& m);
+  /// The arrays the line ends with: "statuses", and the arm's if recorded.
+  std::string Tail() const;
   void Write(const std::string& json);
 
   InputBase* outcome_in_ = nullptr;
@@ -51,6 +55,13 @@ class TrialRecorder final : public Component {
   // The last ground-truth samples: the outcome's stamp picks one of them.
   std::deque<States> states_;
   std::vector<std::string> statuses_;
+  // The controller's phase changes, "<stamp [s]>|<PHASE>|<detail>".
+  std::vector<std::string> controller_phases_;
+  int last_phase_ = -1;
+  // The arm's fastest joint, [stamp s, max |qd| rad/s], every joint_speed_period_s.
+  double joint_speed_period_s_ = 0.0;
+  int64_t next_speed_ns_ = 0;
+  std::vector<std::pair<double, double>> joint_speeds_;
 };
 
 }  // namespace ssg::util

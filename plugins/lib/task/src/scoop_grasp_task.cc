@@ -105,6 +105,12 @@ ScoopGraspTask::ScoopGraspTask(const Params& p, const arm::RobotModel& model)
   RequirePositive(p.velocity_scale, "velocity_scale");
   RequirePositive(p.acceleration_radps2, "acceleration_radps2");
   RequirePositive(p.sample_period_s, "sample_period_s");
+  RequirePositive(p.rest_speed_radps, "rest_speed_radps");
+  RequirePositive(p.perception_restore_timeout_s, "perception_restore_timeout_s");
+  if (!(p.rest_settle_s >= 0 && std::isfinite(p.rest_settle_s))) {
+    throw std::invalid_argument("task parameter rest_settle_s = " +
+                                std::to_string(p.rest_settle_s) + ": must be a finite number >= 0");
+  }
   if (!(p.scoop_pitch_rad >= 0 && p.scoop_pitch_rad <= 0.3)) {
     throw std::invalid_argument("task parameter scoop_pitch_rad = " +
                                 std::to_string(p.scoop_pitch_rad) + ": must be in [0, 0.3] rad");
@@ -125,6 +131,7 @@ void ScoopGraspTask::Start(double now_s) {
   outcome_.attempts = 1;
   target_.reset();
   last_failure_ = Failure::kNone;
+  stopped_ = false;
   accounted_s_ = now_s;
   stage_ = Stage::kIdle;
   Enter(now_s, Stage::kDetecting, "looking for objects");
@@ -182,16 +189,21 @@ void ScoopGraspTask::Emit(Action::Kind kind) {
   pending_.push_back(std::move(a));
 }
 
-void ScoopGraspTask::Fail(double now_s, Failure failure, const std::string& detail) {
+void ScoopGraspTask::Fail(double now_s, Failure failure, const std::string& detail,
+                          bool open_hand) {
   last_failure_ = failure;
   last_failure_detail_ = std::string(ToString(failure)) + ": " + detail;
   outcome_.failure = failure;
   // Open the hand and go home (lifting first if the hand is low), then look again or
   // give up: the arm never stays at the table after a failure.
   recover_step_ = 0;
+  reset_emitted_ = false;
   Enter(now_s, Stage::kRecovering,
         "attempt " + std::to_string(attempt_) + " failed: " + last_failure_detail_);
-  Emit(Action::Kind::kOpenGripper);
+  if (open_hand) {
+    Emit(Action::Kind::kOpenGripper);
+    release_until_s_ = now_s + params_.recovery_release_s;
+  }
 }
 
 void ScoopGraspTask::GiveUp(double now_s, const std::string& detail) {
@@ -213,8 +225,27 @@ void ScoopGraspTask::FollowMove(double now_s, std::vector<arm::TrajectoryPoint> 
   pending_.push_back(std::move(a));
 }
 
-void ScoopGraspTask::OnJointState(double /*now_s*/, const arm::JointVector& q) {
-  if (q.allFinite()) q_ = q;
+void ScoopGraspTask::OnJointState(double now_s, const arm::JointVector& q,
+                                  const std::optional<arm::JointVector>& qd) {
+  if (!q.allFinite()) return;
+  double speed = std::numeric_limits<double>::quiet_NaN();
+  if (qd && qd->allFinite()) {
+    speed = qd->cwiseAbs().maxCoeff();
+  } else if (q_ && now_s > q_stamp_s_) {
+    speed = (q - *q_).cwiseAbs().maxCoeff() / (now_s - q_stamp_s_);
+  }
+  if (!(speed < params_.rest_speed_radps)) {
+    rest_since_s_ = std::numeric_limits<double>::quiet_NaN();
+  } else if (std::isnan(rest_since_s_)) {
+    rest_since_s_ = now_s;
+  }
+  q_ = q;
+  q_stamp_s_ = now_s;
+}
+
+bool ScoopGraspTask::AtRestSince(double now_s, double since_s) const {
+  return !std::isnan(rest_since_s_) &&
+         now_s - std::max(rest_since_s_, since_s) >= params_.rest_settle_s;
 }
 
 bool ScoopGraspTask::OnTable(const DetectedBox& b) const {
@@ -229,6 +260,7 @@ size_t ScoopGraspTask::CountOnTable(const std::vector<DetectedBox>& boxes) const
 
 void ScoopGraspTask::OnDetection(double now_s, double stamp_s,
                                  const std::vector<DetectedBox>& boxes) {
+  perception_down_ = false;  // a detection is proof enough
   if (stage_ != Stage::kDetecting && stage_ != Stage::kVerifying) return;
   if (stamp_s < stage_start_s_ + params_.detection_settle_s) return;  // taken while moving
   if (stage_ == Stage::kDetecting) {
@@ -327,6 +359,11 @@ void ScoopGraspTask::OnPlan(double now_s, bool ok, double duration_s,
       Fail(now_s, ParseFailure(failure_word, Failure::kPlanningFailed), detail);
       return;
     }
+    if (perception_down_) {
+      Fail(now_s, Failure::kPerceptionLost,
+           "still lost when the plan came: the approach is not started");
+      return;
+    }
     pitched_ = false;
     Enter(now_s, Stage::kApproaching, "to the pre-grasp: " + detail);
     stage_timeout_s_ = duration_s + params_.motion_timeout_margin_s;
@@ -388,7 +425,14 @@ void ScoopGraspTask::OnController(double now_s, ControllerEvent event, const std
       }
       break;
     case Stage::kRecovering:
-      if (event == ControllerEvent::kTrajectoryDone) {
+      if (stopped_) {
+        // The status of the motion the stop interrupted, or an abort while held: the
+        // arm is still held; the wait for rest decides.
+        if (event == ControllerEvent::kAborted) {
+          GiveUp(now_s, last_failure_detail_ + "; then the controller aborted while held (" +
+                            detail + ")");
+        }
+      } else if (event == ControllerEvent::kTrajectoryDone) {
         stage_timeout_s_ = 0.0;  // the next recovery step (Step) sets its own
         ++recover_step_;
       } else if (event == ControllerEvent::kAborted) {
@@ -535,6 +579,36 @@ std::vector<Action> ScoopGraspTask::Step(double now_s) {
       }
       break;
     case Stage::kRecovering: {
+      if (stopped_) {
+        // Stopped for lost perception: recover once the arm is at rest (measured) and
+        // perception is back, or has not come back in its time.
+        const double held_s = now_s - stop_s_;
+        if (!AtRestSince(now_s, stop_s_)) {
+          if (held_s > params_.motion_timeout_margin_s) {
+            std::snprintf(buf, sizeof buf, " (the arm was not at rest %.1f s after the stop)",
+                          held_s);
+            GiveUp(now_s, last_failure_detail_ + buf);
+          }
+          break;
+        }
+        if (perception_down_ && held_s < params_.perception_restore_timeout_s) break;
+        stopped_ = false;
+        std::snprintf(buf, sizeof buf, "arm at rest, held %.3f s; %s: recovering", held_s,
+                      perception_down_ ? "perception still lost (perception_restore_timeout_s)"
+                                       : "perception back");
+        EmitStatus(buf);
+        Emit(Action::Kind::kOpenGripper);
+        release_until_s_ = now_s + params_.recovery_release_s;
+        stage_timeout_s_ = 0.0;
+        recover_step_ = 0;
+      }
+      if (now_s < release_until_s_) break;  // the hand lets go first
+      if (!reset_emitted_) {
+        // Only now: a RESET while the fingers still squeeze the object against the table
+        // trips the force limit again at once (91.9 N after a 74.4 N abort, measured).
+        Emit(Action::Kind::kResetController);
+        reset_emitted_ = true;
+      }
       // Step 0: lift if the hand is low; step 1: joint move home; step 2: done.
       if (stage_timeout_s_ > 0 && timed_out) {
         GiveUp(now_s, last_failure_detail_ + " (recovery motion timed out)");
@@ -589,9 +663,26 @@ std::vector<Action> ScoopGraspTask::Step(double now_s) {
 }
 
 bool ScoopGraspTask::OnPerceptionLost(double now_s, const std::string& detail) {
-  if (stage_ != Stage::kDetecting) return false;
-  Fail(now_s, Failure::kPerceptionLost, detail);
+  perception_down_ = true;
+  if (stage_ == Stage::kDetecting) {
+    Fail(now_s, Failure::kPerceptionLost, detail);
+    return true;
+  }
+  if (!Moving(stage_) || stage_ == Stage::kRecovering) return false;
+  // The arm moves on a plan made with detections that may no longer hold, in a system
+  // that lost a part: stop it where it is (the controller's HOLD ramps nothing: the
+  // position servo stops at the last commanded point), leave the gripper as it is (as
+  // the controller's own safety stop does: no object dropped from a moving hand), and
+  // recover from rest once perception is back.
+  const std::string stage = ToString(stage_);
+  Emit(Action::Kind::kStopArm);
+  Fail(now_s, Failure::kPerceptionLost, detail + "; arm stopped in " + stage, /*open_hand=*/false);
+  stopped_ = true;
+  stop_s_ = now_s;
+  stage_timeout_s_ = 0.0;
   return true;
 }
+
+void ScoopGraspTask::OnPerceptionRestored(double /*now_s*/) { perception_down_ = false; }
 
 }  // namespace ssg::task

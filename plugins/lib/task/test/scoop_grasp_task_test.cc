@@ -36,10 +36,12 @@ const Action* Find(const std::vector<Action>& actions, Kind kind) {
   return nullptr;
 }
 
-/// Parameters of the tests that do not look at the pitch move before the descent.
+/// Parameters of the tests that do not look at the pitch move before the descent or at
+/// the recovery's wait for the hand to let go.
 Params Base() {
   Params p;
   p.scoop_pitch_rad = 0.0;
+  p.recovery_release_s = 0.0;
   return p;
 }
 
@@ -277,6 +279,44 @@ TEST(ScoopGraspTask, ScoopFailureRecoversByLiftingAndGoingHome) {
   EXPECT_EQ(h.task.attempt(), 2);
 }
 
+// Tests that after a force-limit abort at the table the recovery opens the hand at once
+// and moves the arm only `recovery_release_s` later: fingers squeezing the object
+// against the table let go before the lift (which otherwise tripped the limit again).
+TEST(ScoopGraspTask, RecoveryLetsGoBeforeItLifts) {
+  Params p = Base();
+  p.recovery_release_s = 0.5;
+  Harness h(p);
+  h.ToPlanning();
+  h.task.OnPlan(h.t, true, 2.0, "", "");
+  h.Collect();
+  h.task.OnController(h.t, ControllerEvent::kTrajectoryDone, "");
+  h.Collect();
+  arm::InverseKinematics ik(Model(), Model().X_7_hand());
+  Eigen::Isometry3d X = Model().CalcHandPose(p.q_home_rad);
+  X.translation() = Eigen::Vector3d(0.55, 0.0, 0.0);  // the hand down at the table
+  auto r = ik.Solve(X, {p.q_home_rad});
+  ASSERT_TRUE(r.success);
+  h.task.OnJointState(h.t, r.q);
+  h.Take();
+  h.task.OnController(h.t, ControllerEvent::kAborted, "force_limit: external force 65 N");
+  h.Collect();
+  ASSERT_EQ(h.task.stage(), Stage::kRecovering);
+  auto a = h.Take();
+  EXPECT_TRUE(Has(a, Kind::kOpenGripper));
+  EXPECT_EQ(Find(a, Kind::kFollowTrajectory), nullptr);
+  EXPECT_FALSE(Has(a, Kind::kResetController)) << "a RESET now trips the limit again";
+  h.Advance(0.45);
+  a = h.Take();
+  EXPECT_EQ(Find(a, Kind::kFollowTrajectory), nullptr) << "moved before the hand let go";
+  EXPECT_FALSE(Has(a, Kind::kResetController));
+  h.Advance(0.1);
+  a = h.Take();
+  EXPECT_TRUE(Has(a, Kind::kResetController));
+  const Action* up = Find(a, Kind::kFollowTrajectory);
+  ASSERT_NE(up, nullptr);
+  EXPECT_NEAR(Model().CalcHandPose(up->trajectory.back().q).translation().z(), 0.15, 1e-4);
+}
+
 TEST(ScoopGraspTask, BlockedWayHomeEndsTheRunKeepingTheFirstReason) {
   Params p = Base();
   p.max_attempts = 3;
@@ -482,8 +522,8 @@ TEST(ScoopGraspTask, ApproachAxisFollowsThePreGraspSide) {
 }
 
 // Tests that losing the detections fails a detecting attempt with the typed reason
-// (the arm is still; the next attempt looks again) and leaves a moving stage alone.
-TEST(ScoopGraspTask, PerceptionLostFailsOnlyADetectingAttempt) {
+// (the arm is still; the next attempt looks again).
+TEST(ScoopGraspTask, PerceptionLostFailsADetectingAttempt) {
   Params p = Base();
   p.max_attempts = 2;
   Harness h(p);
@@ -494,19 +534,178 @@ TEST(ScoopGraspTask, PerceptionLostFailsOnlyADetectingAttempt) {
   // At home already, the recovery only opens the hand: the next attempt looks again.
   EXPECT_EQ(h.task.outcome().failure, Failure::kPerceptionLost);
   EXPECT_STREQ(ToString(Failure::kPerceptionLost), "perception_lost");
-  EXPECT_TRUE(Has(h.Take(), Kind::kOpenGripper));
+  auto a = h.Take();
+  EXPECT_TRUE(Has(a, Kind::kOpenGripper));
+  EXPECT_FALSE(Has(a, Kind::kStopArm));  // nothing moves
   EXPECT_EQ(h.task.stage(), Stage::kDetecting);
   EXPECT_EQ(h.task.attempt(), 2);
+}
 
-  Harness moving(p);
-  moving.ToPlanning();
-  moving.task.OnPlan(moving.t, true, 3.0, "", "2 waypoints");
-  moving.Collect();
-  ASSERT_EQ(moving.task.stage(), Stage::kApproaching);
-  EXPECT_FALSE(moving.task.OnPerceptionLost(moving.t, "gone"));
-  moving.Collect();
-  EXPECT_EQ(moving.task.stage(), Stage::kApproaching);
-  EXPECT_EQ(moving.task.outcome().failure, Failure::kNone);
+// Tests the reaction of issue 8 ("the arm stops safely"): perception lost while the arm
+// scoops stops the arm (HOLD) with the gripper left as it is, fails the attempt with
+// perception_lost, and the recovery waits, holding, until the arm is measured at rest
+// and perception is back; then it opens the hand, goes home and the next attempt
+// succeeds.
+TEST(ScoopGraspTask, PerceptionLostWhileMovingStopsTheArmAndRecoversWhenBackAndAtRest) {
+  Params p = Base();
+  p.max_attempts = 2;
+  Harness h(p);
+  h.ToPlanning();
+  h.task.OnPlan(h.t, true, 2.0, "", "");
+  h.Advance(2.0);
+  h.task.OnController(h.t, ControllerEvent::kTrajectoryDone, "");
+  h.Collect();
+  ASSERT_EQ(h.task.stage(), Stage::kScooping);
+  h.Take();
+  const arm::JointVector moving = arm::JointVector::Constant(0.2);  // [rad/s]
+  const arm::JointVector still = arm::JointVector::Constant(1e-4);
+  h.task.OnJointState(h.t, p.q_home_rad, moving);
+  EXPECT_TRUE(h.task.OnPerceptionLost(h.t, "1 writer(s) of 'objects' went away, 0 left"));
+  h.Collect();
+  auto a = h.Take();
+  ASSERT_FALSE(a.empty());
+  EXPECT_EQ(a.front().kind, Kind::kStopArm);  // before anything else
+  EXPECT_FALSE(Has(a, Kind::kOpenGripper));   // the fingers stay as they are while held
+  EXPECT_FALSE(Has(a, Kind::kFollowTrajectory));
+  EXPECT_EQ(h.task.stage(), Stage::kRecovering);
+  EXPECT_EQ(h.task.outcome().failure, Failure::kPerceptionLost);
+  EXPECT_TRUE(h.task.holding_for_perception());
+  const Action* status = Find(a, Kind::kStatus);
+  ASSERT_NE(status, nullptr);
+  EXPECT_NE(status->detail.find("attempt 1 failed: perception_lost: "), std::string::npos)
+      << status->detail;
+  EXPECT_NE(status->detail.find("arm stopped in scooping"), std::string::npos) << status->detail;
+
+  // Still moving (the servo stopping): nothing else is sent, however long, up to the
+  // motion margin; the end of the interrupted motion reported meanwhile changes nothing.
+  for (int k = 0; k < 10; ++k) {
+    h.task.OnJointState(h.t, p.q_home_rad, moving);
+    h.Advance(0.1);
+  }
+  h.task.OnController(h.t, ControllerEvent::kGraspDone, "");
+  h.task.OnController(h.t, ControllerEvent::kTrajectoryDone, "");
+  h.Collect();
+  EXPECT_TRUE(h.Take().empty());
+  // At rest, but perception still lost: the arm stays held.
+  for (int k = 0; k < 20; ++k) {
+    h.task.OnJointState(h.t, p.q_home_rad, still);
+    h.Advance(0.05);
+  }
+  EXPECT_TRUE(h.Take().empty());
+  EXPECT_TRUE(h.task.holding_for_perception());
+  // Back: the usual recovery (hand open; at home already: straight to the next attempt).
+  h.task.OnPerceptionRestored(h.t);
+  h.Advance(0.01);
+  a = h.Take();
+  EXPECT_TRUE(Has(a, Kind::kOpenGripper));
+  EXPECT_FALSE(h.task.holding_for_perception());
+  ASSERT_EQ(h.task.stage(), Stage::kDetecting);
+  EXPECT_EQ(h.task.attempt(), 2);
+  bool said = false;
+  for (const auto& s : a) {
+    said = said || (s.kind == Kind::kStatus &&
+                    s.detail.find("arm at rest, held 2.") != std::string::npos &&
+                    s.detail.find("perception back: recovering") != std::string::npos);
+  }
+  EXPECT_TRUE(said);
+  // The next attempt runs as any.
+  ASSERT_NO_FATAL_FAILURE(h.ToVerifying());
+  h.Advance(0.2);
+  h.task.OnDetection(h.t, h.t, {});
+  h.Collect();
+  EXPECT_EQ(h.task.stage(), Stage::kSucceeded);
+  EXPECT_TRUE(h.task.outcome().success);
+  EXPECT_EQ(h.task.outcome().attempts, 2);
+}
+
+// Tests that the held arm's rest is measured after the stop (a rest before it does not
+// count) and that the waits end: an arm that does not come to rest ends the run; a
+// perception that does not come back lets the recovery go on after its timeout.
+TEST(ScoopGraspTask, StopForLostPerceptionEndsItsWaits) {
+  Params p = Base();
+  p.max_attempts = 2;
+  p.perception_restore_timeout_s = 3.0;
+  const arm::JointVector still = arm::JointVector::Zero();
+  {
+    Harness h(p);
+    h.ToPlanning();
+    h.task.OnPlan(h.t, true, 2.0, "", "");
+    h.Collect();
+    ASSERT_EQ(h.task.stage(), Stage::kApproaching);
+    for (int k = 0; k < 10; ++k) {
+      h.task.OnJointState(h.t, p.q_home_rad, still);  // at rest long before the stop
+      h.Advance(0.1);
+    }
+    ASSERT_TRUE(h.task.OnPerceptionLost(h.t, "gone"));
+    h.task.OnPerceptionRestored(h.t);
+    h.Collect();
+    h.Take();
+    h.Advance(p.rest_settle_s * 0.5);
+    EXPECT_TRUE(h.task.holding_for_perception())
+        << "recovering before rest_settle_s after the stop";
+    h.Advance(p.rest_settle_s);
+    EXPECT_FALSE(h.task.holding_for_perception());
+    EXPECT_TRUE(Has(h.Take(), Kind::kOpenGripper));
+  }
+  {
+    Harness h(p);
+    h.ToPlanning();
+    h.task.OnPlan(h.t, true, 2.0, "", "");
+    h.Collect();
+    ASSERT_TRUE(h.task.OnPerceptionLost(h.t, "gone"));
+    h.task.OnPerceptionRestored(h.t);
+    for (int k = 0; k < 60 && h.task.stage() == Stage::kRecovering; ++k) {
+      h.task.OnJointState(h.t, p.q_home_rad, arm::JointVector::Constant(0.5));
+      h.Advance(0.1);
+    }
+    EXPECT_EQ(h.task.stage(), Stage::kFailed);
+    EXPECT_NEAR(h.t, 0.4 + p.motion_timeout_margin_s, 0.15);
+    EXPECT_NE(h.task.outcome().detail.find("not at rest"), std::string::npos)
+        << h.task.outcome().detail;
+    EXPECT_EQ(h.task.outcome().failure, Failure::kPerceptionLost);
+  }
+  {
+    Harness h(p);
+    h.ToPlanning();
+    h.task.OnPlan(h.t, true, 2.0, "", "");
+    h.Collect();
+    const double stop_s = h.t;
+    ASSERT_TRUE(h.task.OnPerceptionLost(h.t, "gone"));
+    while (h.task.holding_for_perception() && h.t < 10) {
+      h.task.OnJointState(h.t, p.q_home_rad, still);
+      h.Advance(0.05);
+    }
+    EXPECT_NEAR(h.t - stop_s, p.perception_restore_timeout_s, 0.06);
+    EXPECT_EQ(h.task.stage(), Stage::kDetecting);
+  }
+}
+
+// Tests that a loss while nothing moves (planning) lets the attempt go on unless
+// perception is still lost when the plan comes: then the approach is not started.
+TEST(ScoopGraspTask, PlanThatComesWhilePerceptionIsLostIsNotFollowed) {
+  Params p = Base();
+  p.max_attempts = 2;
+  Harness h(p);
+  h.ToPlanning();
+  h.Take();
+  EXPECT_FALSE(h.task.OnPerceptionLost(h.t, "gone"));
+  h.Collect();
+  EXPECT_EQ(h.task.stage(), Stage::kPlanning);
+  EXPECT_FALSE(Has(h.Take(), Kind::kStopArm));
+  h.task.OnPlan(h.t, true, 2.0, "", "");
+  h.Collect();
+  EXPECT_EQ(h.task.outcome().failure, Failure::kPerceptionLost);
+  auto a = h.Take();
+  EXPECT_FALSE(Has(a, Kind::kFollowPlan));
+
+  Harness back(p);
+  back.ToPlanning();
+  EXPECT_FALSE(back.task.OnPerceptionLost(back.t, "gone"));
+  back.task.OnPerceptionRestored(back.t);
+  back.task.OnPlan(back.t, true, 2.0, "", "");
+  back.Collect();
+  EXPECT_EQ(back.task.stage(), Stage::kApproaching);
+  EXPECT_TRUE(Has(back.Take(), Kind::kFollowPlan));
 }
 
 }  // namespace

@@ -51,7 +51,7 @@ enum class Failure {
   kObjectLost,        ///< the object is not in the hand after the lift
   kTimeout,           ///< a stage did not finish in its time
   kOperatorTimeout,   ///< the operator did not confirm the finger setting
-  kPerceptionLost,    ///< the detections stopped (their writer went away) while detecting
+  kPerceptionLost,    ///< the detections stopped: while detecting, or the arm stopped for it
 };
 /// "none", "no_object", "no_configuration", "unreachable", "in_collision", "no_ik",
 /// "planning_failed", "table_not_found", "object_not_found", "controller_abort",
@@ -107,9 +107,19 @@ struct Params {
   /// straight up this much, so that the joint move home does not sweep it through the
   /// table or the objects.
   double recovery_lift_m = 0.15;
+  /// [s] after a failure the recovery opens the hand and waits this long before it
+  /// moves the arm, so that fingers squeezing an object against the table let go first
+  /// (a force-limit abort during the closing otherwise trips again on the lift).
+  double recovery_release_s = 0.5;
   double velocity_scale = 0.3;
   double acceleration_radps2 = 1.0;
   double sample_period_s = 0.02;
+  /// After a stop for lost perception: the arm is at rest when every joint is slower
+  /// than `rest_speed_radps` for `rest_settle_s`, and the recovery waits for that, and
+  /// for perception to be back or `perception_restore_timeout_s` since the stop.
+  double rest_speed_radps = 0.01;       ///< [rad/s]
+  double rest_settle_s = 0.1;           ///< [s]
+  double perception_restore_timeout_s = 30.0;  ///< [s]
   arm::JointVector q_home_rad = arm::HomePosition();
 };
 
@@ -136,6 +146,8 @@ struct Action {
     kCloseGripper,
     kOpenGripper,
     kRequestReturnPlan,  ///< ask the planner for the path to the final pose
+    kStopArm,            ///< stop the arm where it is and hold (the controller's HOLD)
+    kResetController,    ///< leave a controller abort (RESET) before the recovery moves
   };
   Kind kind = Kind::kStatus;
   Stage stage = Stage::kIdle;  ///< kStatus: the stage entered
@@ -182,7 +194,10 @@ class ScoopGraspTask {
   /// Starts (or restarts) the procedure at `now_s`.
   void Start(double now_s);
 
-  void OnJointState(double now_s, const arm::JointVector& q_rad);
+  /// The measured joints; `qd_radps` (if known) says when a stopped arm is at rest,
+  /// else the task differentiates q.
+  void OnJointState(double now_s, const arm::JointVector& q_rad,
+                    const std::optional<arm::JointVector>& qd_radps = std::nullopt);
   void OnDetection(double now_s, double stamp_s, const std::vector<DetectedBox>& boxes);
   /// A configuration from the selector for object `object_id` of the detection stamped
   /// `stamp_s`.
@@ -196,10 +211,19 @@ class ScoopGraspTask {
   void OnOperatorConfirm(double now_s);
   /// The detections stopped: their writer went away or nothing came for a while. While
   /// detecting the attempt fails with kPerceptionLost (the arm is still, the next
-  /// attempt looks again); other stages do not need detections now and go on (while
-  /// verifying, the object is held until detections come back or the stage times out).
-  /// Returns whether the attempt failed.
+  /// attempt looks again). While the arm moves (approaching to returning) the arm is
+  /// stopped where it is (kStopArm), the gripper left as it is, and the attempt fails
+  /// with kPerceptionLost; the recovery (hand open, lift, home, next attempt) waits
+  /// until the arm is at rest and perception is back (OnPerceptionRestored) or
+  /// perception_restore_timeout_s has passed. Selecting, setting the fingers and
+  /// planning go on (nothing moves), but a plan that comes while perception is still
+  /// lost is not followed; verifying waits for detections until its timeout rather than
+  /// open the hand on a held object. Returns whether the attempt failed.
   bool OnPerceptionLost(double now_s, const std::string& detail);
+  /// The detections are back (a writer of them appeared, or a detection came).
+  void OnPerceptionRestored(double now_s);
+  /// Whether the task holds the arm after a stop for lost perception.
+  bool holding_for_perception() const { return stopped_; }
 
   /// Runs the timeouts and returns the actions due since the last call, in order.
   std::vector<Action> Step(double now_s);
@@ -213,7 +237,9 @@ class ScoopGraspTask {
 
  private:
   void Enter(double now_s, Stage stage, const std::string& detail);
-  void Fail(double now_s, Failure failure, const std::string& detail);
+  /// Ends the attempt: recovering, the hand opened unless `open_hand` is false (then the
+  /// recovery opens it when it starts).
+  void Fail(double now_s, Failure failure, const std::string& detail, bool open_hand = true);
   /// Whether the box's bottom is within on_table_tolerance_m of the table top.
   bool OnTable(const DetectedBox& b) const;
   size_t CountOnTable(const std::vector<DetectedBox>& boxes) const;
@@ -233,6 +259,9 @@ class ScoopGraspTask {
                                                  double cruise_s) const;
   void Account(double now_s);
   double StageTimeout() const;
+  /// Whether every joint has been slower than rest_speed_radps since `since_s` minus
+  /// rest_settle_s, i.e. for rest_settle_s after `since_s` at least.
+  bool AtRestSince(double now_s, double since_s) const;
 
   Params params_;
   const arm::RobotModel& model_;
@@ -242,6 +271,16 @@ class ScoopGraspTask {
   double accounted_s_ = 0.0;
   int attempt_ = 0;
   std::optional<arm::JointVector> q_;
+  double q_stamp_s_ = 0.0;
+  /// Since when every joint is slower than rest_speed_radps; NaN while it moves.
+  double rest_since_s_ = std::numeric_limits<double>::quiet_NaN();
+  /// Perception lost and not back yet.
+  bool perception_down_ = false;
+  /// The arm was stopped for lost perception at stop_s_: the recovery waits.
+  bool stopped_ = false;
+  double release_until_s_ = 0.0;  // the recovery moves nothing before this
+  bool reset_emitted_ = false;    // this recovery has asked for the controller's RESET
+  double stop_s_ = 0.0;
   std::optional<DetectedBox> target_;
   double target_stamp_s_ = 0.0;
   /// Objects on the table in the detection the target came from: after a grasp there
