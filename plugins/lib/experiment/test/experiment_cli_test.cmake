@@ -29,6 +29,7 @@ expect_bad_args("swap trials above trials" "--swap-trials 3: must be in 1..--tri
 expect_bad_args("jobs 0" "--jobs 0: must be in 1..60" ${common} --trials 1 --jobs 0 --out ${OUT_DIR}/a)
 expect_bad_args("negative seed" "seed" --objects ${OBJECTS} --seed -1 --trials 1 --out ${OUT_DIR}/a)
 expect_bad_args("missing catalog" "--objects" --objects ${OUT_DIR}/none.yaml --trials 1 --out ${OUT_DIR}/a)
+expect_bad_args("missing deployment" "--deployment '.*none.yaml': cannot be read" ${common} --trials 1 --deployment ${OUT_DIR}/none.yaml --out ${OUT_DIR}/a)
 file(WRITE ${OUT_DIR}/plain_file "x")
 expect_bad_args("unwritable --out" "--out '.*plain_file/sub': cannot create the directory" ${common} --trials 1 --out ${OUT_DIR}/plain_file/sub)
 file(MAKE_DIRECTORY ${OUT_DIR}/readonly)
@@ -90,6 +91,24 @@ file(STRINGS ${OUT_DIR}/swap/trials.jsonl lines)
 list(LENGTH lines n)
 if(NOT n EQUAL 6 OR NOT lines MATCHES "\"forced_config\":\"C2\"")
   message(FATAL_ERROR "swap: ${n} records (6 expected), a C2-forced one among them: ${lines}")
+endif()
+
+# --deployment is passed to every trial, as an absolute path, and kept in run.json.
+file(WRITE ${OUT_DIR}/argv.sh [=[#!/bin/sh
+echo "$@" >> "$(dirname "$0")/argv.txt"
+echo '{"success": true, "scoop": true, "config": "C1", "failure": null, "attempts": 1}'
+]=])
+execute_process(COMMAND chmod +x ${OUT_DIR}/argv.sh)
+file(WRITE ${OUT_DIR}/my.yaml "name: mine\n")
+execute_process(COMMAND ${EXPERIMENT} ${common} --trials 1 --object cbox --grasp ${OUT_DIR}/argv.sh
+                        --deployment my.yaml --images 0 --out ${OUT_DIR}/dep
+                WORKING_DIRECTORY ${OUT_DIR} RESULT_VARIABLE rc ERROR_VARIABLE err)
+file(READ ${OUT_DIR}/argv.txt argv)
+file(READ ${OUT_DIR}/dep/run.json run_json)
+string(JSON run_dep GET "${run_json}" deployment)
+if(NOT rc EQUAL 0 OR NOT argv MATCHES "--deployment ${OUT_DIR}/my.yaml"
+   OR NOT run_dep STREQUAL "${OUT_DIR}/my.yaml")
+  message(FATAL_ERROR "--deployment: exit ${rc}, trial argv '${argv}', run.json '${run_dep}': ${err}")
 endif()
 
 # The real run: cbox, 2 trials, 2 jobs.

@@ -47,7 +47,7 @@ struct UsageError : std::runtime_error {
 constexpr int kMaxJobs = 60;
 
 struct Args {
-  std::string objects, out, x_range, y_range, yaw_range, grasp;
+  std::string objects, out, x_range, y_range, yaw_range, grasp, deployment;
   std::vector<std::string> only;
   int trials = 0, jobs = 1, images = 3, domain_base = 100, swap_trials = -1;
   int64_t seed = 1;
@@ -308,6 +308,12 @@ int Run(const Args& a, const std::vector<std::string>& argv) {
   const std::string grasp = a.grasp.empty() ? ex::ExecutableDir() + "/ssg-grasp" : a.grasp;
   if (access(grasp.c_str(), X_OK) != 0)
     throw UsageError("the trial tool '" + grasp + "' is not an executable (--grasp to name it)");
+  std::string deployment;  // empty: the trial tool's default (deployments/sim.yaml)
+  if (!a.deployment.empty()) {
+    std::ifstream f(a.deployment);
+    if (!f) throw UsageError("--deployment '" + a.deployment + "': cannot be read");
+    deployment = fs::absolute(a.deployment).lexically_normal().string();
+  }
 
   // The output directory.
   std::error_code ec;
@@ -329,6 +335,7 @@ int Run(const Args& a, const std::vector<std::string>& argv) {
   const std::string run_path = a.out + "/run.json";
   json run_info = {{"seed", a.seed},
                          {"objects", fs::absolute(a.objects).lexically_normal().string()},
+                         {"deployment", deployment.empty() ? json() : json(deployment)},
                          {"region",
                           {region.x_min_m, region.x_max_m, region.y_min_m, region.y_max_m,
                            region.yaw_min_rad, region.yaw_max_rad}}};
@@ -345,7 +352,7 @@ int Run(const Args& a, const std::vector<std::string>& argv) {
     } catch (const std::exception& e) {
       throw UsageError(run_path + ": not readable JSON (" + e.what() + ")");
     }
-    for (const char* k : {"seed", "objects", "region"}) {
+    for (const char* k : {"seed", "objects", "region", "deployment"}) {
       if (prev.value(k, json()) != run_info[k]) {
         throw UsageError("--resume: " + std::string(k) + " differs from the run in '" + a.out +
                          "' (" + prev.value(k, json()).dump() + " there, " + run_info[k].dump() +
@@ -444,6 +451,10 @@ int Run(const Args& a, const std::vector<std::string>& argv) {
                   Num(j.placement.x_m), "--y", Num(j.placement.y_m), "--yaw",
                   Num(j.placement.yaw_rad), "--seed", std::to_string(j.placement.trial_seed),
                   "--timeout", Num(a.sim_timeout_s), "--domain", std::to_string(domain), "--json"};
+        if (!deployment.empty()) {
+          c.argv.push_back("--deployment");
+          c.argv.push_back(deployment);
+        }
         if (!j.key.forced_config.empty()) {
           c.argv.push_back("--config");
           c.argv.push_back(j.key.forced_config);
@@ -510,6 +521,7 @@ int Run(const Args& a, const std::vector<std::string>& argv) {
   for (const std::string& s : argv) command += (command.empty() ? "" : " ") + s;
   sj["run"] = {{"seed", a.seed},
                {"objects", a.objects},
+               {"deployment", deployment.empty() ? json() : json(deployment)},
                {"trials_per_object", a.trials},
                {"jobs", a.jobs},
                {"swap", a.swap},
@@ -606,6 +618,9 @@ int main(int argc, char** argv) {
   app.add_option("--domain-base", a.domain_base, "DDS domain of job slot 0; slot k uses base + k")
       ->capture_default_str();
   app.add_option("--grasp", a.grasp, "the trial tool (default: ssg-grasp next to this one)");
+  app.add_option("--deployment", a.deployment,
+                 "the one-process simulation deployment every trial runs (passed to ssg grasp; "
+                 "default: its deployments/sim.yaml)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
