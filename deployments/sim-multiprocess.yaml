@@ -57,7 +57,7 @@ processes:
         plugin: ssg.selector.thesis
       - name: planner
         plugin: ssg.planner.ompl
-        parameters: {velocity_scale: 0.5}   # as sim.yaml
+        parameters: {velocity_scale: 0.5, simplify: ompl_default}   # as sim.yaml
         remap: {configuration: plan_request, trajectory: planned_trajectory, status: planner_status}
   - name: control
     clock: sim
@@ -70,7 +70,8 @@ processes:
       - name: gripper
         plugin: ssg.gripper.ssg
         parameters: {backend: topics, finger_closed_rad: 6.0, contact_torque_nm: 0.5,
-                     flexing_torque_limit_nm: 0.8, max_torque_nm: 1.0, torque_ramp_nm_per_s: 1.0}
+                     flexing_torque_limit_nm: 0.8, max_torque_nm: 1.0, torque_ramp_nm_per_s: 1.0,
+                     scoop_torque_limit_nm: 0.1, scoop_clamp_torque_nm: 2.5}
         remap: {command: gripper_command, status: gripper_status}
   - name: task
     clock: sim

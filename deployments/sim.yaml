@@ -33,8 +33,10 @@ processes:
         plugin: ssg.planner.ompl
         # Half the joint speed limits to the pre-grasp (the hand at most ~0.65 m/s); the
         # carry of the grasped object at most 10 cm/s at the hand, as in the thesis's
-        # trials (chapter 4), `carry_hand_speed_mps` (default 0.10).
-        parameters: {velocity_scale: 0.5}
+        # trials (chapter 4), `carry_hand_speed_mps` (default 0.10). OMPL's full path
+        # simplification: the C1 approach 7.2 -> 4.9 rad, C3 6.3 -> 2.6 rad of joint path
+        # for 50-140 ms of planning (the cube and the red box at 0.7, 0, 0.3).
+        parameters: {velocity_scale: 0.5, simplify: ompl_default}
         remap: {configuration: plan_request, trajectory: planned_trajectory, status: planner_status}
       - name: controller
         plugin: ssg.controller.hybrid_force_velocity
@@ -62,8 +64,14 @@ processes:
         # Thresholds of Fig. 3.20 scaled to the simulated hand, whose fingers bend with far
         # less tendon force than the TPU modules (0.16 N*m on a cube where the real hand
         # reads above 1.4 N*m; docs/sim.md): contact at 0.5 N*m, closing at 0.8, up to 1.0.
+        # The scoop winds with 0.1 N*m when the fingers close from the sides (C2, C3): at
+        # 2.5 the plate swings to its hinge limit and tips a tall box held by the fingers
+        # off it (C3 scoop rate 0); at 0.1 it rises to the object's bottom and stays
+        # pressed on it. Under fingers closing from above (C1) it clamps with 2.5: at 0.1
+        # the cube and the apple were lost in the carry (docs/sim.md).
         parameters: {backend: topics, finger_closed_rad: 6.0, contact_torque_nm: 0.5,
-                     flexing_torque_limit_nm: 0.8, max_torque_nm: 1.0, torque_ramp_nm_per_s: 1.0}
+                     flexing_torque_limit_nm: 0.8, max_torque_nm: 1.0, torque_ramp_nm_per_s: 1.0,
+                     scoop_torque_limit_nm: 0.1, scoop_clamp_torque_nm: 2.5}
         remap: {command: gripper_command, status: gripper_status}
       - name: task
         plugin: ssg.task.scoop_grasp

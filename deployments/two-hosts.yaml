@@ -54,7 +54,7 @@ processes:
           start_timeout_s: 60         # the other machine may start later
       - name: planner
         plugin: ssg.planner.ompl
-        parameters: {velocity_scale: 0.5}   # as sim.yaml
+        parameters: {velocity_scale: 0.5, simplify: ompl_default}   # as sim.yaml
         remap: {configuration: plan_request, trajectory: planned_trajectory, status: planner_status}
       - name: controller
         plugin: ssg.controller.hybrid_force_velocity
@@ -63,7 +63,8 @@ processes:
       - name: gripper
         plugin: ssg.gripper.ssg
         parameters: {backend: topics, finger_closed_rad: 6.0, contact_torque_nm: 0.5,
-                     flexing_torque_limit_nm: 0.8, max_torque_nm: 1.0, torque_ramp_nm_per_s: 1.0}
+                     flexing_torque_limit_nm: 0.8, max_torque_nm: 1.0, torque_ramp_nm_per_s: 1.0,
+                     scoop_torque_limit_nm: 0.1, scoop_clamp_torque_nm: 2.5}
         remap: {command: gripper_command, status: gripper_status}
       - name: task
         plugin: ssg.task.scoop_grasp

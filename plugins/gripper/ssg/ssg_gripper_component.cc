@@ -35,6 +35,11 @@ SsgGripperComponent::SsgGripperComponent() {
   // Backend `topics`: the servos on the bus (the simulator's, or any driver speaking
   // ServoCommand / ServoStatus). Unused with the ideal backend.
   servo_command_ = &DeclareOutput<ssg_msgs_ServoCommand>("servo_command", Qos::Reliable(10));
+  // The dovetail setting the hand will close with (the task's finger_setting): chooses
+  // the scoop's winding torque (scoop_clamp_torque_nm from above).
+  DeclareOptionalInput<ssg_msgs_GraspConfiguration>(
+      "finger_setting", Qos::Reliable(10),
+      [this](const ssg_msgs_GraspConfiguration& m, const SampleInfo&) { OnFingerSetting(m); });
   DeclareOptionalInput<ssg_msgs_ServoStatus>(
       "servo_status", Qos::Sensor(),
       [this](const ssg_msgs_ServoStatus& m, const SampleInfo&) { OnServoStatus(m); });
@@ -61,6 +66,9 @@ SsgGripperComponent::SsgGripperComponent() {
                 "increase of the finger torque limit in Contact");
   DeclareDouble("scoop_torque_limit_nm", d.scoop_torque_limit_nm, 0.1, 3.1, "N*m",
                 "scoop torque limit while winding");
+  DeclareDouble("scoop_clamp_torque_nm", d.scoop_clamp_torque_nm, -1.0, 3.1, "N*m",
+                "the scoop's limit instead when the fingers close from above (finger_setting "
+                "within 60 deg of C1); < 0 = scoop_torque_limit_nm always");
   DeclareDouble("open_torque_limit_nm", d.open_torque_limit_nm, 0.1, 3.1, "N*m",
                 "torque limit of both motors while rewinding");
   DeclareDouble("ideal_obstacle_rad", -1.0, -1.0, 6.0, "rad",
@@ -103,6 +111,7 @@ void SsgGripperComponent::OnConfigure() {
   p.max_torque_nm = ps.GetDouble("max_torque_nm");
   p.torque_ramp_nm_per_s = ps.GetDouble("torque_ramp_nm_per_s");
   p.scoop_torque_limit_nm = ps.GetDouble("scoop_torque_limit_nm");
+  p.scoop_clamp_torque_nm = ps.GetDouble("scoop_clamp_torque_nm");
   p.open_torque_limit_nm = ps.GetDouble("open_torque_limit_nm");
   backend_ = MakeBackend();
   try {
@@ -132,6 +141,19 @@ void SsgGripperComponent::OnServoStatus(const ssg_msgs_ServoStatus& msg) {
          "values (logged once)",
          msg.header.seq);
   }
+}
+
+void SsgGripperComponent::OnFingerSetting(const ssg_msgs_GraspConfiguration& msg) {
+  if (!fsm_->SetFingerSetting(msg.theta_left_rad, msg.theta_right_rad)) {
+    Warn("ignoring a finger setting with non-finite angles ({}, {} rad): the scoop keeps the "
+         "winding torque of the last one",
+         msg.theta_left_rad, msg.theta_right_rad);
+    return;
+  }
+  Info("finger setting {:.3f}, {:.3f} rad: fingers close {}, the scoop winds with {:.2f} N*m",
+       msg.theta_left_rad, msg.theta_right_rad,
+       fsm_->fingers_from_above() ? "from above" : "from the sides",
+       fsm_->scoop_winding_limit_nm());
 }
 
 void SsgGripperComponent::OnCommand(const ssg_msgs_GripperCommand& msg) {

@@ -35,6 +35,7 @@ class SsgGripperComponent final : public Component {
  private:
   std::unique_ptr<MotorBackend> MakeBackend();
   void OnCommand(const ssg_msgs_GripperCommand& msg);
+  void OnFingerSetting(const ssg_msgs_GraspConfiguration& msg);
   void OnServoStatus(const ssg_msgs_ServoStatus& msg);
   void PublishStatus();
 

@@ -363,6 +363,13 @@ void ScoopGraspComponent::Apply(const Action& a) {
       PublishTrajectory(planned_);
       break;
     case Action::Kind::kFollowTrajectory:
+      if (reset_sent_) {
+        // After a RESET the controller refuses trajectories until it has left ABORTED,
+        // and across processes the RESET and the trajectory may arrive in either order:
+        // the trajectory goes with the first status that is out of ABORTED.
+        trajectory_after_reset_ = a.trajectory;
+        break;
+      }
       PublishTrajectory(a.trajectory);
       break;
     case Action::Kind::kStartGrasp: {
@@ -539,6 +546,10 @@ void ScoopGraspComponent::OnControllerStatus(const ssg_msgs_ControllerStatus& m)
     }
   } else if (reset_sent_) {
     reset_sent_ = false;  // out of ABORTED: an abort from now on is a new one
+    if (!trajectory_after_reset_.empty()) {
+      PublishTrajectory(trajectory_after_reset_);
+      trajectory_after_reset_.clear();
+    }
   }
   if (m.phase != ssg_msgs_CONTROLLER_ABORTED && awaiting_ != Awaiting::kNothing &&
       m.command_stamp_ns == awaited_stamp_ns_) {

@@ -96,6 +96,7 @@ class ScoopGraspComponent final : public Component {
   enum class Awaiting { kNothing, kTrajectory, kGrasp } awaiting_ = Awaiting::kNothing;
   bool controller_aborted_ = false;
   bool reset_sent_ = false;  // RESET sent, the controller not seen out of ABORTED since
+  std::vector<arm::TrajectoryPoint> trajectory_after_reset_;  // sent once it is out
   double max_tracking_error_rad_ = 0.05;
 };
 

@@ -39,16 +39,32 @@ GripperStateMachine::GripperStateMachine(const Params& params, MotorBackend& bac
   const Params& p = params;
   if (!(p.contact_torque_nm > 0 && p.contact_torque_nm < p.flexing_torque_limit_nm &&
         p.flexing_torque_limit_nm <= p.max_torque_nm && p.max_torque_nm <= 3.1) ||
-      !(p.finger_closed_rad > 0 && p.scoop_wound_rad > 0) || !(p.torque_ramp_nm_per_s > 0)) {
+      !(p.finger_closed_rad > 0 && p.scoop_wound_rad > 0) || !(p.torque_ramp_nm_per_s > 0) ||
+      !(p.scoop_clamp_torque_nm <= 3.1)) {
     throw std::invalid_argument(
         "GripperStateMachine: need 0 < contact_torque_nm < flexing_torque_limit_nm <= "
-        "max_torque_nm <= 3.1 N*m (MX-28 stall), positions > 0 rad and a ramp > 0 N*m/s");
+        "max_torque_nm <= 3.1 N*m (MX-28 stall), scoop_clamp_torque_nm <= 3.1 N*m, positions "
+        "> 0 rad and a ramp > 0 N*m/s");
   }
   finger_limit_nm_ = p.open_torque_limit_nm;
   backend_.SetTorqueLimit(Motor::kFinger, p.open_torque_limit_nm);
   backend_.SetTorqueLimit(Motor::kScoop, p.open_torque_limit_nm);
   backend_.SetGoalPosition(Motor::kFinger, 0.0);
   backend_.SetGoalPosition(Motor::kScoop, 0.0);
+}
+
+bool GripperStateMachine::SetFingerSetting(double theta_left_rad, double theta_right_rad) {
+  if (!std::isfinite(theta_left_rad) || !std::isfinite(theta_right_rad)) return false;
+  // A finger bends along (sin theta, 0, -cos theta) in {H} (ssg::hand): from above when
+  // its downward part is at least cos 60 deg.
+  const double cos60 = 0.5;
+  fingers_from_above_ = std::cos(theta_left_rad) >= cos60 && std::cos(theta_right_rad) >= cos60;
+  return true;
+}
+
+double GripperStateMachine::scoop_winding_limit_nm() const {
+  return fingers_from_above_ && params_.scoop_clamp_torque_nm >= 0 ? params_.scoop_clamp_torque_nm
+                                                                   : params_.scoop_torque_limit_nm;
 }
 
 void GripperStateMachine::Enter(GripperState state) {
@@ -113,7 +129,7 @@ void GripperStateMachine::Step(double dt_s) {
       const bool max_torque = finger_limit_nm_ >= params_.max_torque_nm &&
                               finger_load >= params_.max_torque_nm - params_.torque_tolerance_nm;
       if (at_closing || max_torque) {
-        backend_.SetTorqueLimit(Motor::kScoop, params_.scoop_torque_limit_nm);
+        backend_.SetTorqueLimit(Motor::kScoop, scoop_winding_limit_nm());
         backend_.SetGoalPosition(Motor::kScoop, params_.scoop_wound_rad);
         Enter(GripperState::kReadyToBeExtended);
       }

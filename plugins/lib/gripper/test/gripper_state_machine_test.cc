@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
 
 #include "ssg/gripper/ideal_servo_backend.h"
@@ -61,6 +62,43 @@ TEST(GripperStateMachineTest, GoesThroughEveryStateOfFig320WithAnObject) {
   EXPECT_EQ(f.fsm->state(), S::kFullExtended);
   f.RunFor(2.0);
   EXPECT_TRUE(f.fsm->fully_open());
+}
+
+// Tests the scoop's winding torque by finger setting: with scoop_clamp_torque_nm the
+// scoop winds harder only when both fingers close from above (C1 and settings within
+// 60 deg of it), with scoop_torque_limit_nm from the sides (C2, C3) and before any
+// setting; non-finite angles are refused and change nothing.
+TEST(GripperStateMachineTest, ScoopClampsOnlyUnderFingersFromAbove) {
+  struct Case {
+    double theta_left, theta_right, expected_nm;
+  };
+  const double pi = std::acos(-1.0);
+  const Case cases[] = {{0.0, 0.0, 2.5},                    // C1
+                        {pi / 4, -pi / 4, 2.5},             // 45 deg off C1
+                        {3 * pi / 4, -pi / 4, 0.1},         // C2: one finger from above only
+                        {pi / 2, -pi / 2, 0.1},             // C3: both from the sides
+                        {pi / 2 - 0.1, -(pi / 2 - 0.1), 0.1}};
+  for (const Case& c : cases) {
+    IdealServoBackend backend;
+    backend.set_obstacle(Motor::kFinger, IdealServoBackend::Obstacle{1.5, 2.0});
+    GripperStateMachine::Params p;
+    p.scoop_torque_limit_nm = 0.1;
+    p.scoop_clamp_torque_nm = 2.5;
+    GripperStateMachine fsm(p, backend);
+    EXPECT_DOUBLE_EQ(fsm.scoop_winding_limit_nm(), 0.1) << "before any setting";
+    ASSERT_TRUE(fsm.SetFingerSetting(c.theta_left, c.theta_right));
+    EXPECT_FALSE(fsm.SetFingerSetting(std::nan(""), 0.0));
+    ASSERT_TRUE(fsm.Command(C::kClose));
+    for (double t = 0; t < 10 && fsm.state() != S::kReadyToBeExtended; t += kDt) fsm.Step(kDt);
+    ASSERT_EQ(fsm.state(), S::kReadyToBeExtended);
+    EXPECT_DOUBLE_EQ(backend.torque_limit(Motor::kScoop), c.expected_nm)
+        << c.theta_left << ", " << c.theta_right;
+  }
+  // Without a clamp torque every setting winds with scoop_torque_limit_nm.
+  IdealServoBackend backend;
+  GripperStateMachine plain(GripperStateMachine::Params{}, backend);
+  ASSERT_TRUE(plain.SetFingerSetting(0.0, 0.0));
+  EXPECT_DOUBLE_EQ(plain.scoop_winding_limit_nm(), 2.5);
 }
 
 // Tests Contact -> Ready To Be Extended on the closing position: a soft object lets

@@ -12,13 +12,15 @@ string(JSON config GET "${json}" config)
 string(JSON lifted GET "${json}" object_lifted_m)
 string(JSON fingers GET "${json}" object_touches fingers)
 string(JSON table GET "${json}" object_touches table)
+string(JSON scoop GET "${json}" scoop)
 if(NOT success OR NOT config STREQUAL "C3")
   message(FATAL_ERROR "C3 trial on red_box: success ${success}, config ${config}: ${json}")
 endif()
 # Carried to q_final: the box's centre ends more than 25 cm above where it stood, held by
-# the fingers and clear of the table.
-if(lifted LESS 0.25 OR NOT fingers OR table)
+# the fingers, on the scoop (eq. 4.2.1's "scoop used": the plate touches it at the end;
+# with the scoop wound at 0.1 N*m, deployments/sim.yaml) and clear of the table.
+if(lifted LESS 0.25 OR NOT fingers OR NOT scoop OR table)
   message(FATAL_ERROR "C3 trial on red_box: lifted ${lifted} m, fingers ${fingers}, "
-                      "table ${table}: ${json}")
+                      "scoop ${scoop}, table ${table}: ${json}")
 endif()
-message(STATUS "C3 trial on red_box: success, lifted ${lifted} m")
+message(STATUS "C3 trial on red_box: success with the scoop, lifted ${lifted} m")

@@ -24,7 +24,9 @@ const char* ToString(GripperCommand command);
 ///   so, for the task to decide.
 /// - kContact: the finger torque limit ramps up at `torque_ramp_nm_per_s` to
 ///   `max_torque_nm`; once the closing position is reached or the load reaches the
-///   maximum torque, the scoop motor winds to `scoop_wound_rad` -> kReadyToBeExtended.
+///   maximum torque, the scoop motor winds to `scoop_wound_rad` -> kReadyToBeExtended
+///   (with `scoop_clamp_torque_nm` when the fingers close from above, else
+///   `scoop_torque_limit_nm`).
 /// - kReadyToBeExtended: waits (the scoop keeps winding to its goal).
 /// - open, from any state: both motors rewind to 0 -> kFullExtended (at once, as on
 ///   the Arbotix-M; fully_open() says when the rewinding is over).
@@ -42,6 +44,11 @@ class GripperStateMachine {
     double max_torque_nm = 2.6;  ///< [N*m] finger torque limit at the end of Contact (MX-28: 3.1)
     double torque_ramp_nm_per_s = 2.0;     ///< [N*m/s] increase of the limit in Contact
     double scoop_torque_limit_nm = 2.5;    ///< [N*m]
+    /// [N*m] the scoop's limit instead when the fingers close from above (SetFingerSetting:
+    /// both dovetails within 60 deg of C1): they press the object onto the plate, so the
+    /// scoop can clamp it hard; from the sides (C2, C3) a strong scoop levers a tall
+    /// object out of the fingers. < 0: scoop_torque_limit_nm for every setting.
+    double scoop_clamp_torque_nm = -1.0;
     double open_torque_limit_nm = 2.0;     ///< [N*m] while rewinding
     double position_tolerance_rad = 0.05;  ///< [rad] "position reached"
     double torque_tolerance_nm = 0.05;     ///< [N*m] "maximum torque reached"
@@ -62,6 +69,14 @@ class GripperStateMachine {
   bool fingers_closed_empty() const { return fingers_closed_empty_; }
   /// Both motors back at 0 (within tolerance).
   bool fully_open() const;
+  /// The dovetail angles (thesis section 3.1) of the setting the hand closes with; they
+  /// choose between scoop_torque_limit_nm and scoop_clamp_torque_nm. Non-finite angles
+  /// are refused (false, nothing changes). Until it is called: from the sides.
+  bool SetFingerSetting(double theta_left_rad, double theta_right_rad);
+  /// True when the last setting closes both fingers from above.
+  bool fingers_from_above() const { return fingers_from_above_; }
+  /// [N*m] the scoop torque limit the next winding uses.
+  double scoop_winding_limit_nm() const;
   /// [N*m] the finger torque limit currently set.
   double finger_torque_limit_nm() const { return finger_limit_nm_; }
   const Params& params() const { return params_; }
@@ -75,6 +90,7 @@ class GripperStateMachine {
   double contact_pending_s_ = 0.0;
   double finger_limit_nm_ = 0.0;
   bool fingers_closed_empty_ = false;
+  bool fingers_from_above_ = false;
 };
 
 }  // namespace ssg::gripper
