@@ -521,11 +521,13 @@ TEST(SimDeploymentsTest, KilledPerceptionIsReportedRestartedAndTheTrialSucceeds)
 }
 
 // Tests the fault of issue 8 with the perception process killed while the arm moves to
-// the pre-grasp at speed: 0.4 s of wall time into the 3.9 s approach (at the 1.4-3.7x
-// real time measured for this deployment, 0.6-1.5 s of simulated time, past the 0.25 s
-// ramp: the fastest joint cruises at 0.49 rad/s). The arm is stopped and held.
+// the pre-grasp at speed: 0.15 s of wall time into the 2.06 s approach (the fastest
+// joint ramps at 2 rad/s^2 to 1.22 rad/s, cruises from 0.6 s and slows down from 1.45 s
+// of simulated time; at the 1.4-9 x real time this deployment runs at, 0.2-1.35 s of
+// simulated time, moving at 0.4 rad/s or more). The arm is stopped and held. (At 0.4 s
+// a fast run reached the slowing-down end: 0.16 rad/s at the loss, 1 run in 12.)
 TEST(SimDeploymentsTest, KilledPerceptionDuringTheApproachStopsTheArm) {
-  KillPerceptionAndCheck("approaching: to the pre-grasp", 0.4, 0.2, 183);
+  KillPerceptionAndCheck("approaching: to the pre-grasp", 0.15, 0.2, 183);
 }
 
 }  // namespace
