@@ -77,6 +77,21 @@ struct Harness {
     Advance(0.1);
     ASSERT_EQ(task.stage(), Stage::kPlanning);
   }
+  // From the plan request to the scoop, the arm then measured with the hand down at the
+  // table (0.55, 0, 0 in the base frame, home's orientation).
+  void ToScoopingAtTheTable(const arm::JointVector& q_home) {
+    task.OnPlan(t, true, 2.0, "", "");
+    Collect();
+    task.OnController(t, ControllerEvent::kTrajectoryDone, "");
+    Collect();
+    arm::InverseKinematics ik(Model(), Model().X_7_hand());
+    Eigen::Isometry3d X = Model().CalcHandPose(q_home);
+    X.translation() = Eigen::Vector3d(0.55, 0.0, 0.0);
+    auto r = ik.Solve(X, {q_home});
+    ASSERT_TRUE(r.success);
+    task.OnJointState(t, r.q);
+    Take();
+  }
   // From the plan request to the verification: the plan, the approach, the fingers
   // closed on something (2 N*m), the grasp motion, the lift, the plan and the carry to
   // q_final (with the default 0-rad pitch of Base(): no pitch move).
@@ -243,18 +258,7 @@ TEST(ScoopGraspTask, ScoopFailureRecoversByLiftingAndGoingHome) {
   p.max_attempts = 2;
   Harness h(p);
   h.ToPlanning();
-  h.task.OnPlan(h.t, true, 2.0, "", "");
-  h.Collect();
-  h.task.OnController(h.t, ControllerEvent::kTrajectoryDone, "");
-  h.Collect();
-  // The arm is down at the table now.
-  arm::InverseKinematics ik(Model(), Model().X_7_hand());
-  Eigen::Isometry3d X = Model().CalcHandPose(p.q_home_rad);
-  X.translation() = Eigen::Vector3d(0.55, 0.0, 0.0);
-  auto r = ik.Solve(X, {p.q_home_rad});
-  ASSERT_TRUE(r.success);
-  h.task.OnJointState(h.t, r.q);
-  h.Take();
+  ASSERT_NO_FATAL_FAILURE(h.ToScoopingAtTheTable(p.q_home_rad));
   h.task.OnController(h.t, ControllerEvent::kGraspFailed, "table_not_found");
   h.Collect();
   EXPECT_EQ(h.task.stage(), Stage::kRecovering);
@@ -287,17 +291,7 @@ TEST(ScoopGraspTask, RecoveryLetsGoBeforeItLifts) {
   p.recovery_release_s = 0.5;
   Harness h(p);
   h.ToPlanning();
-  h.task.OnPlan(h.t, true, 2.0, "", "");
-  h.Collect();
-  h.task.OnController(h.t, ControllerEvent::kTrajectoryDone, "");
-  h.Collect();
-  arm::InverseKinematics ik(Model(), Model().X_7_hand());
-  Eigen::Isometry3d X = Model().CalcHandPose(p.q_home_rad);
-  X.translation() = Eigen::Vector3d(0.55, 0.0, 0.0);  // the hand down at the table
-  auto r = ik.Solve(X, {p.q_home_rad});
-  ASSERT_TRUE(r.success);
-  h.task.OnJointState(h.t, r.q);
-  h.Take();
+  ASSERT_NO_FATAL_FAILURE(h.ToScoopingAtTheTable(p.q_home_rad));
   h.task.OnController(h.t, ControllerEvent::kAborted, "force_limit: external force 65 N");
   h.Collect();
   ASSERT_EQ(h.task.stage(), Stage::kRecovering);
