@@ -38,6 +38,7 @@ processes:
           seed: 1
           scoop_bevel_length_m: 0.02
           scoop_friction: 0.3
+          finger_friction: 1.0
           # Every process below is on the simulation clock: the first step waits for
           # all five (their start order does not matter).
           wait_for_clock_readers: 5
@@ -71,7 +72,7 @@ processes:
         plugin: ssg.gripper.ssg
         parameters: {backend: topics, finger_closed_rad: 6.0, contact_torque_nm: 0.5,
                      flexing_torque_limit_nm: 0.8, max_torque_nm: 1.0, torque_ramp_nm_per_s: 1.0,
-                     scoop_torque_limit_nm: 0.1, scoop_clamp_torque_nm: 2.5}
+                     scoop_torque_limit_nm: 0.1, scoop_clamp_torque_nm: 1.0}
         remap: {command: gripper_command, status: gripper_status}
   - name: task
     clock: sim

@@ -25,6 +25,10 @@ processes:
           # under boxes (docs/sim.md, "Getting under boxes").
           scoop_bevel_length_m: 0.02
           scoop_friction: 0.3
+          # Fingers with more friction than the table (an estimate for the TPU modules on
+          # cardboard): closing on a flat top they drag the object onto the plate instead
+          # of sliding over it (docs/sim.md, "Fingers that drag").
+          finger_friction: 1.0
       - name: segmenter
         plugin: ssg.segmenter.tabletop
       - name: selector
@@ -67,11 +71,13 @@ processes:
         # The scoop winds with 0.1 N*m when the fingers close from the sides (C2, C3): at
         # 2.5 the plate swings to its hinge limit and tips a tall box held by the fingers
         # off it (C3 scoop rate 0); at 0.1 it rises to the object's bottom and stays
-        # pressed on it. Under fingers closing from above (C1) it clamps with 2.5: at 0.1
-        # the cube and the apple were lost in the carry (docs/sim.md).
+        # pressed on it. Under fingers closing from above (C1) it clamps with 1.0: at 0.1
+        # the cube and the apple were lost in the carry; at 2.5 (250 N of rope) the plate
+        # levers the dragged lying box, its far half on the table, into the wrist: 61-106 N,
+        # force-limit aborts (docs/sim.md, "Fingers that drag").
         parameters: {backend: topics, finger_closed_rad: 6.0, contact_torque_nm: 0.5,
                      flexing_torque_limit_nm: 0.8, max_torque_nm: 1.0, torque_ramp_nm_per_s: 1.0,
-                     scoop_torque_limit_nm: 0.1, scoop_clamp_torque_nm: 2.5}
+                     scoop_torque_limit_nm: 0.1, scoop_clamp_torque_nm: 1.0}
         remap: {command: gripper_command, status: gripper_status}
       - name: task
         plugin: ssg.task.scoop_grasp

@@ -139,6 +139,8 @@ MujocoSim::MujocoSim() {
   DeclareDouble("scoop_tip_thickness_m", 0.0, 0.0, 0.003, "m", "edge at the tip of the bevel");
   DeclareDouble("scoop_friction", 0.0, 0.0, 2.0, "-",
                 "friction of the bevelled scoop against everything; 0 = the object's");
+  DeclareDouble("finger_friction", 0.0, 0.0, 2.0, "-",
+                "friction of the finger phalanxes against everything; 0 = the object's");
   DeclareString("render_file", "", {},
                 "PNG written on each sample of input 'render' (a view of the hand and what it "
                 "holds); empty = render requests are ignored with a warning");
@@ -294,6 +296,7 @@ void MujocoSim::ConfigureWorld() {
   spec.hand_physics.scoop_bevel_length_m = p.GetDouble("scoop_bevel_length_m");
   spec.hand_physics.scoop_tip_thickness_m = p.GetDouble("scoop_tip_thickness_m");
   spec.hand_physics.scoop_friction = p.GetDouble("scoop_friction");
+  spec.hand_physics.finger_friction = p.GetDouble("finger_friction");
   try {
     world_ = std::make_unique<World>(spec);
   } catch (const std::exception& e) {

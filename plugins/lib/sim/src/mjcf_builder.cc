@@ -229,6 +229,13 @@ std::string ScoopBevelAsset(const hand::HandGeometry& g, const HandPhysics& p) {
          vertices + "\"/>\n  </asset>\n";
 }
 
+// The phalanxes' own friction for every pair they are in (priority above the objects',
+// as the scoop's; between the two MuJoCo takes the larger), or nothing: the object's.
+std::string FingerFrictionXml(const HandPhysics& p) {
+  if (!(p.finger_friction > 0)) return {};
+  return " priority=\"2\" friction=\"" + F(p.finger_friction) + " 0.005 0.0001\"";
+}
+
 // The scoop's own friction for every pair it is in (priority above the objects'), or
 // nothing: the object's.
 std::string ScoopFrictionXml(const HandPhysics& p) {
@@ -441,6 +448,7 @@ void ValidateSpec(const WorldSpec& spec, const arm::RobotModel& robot) {
   RequireNonNegative("hand_physics.scoop_bevel_length_m", p.scoop_bevel_length_m, "m");
   RequireNonNegative("hand_physics.scoop_tip_thickness_m", p.scoop_tip_thickness_m, "m");
   RequireNonNegative("hand_physics.scoop_friction", p.scoop_friction, "");
+  RequireNonNegative("hand_physics.finger_friction", p.finger_friction, "");
   Require(p.scoop_bevel_length_m < spec.hand.scoop_length_m,
           "world spec: hand_physics.scoop_bevel_length_m must be shorter than the scoop (" +
               F(spec.hand.scoop_length_m) + " m)");
@@ -743,7 +751,7 @@ std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
     const double dz = g.dovetail_offset_m;
     x << in << "  <geom class=\"hand\" name=\"" << base << "_phalanx\" type=\"box\" size=\""
       << rigid_size << "\" pos=\"" << V({0, rl / 2, dz}) << "\" mass=\"" << F(masses.rigid_kg)
-      << "\"/>\n";
+      << "\"" << FingerFrictionXml(hp) << "/>\n";
     x << in << "  <geom class=\"flex\" name=\"" << base << "_flex\" type=\"box\" size=\""
       << flex_size << "\" pos=\"" << V({0, rl + fl / 4, dz}) << "\" mass=\"" << F(masses.flex_kg / 2)
       << "\"/>\n";
@@ -765,7 +773,7 @@ std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
         << "\"/>\n";
       x << in << "  <geom class=\"hand\" name=\"" << body << "_phalanx\" type=\"box\" size=\""
         << rigid_size << "\" pos=\"" << V({0, fl / 2 + rl / 2, 0}) << "\" mass=\""
-        << F(masses.rigid_kg) << "\"/>\n";
+        << F(masses.rigid_kg) << "\"" << FingerFrictionXml(hp) << "/>\n";
       if (k < g.rigid_modules) {
         x << in << "  <geom class=\"flex\" name=\"" << body << "_flex\" type=\"box\" size=\""
           << flex_size << "\" pos=\"" << V({0, fl / 2 + rl + fl / 4, 0}) << "\" mass=\""

@@ -24,10 +24,13 @@ constexpr double kGap = 0.02;  // [m] from the scoop tip to the object's near fa
 struct Outcome {
   Eigen::Vector3d centre_H;      // the object's centre in {H}
   double bottom_above_table_m;  // the lowest corner of its box above the table
+  bool touches_fingers = false;
 };
 
-// Slides into `object` lying on the table; close_fingers: at 1 cm past the near face.
-Outcome SlideInto(const std::string& object, bool bevel, bool close_fingers) {
+// Slides into `object` lying on the table; close_fingers: at 1 cm past the near face;
+// finger_friction: HandPhysics::finger_friction (0: the object's).
+Outcome SlideInto(const std::string& object, bool bevel, bool close_fingers,
+                  double finger_friction = 0.0) {
   const arm::RobotModel robot = arm::RobotModel::LoadDefault();
   WorldSpec spec;
   spec.q_initial_rad = SolveHand(
@@ -38,6 +41,7 @@ Outcome SlideInto(const std::string& object, bool bevel, bool close_fingers) {
     spec.hand_physics.scoop_tip_thickness_m = 0.0;
     spec.hand_physics.scoop_friction = 0.3;
   }
+  spec.hand_physics.finger_friction = finger_friction;
   spec.catalog = perception::ObjectCatalog::Load(SSG_SIM_TEST_CATALOG);
   const auto& o = spec.catalog.Get(object);
   perception::PlacedObject p;
@@ -73,11 +77,12 @@ Outcome SlideInto(const std::string& object, bool bevel, bool close_fingers) {
     lowest = std::min(lowest, (s.X_base_object * corner).z());
   }
   out.bottom_above_table_m = lowest - spec.scene.table.top_z_m;
+  out.touches_fingers = s.touches_fingers;
   std::printf(
-      "%-12s bevel %d fingers %d: centre in {H} (%.4f, %.4f, %.4f) m, lowest box corner %.2f mm "
-      "above the table\n",
-      object.c_str(), bevel, close_fingers, out.centre_H.x(), out.centre_H.y(), out.centre_H.z(),
-      1e3 * out.bottom_above_table_m);
+      "%-12s bevel %d fingers %d (friction %.2f): centre in {H} (%.4f, %.4f, %.4f) m, lowest box "
+      "corner %.2f mm above the table\n",
+      object.c_str(), bevel, close_fingers, finger_friction, out.centre_H.x(), out.centre_H.y(),
+      out.centre_H.z(), 1e3 * out.bottom_above_table_m);
   return out;
 }
 
@@ -93,6 +98,20 @@ TEST(ScoopUnderBoxTest, BevelledScoopGetsUnderTheCube) {
   const Outcome square = SlideInto("cbox", false, true);
   EXPECT_GT(square.centre_H.y(), g.scoop_length_m + 0.02);  // pushed ahead of the tip
   EXPECT_LT(square.bottom_above_table_m, 0.001);             // still on the table
+}
+
+// Tests that fingers with more friction than the table drag the lying 140 x 180 x 51 mm,
+// 63 g box towards the palm, its near half onto the plate (docs/sim.md, "Fingers that
+// drag": centre from {H} y 135 to 72 mm), where with the object's friction (0.5, the
+// table's) they slide over its top and it is pushed ahead of the tip.
+TEST(ScoopUnderBoxTest, FingersWithFrictionDragTheBoxOntoThePlate) {
+  const hand::HandGeometry g;
+  const Outcome dragged = SlideInto("box", true, true, 1.0);
+  EXPECT_LT(dragged.centre_H.y(), 0.09);
+  EXPECT_TRUE(dragged.touches_fingers);
+  const Outcome slid_over = SlideInto("box", true, true, 0.0);
+  EXPECT_GT(slid_over.centre_H.y(), g.scoop_length_m + 0.05);  // near edge on the bevel at most
+  EXPECT_FALSE(slid_over.touches_fingers);
 }
 
 // Reports the thesis's other low objects and the slide without the fingers (no assertion:
