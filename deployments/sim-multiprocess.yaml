@@ -38,7 +38,7 @@ processes:
           seed: 1
           scoop_bevel_length_m: 0.02
           scoop_friction: 0.3
-          finger_friction: 1.0
+          finger_friction: 1.2
           # Every process below is on the simulation clock: the first step waits for
           # all five (their start order does not matter).
           wait_for_clock_readers: 5

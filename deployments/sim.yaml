@@ -28,7 +28,7 @@ processes:
           # Fingers with more friction than the table (an estimate for the TPU modules on
           # cardboard): closing on a flat top they drag the object onto the plate instead
           # of sliding over it (docs/sim.md, "Fingers that drag").
-          finger_friction: 1.0
+          finger_friction: 1.2
       - name: segmenter
         plugin: ssg.segmenter.tabletop
       - name: selector

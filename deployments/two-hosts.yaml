@@ -50,7 +50,7 @@ processes:
           seed: 1
           scoop_bevel_length_m: 0.02
           scoop_friction: 0.3
-          finger_friction: 1.0
+          finger_friction: 1.2
           wait_for_clock_readers: 2   # this process and the perception host's
           start_timeout_s: 60         # the other machine may start later
       - name: planner

@@ -106,7 +106,7 @@ TEST(ScoopUnderBoxTest, BevelledScoopGetsUnderTheCube) {
 // table's) they slide over its top and it is pushed ahead of the tip.
 TEST(ScoopUnderBoxTest, FingersWithFrictionDragTheBoxOntoThePlate) {
   const hand::HandGeometry g;
-  const Outcome dragged = SlideInto("box", true, true, 1.0);
+  const Outcome dragged = SlideInto("box", true, true, 1.2);
   EXPECT_LT(dragged.centre_H.y(), 0.09);
   EXPECT_TRUE(dragged.touches_fingers);
   const Outcome slid_over = SlideInto("box", true, true, 0.0);

@@ -87,7 +87,7 @@ struct HandPhysics {
   /// Sliding friction of the finger phalanxes against everything they touch (objects
   /// included: their priority is above the objects', as the scoop's); 0: the object's.
   /// Above the table's, the closing fingers drag a flat-topped object towards the palm
-  /// instead of sliding over its top (docs/sim.md, "Fingers that drag"; 1.0 there).
+  /// instead of sliding over its top (docs/sim.md, "Fingers that drag"; 1.2 there).
   double finger_friction = 0.0;
   /// [N*m/rad] passive flexible hinge: soft enough that 1 N levels the scoop with the
   /// hand pitched a few degrees (the notes' 0.5 leaves it on its tip edge; docs/sim.md).
