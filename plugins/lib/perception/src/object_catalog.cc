@@ -78,15 +78,6 @@ void CheckKeys(const YAML::Node& n, const Where& w, const std::set<std::string>&
   }
 }
 
-Shape ParseShape(const std::string& s, const Where& w) {
-  if (s == "box") return Shape::kBox;
-  if (s == "cylinder") return Shape::kCylinder;
-  if (s == "sphere") return Shape::kSphere;
-  if (s == "capsule") return Shape::kCapsule;
-  if (s == "ellipsoid") return Shape::kEllipsoid;
-  w.Fail("shape", "'" + s + "' is not one of box, cylinder, sphere, capsule, ellipsoid");
-}
-
 bool IsSnakeCase(const std::string& s) {
   if (s.empty() || !(s[0] >= 'a' && s[0] <= 'z')) return false;
   for (char c : s) {
@@ -94,6 +85,139 @@ bool IsSnakeCase(const std::string& s) {
   }
   return true;
 }
+
+Shape ParseShape(const std::string& s, const Where& w, bool compound_allowed,
+                 const std::string& field = "shape") {
+  if (s == "box") return Shape::kBox;
+  if (s == "cylinder") return Shape::kCylinder;
+  if (s == "sphere") return Shape::kSphere;
+  if (s == "capsule") return Shape::kCapsule;
+  if (s == "ellipsoid") return Shape::kEllipsoid;
+  if (s == "compound" && compound_allowed) return Shape::kCompound;
+  w.Fail(field, "'" + s + "' is not one of box, cylinder, sphere, capsule, ellipsoid" +
+                      (compound_allowed ? ", compound" : " (a part cannot be a compound)"));
+}
+
+// The shape, size and axis of an entry or a part: `size` is checked > 0 by the caller.
+void CheckPrimitive(Shape shape, const Eigen::Vector3d& size, const YAML::Node& e, const Where& w,
+                    const std::string& prefix, int* axis) {
+  const bool axial = shape == Shape::kCylinder || shape == Shape::kCapsule;
+  if (axial) {
+    std::string a = ReadString(e["axis"], w, prefix + "axis");
+    if (a == "w")
+      *axis = 0;
+    else if (a == "l")
+      *axis = 1;
+    else if (a == "h")
+      *axis = 2;
+    else
+      w.Fail(prefix + "axis", "'" + a + "' is not one of w, l, h");
+    if (shape == Shape::kCapsule) {
+      double r = 0.0;
+      for (int k = 0; k < 3; ++k) {
+        if (k != *axis) r += 0.25 * size[k];
+      }
+      if (size[*axis] < 2 * r) {
+        w.Fail(prefix + "size_m", "a capsule must be at least as long as it is wide along its axis");
+      }
+    }
+  } else if (e["axis"]) {
+    w.Fail(prefix + "axis", std::string("only cylinders and capsules have an axis, this is a ") +
+                                ShapeName(shape));
+  }
+  if (shape == Shape::kSphere &&
+      (std::abs(size[0] - size[1]) > 1e-6 || std::abs(size[0] - size[2]) > 1e-6)) {
+    w.Fail(prefix + "size_m", "a sphere needs three equal sides (use an ellipsoid)");
+  }
+}
+
+Eigen::Vector3d ReadVector(const YAML::Node& n, const Where& w, const std::string& field) {
+  const std::vector<double> v = ReadList(n, w, field, 3);
+  return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
+// [m] how far the parts' boxes may stick out of, or fall short of, the entry's box.
+constexpr double kPartToleranceM = 0.001;
+
+// The parts of a compound entry (docs/formats.md): each inside the entry's box, together
+// spanning it, the first one the root (no joint).
+std::vector<ObjectPart> ParseParts(const YAML::Node& list, const Eigen::Vector3d& size,
+                                   const Where& w) {
+  if (!list || !list.IsSequence() || list.size() == 0)
+    w.Fail("parts", "a compound needs a non-empty list of parts");
+  std::vector<ObjectPart> parts;
+  std::set<std::string> names;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const YAML::Node e = list[i];
+    const std::string prefix = "parts[" + std::to_string(i) + "].";
+    if (!e.IsMap()) w.Fail(prefix + "-", "a part must be a map");
+    CheckKeys(e, w, {"name", "shape", "size_m", "center_m", "axis", "joint"});
+    ObjectPart part;
+    part.name = ReadString(e["name"], w, prefix + "name");
+    if (!IsSnakeCase(part.name)) w.Fail(prefix + "name", "must be snake_case ([a-z][a-z0-9_]*)");
+    if (!names.insert(part.name).second) w.Fail(prefix + "name", "duplicate part name");
+    part.shape = ParseShape(ReadString(e["shape"], w, prefix + "shape"), w, false, prefix + "shape");
+    part.size_m = ReadVector(e["size_m"], w, prefix + "size_m");
+    for (int k = 0; k < 3; ++k) {
+      if (part.size_m[k] <= 0) w.Fail(prefix + "size_m", "every side must be > 0");
+    }
+    part.center_m = ReadVector(e["center_m"], w, prefix + "center_m");
+    CheckPrimitive(part.shape, part.size_m, e, w, prefix, &part.axis);
+    const Eigen::Vector3d plo = part.center_m - part.size_m / 2, phi = part.center_m + part.size_m / 2;
+    for (int k = 0; k < 3; ++k) {
+      if (plo[k] < -size[k] / 2 - kPartToleranceM || phi[k] > size[k] / 2 + kPartToleranceM) {
+        std::ostringstream os;
+        os << "the part's box [" << plo[k] << ", " << phi[k] << "] m along " << "xyz"[k]
+           << " leaves the object's box [" << -size[k] / 2 << ", " << size[k] / 2 << "] m";
+        w.Fail(prefix + "center_m", os.str());
+      }
+    }
+    lo = lo.cwiseMin(plo);
+    hi = hi.cwiseMax(phi);
+    if (const YAML::Node j = e["joint"]) {
+      if (i == 0) w.Fail(prefix + "joint", "the first part is the root: it has no joint");
+      if (!j.IsMap()) w.Fail(prefix + "joint", "must be a map");
+      CheckKeys(j, w, {"anchor_m", "stiffness_nm_per_rad", "damping_nms_per_rad"});
+      PartJoint joint;
+      joint.anchor_m = ReadVector(j["anchor_m"], w, prefix + "joint.anchor_m");
+      for (int k = 0; k < 3; ++k) {
+        if (std::abs(joint.anchor_m[k]) > size[k] / 2 + kPartToleranceM)
+          w.Fail(prefix + "joint.anchor_m", "must lie inside the object's box");
+      }
+      joint.stiffness_nm_per_rad =
+          ReadPositive(j["stiffness_nm_per_rad"], w, prefix + "joint.stiffness_nm_per_rad");
+      if (j["damping_nms_per_rad"]) {
+        joint.damping_nms_per_rad =
+            ReadNumber(j["damping_nms_per_rad"], w, prefix + "joint.damping_nms_per_rad");
+        if (joint.damping_nms_per_rad < 0)
+          w.Fail(prefix + "joint.damping_nms_per_rad", "must be >= 0");
+      }
+      part.joint = joint;
+    }
+    parts.push_back(part);
+  }
+  for (int k = 0; k < 3; ++k) {
+    if (lo[k] > -size[k] / 2 + kPartToleranceM || hi[k] < size[k] / 2 - kPartToleranceM) {
+      std::ostringstream os;
+      os << "together the parts span [" << lo[k] << ", " << hi[k] << "] m along " << "xyz"[k]
+         << ", not the object's box [" << -size[k] / 2 << ", " << size[k] / 2
+         << "] m (size_m is the segmenter's ground truth: the parts must fill it)";
+      w.Fail("parts", os.str());
+    }
+  }
+  return parts;
+}
+
+Softness ParseSoft(const YAML::Node& n, const Where& w) {
+  if (!n.IsMap()) w.Fail("soft", "must be a map with stiffness_npm and optional damping_ratio");
+  CheckKeys(n, w, {"stiffness_npm", "damping_ratio"});
+  Softness s;
+  s.stiffness_npm = ReadPositive(n["stiffness_npm"], w, "soft.stiffness_npm");
+  if (n["damping_ratio"]) s.damping_ratio = ReadPositive(n["damping_ratio"], w, "soft.damping_ratio");
+  return s;
+}
+
 
 }  // namespace
 
@@ -109,6 +233,8 @@ const char* ShapeName(Shape shape) {
       return "capsule";
     case Shape::kEllipsoid:
       return "ellipsoid";
+    case Shape::kCompound:
+      return "compound";
   }
   return "unknown";
 }
@@ -131,8 +257,9 @@ ObjectCatalog ObjectCatalog::Parse(const std::string& yaml_text, const std::stri
     w.entry = "entry #" + std::to_string(i + 1) + " '" + spec.name + "'";
     if (!IsSnakeCase(spec.name)) w.Fail("name", "must be snake_case ([a-z][a-z0-9_]*)");
     if (catalog.index_.count(spec.name)) w.Fail("name", "duplicate name");
-    CheckKeys(e, w, {"name", "shape", "size_m", "axis", "mass_kg", "friction", "note"});
-    spec.shape = ParseShape(ReadString(e["shape"], w, "shape"), w);
+    CheckKeys(e, w,
+              {"name", "shape", "size_m", "axis", "mass_kg", "friction", "note", "parts", "soft"});
+    spec.shape = ParseShape(ReadString(e["shape"], w, "shape"), w, true);
     std::vector<double> s = ReadList(e["size_m"], w, "size_m", 3);
     for (double v : s) {
       if (v <= 0) w.Fail("size_m", "every side must be > 0");
@@ -141,34 +268,15 @@ ObjectCatalog ObjectCatalog::Parse(const std::string& yaml_text, const std::stri
     if (spec.size_m[0] > spec.size_m[1] + 1e-9) {
       w.Fail("size_m", "w must be <= l (w is the shorter side on the table)");
     }
-    const bool axial = spec.shape == Shape::kCylinder || spec.shape == Shape::kCapsule;
-    if (axial) {
-      std::string a = ReadString(e["axis"], w, "axis");
-      if (a == "w")
-        spec.axis = 0;
-      else if (a == "l")
-        spec.axis = 1;
-      else if (a == "h")
-        spec.axis = 2;
-      else
-        w.Fail("axis", "'" + a + "' is not one of w, l, h");
-      if (spec.shape == Shape::kCapsule) {
-        double r = 0.0;
-        for (int k = 0; k < 3; ++k) {
-          if (k != spec.axis) r += 0.25 * spec.size_m[k];
-        }
-        if (spec.size_m[spec.axis] < 2 * r) {
-          w.Fail("size_m", "a capsule must be at least as long as it is wide along its axis");
-        }
-      }
-    } else if (e["axis"]) {
-      w.Fail("axis", std::string("only cylinders and capsules have an axis, this is a ") +
-                         ShapeName(spec.shape));
+    if (spec.shape == Shape::kCompound) {
+      if (e["axis"]) w.Fail("axis", "a compound has no axis (its parts may)");
+      spec.parts = ParseParts(e["parts"], spec.size_m, w);
+    } else {
+      if (e["parts"]) w.Fail("parts", "only a compound has parts, this is a " +
+                                          std::string(ShapeName(spec.shape)));
+      CheckPrimitive(spec.shape, spec.size_m, e, w, "", &spec.axis);
     }
-    if (spec.shape == Shape::kSphere &&
-        (std::abs(s[0] - s[1]) > 1e-6 || std::abs(s[0] - s[2]) > 1e-6)) {
-      w.Fail("size_m", "a sphere needs three equal sides (use an ellipsoid)");
-    }
+    if (e["soft"]) spec.soft = ParseSoft(e["soft"], w);
     spec.mass_kg = ReadPositive(e["mass_kg"], w, "mass_kg");
     if (e["friction"]) {
       double f = ReadNumber(e["friction"], w, "friction");

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace ssg::perception {
 namespace {
@@ -96,6 +97,8 @@ void HitCylinder(const Eigen::Vector3d& o, const Eigen::Vector3d& d, int axis, d
 
 int AnalyticRayCaster::AddBody(Shape shape, const Eigen::Vector3d& size_m,
                                const Eigen::Isometry3d& X_world_body, int axis) {
+  if (shape == Shape::kCompound)
+    throw std::invalid_argument("AnalyticRayCaster::AddBody: add a compound's parts one by one");
   Body b;
   b.shape = shape;
   b.X_world_body = X_world_body;
@@ -134,7 +137,13 @@ void AnalyticRayCaster::AddScene(const Scene& scene, const ObjectCatalog& catalo
           X_table);
   for (const PlacedObject& p : scene.objects) {
     const ObjectSpec& spec = catalog.Get(p.object);
-    AddBody(spec.shape, spec.size_m, PlacedObjectPose(p, spec, scene.table), spec.axis);
+    const Eigen::Isometry3d X = PlacedObjectPose(p, spec, scene.table);
+    if (spec.shape != Shape::kCompound) {
+      AddBody(spec.shape, spec.size_m, X, spec.axis);
+      continue;
+    }
+    for (const ObjectPart& part : spec.parts)
+      AddBody(part.shape, part.size_m, X * Eigen::Translation3d(part.center_m), part.axis);
   }
 }
 
@@ -173,6 +182,8 @@ bool AnalyticRayCaster::Cast(const Eigen::Vector3d& origin, const Eigen::Vector3
         }
         break;
       }
+      case Shape::kCompound:
+        break;  // never added
     }
     if (c.t <= best_t) {
       best_t = c.t;

@@ -32,7 +32,7 @@ void ExpectError(const std::string& yaml, const std::vector<std::string>& parts)
     FAIL() << "accepted: " << yaml;
   } catch (const FormatError& e) {
     for (const auto& p : parts)
-      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what() << " (wanted: " << p << ")";
   }
 }
 
@@ -56,6 +56,65 @@ TEST(ObjectCatalogTest, MalformedEntriesNameFileEntryAndField) {
       "objects:\n  - {name: a, shape: box, size_m: [1, 1, 1], mass_kg: 1}\n"
       "  - {name: a, shape: box, size_m: [1, 1, 1], mass_kg: 1}\n",
       {"entry #2", "duplicate"});
+}
+
+// Tests that a compound entry (the teddy bear) keeps its parts, joints and softness,
+// and that its parts span its box.
+TEST(ObjectCatalogTest, CompoundSoftObjectKeepsPartsJointsAndSoftness) {
+  const ObjectCatalog c = ObjectCatalog::Load(SSG_THESIS_OBJECTS);
+  const ObjectSpec& bear = c.Get("teddy_bear");
+  EXPECT_EQ(bear.shape, Shape::kCompound);
+  ASSERT_EQ(bear.parts.size(), 6u);
+  EXPECT_EQ(bear.parts[0].name, "body");
+  EXPECT_FALSE(bear.parts[0].joint);
+  ASSERT_TRUE(bear.parts[1].joint);
+  EXPECT_DOUBLE_EQ(bear.parts[1].joint->stiffness_nm_per_rad, 0.1);
+  EXPECT_EQ(bear.parts[4].axis, 1);
+  ASSERT_TRUE(bear.soft);
+  EXPECT_DOUBLE_EQ(bear.soft->stiffness_npm, 300);
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1), hi = -lo;
+  for (const ObjectPart& p : bear.parts) {
+    lo = lo.cwiseMin(p.center_m - p.size_m / 2);
+    hi = hi.cwiseMax(p.center_m + p.size_m / 2);
+  }
+  EXPECT_TRUE((hi - lo).isApprox(bear.size_m, 1e-9)) << (hi - lo).transpose();
+}
+
+TEST(ObjectCatalogTest, MalformedCompoundsAndSoftnessAreRefused) {
+  const std::string head = "objects:\n  - {name: a, shape: compound, size_m: [0.1, 0.1, 0.1], mass_kg: 1";
+  const std::string root = "{name: r, shape: box, size_m: [0.1, 0.1, 0.1], center_m: [0, 0, 0]}";
+  ExpectError(head + "}\n", {"entry #1 'a'", "'parts'", "non-empty list"});
+  ExpectError(head + ", parts: [{name: r, shape: box, size_m: [0.1, 0.1, 0.1], center_m: [0, 0.01, 0]}]}\n",
+              {"'parts[0].center_m'", "leaves the object's box"});
+  ExpectError(head + ", parts: [{name: r, shape: box, size_m: [0.1, 0.1, 0.08], center_m: [0, 0, 0]}]}\n",
+              {"'parts'", "along z", "must fill it"});
+  ExpectError(head + ", parts: [" + root + ", {name: r, shape: sphere, size_m: [0.1, 0.1, 0.1], center_m: [0, 0, 0]}]}\n",
+              {"'parts[1].name'", "duplicate"});
+  ExpectError(head + ", parts: [{name: r, shape: compound, size_m: [0.1, 0.1, 0.1], center_m: [0, 0, 0]}]}\n",
+              {"'parts[0].shape'", "cannot be a compound"});
+  ExpectError(head + ", parts: [{name: r, shape: capsule, size_m: [0.1, 0.1, 0.1], center_m: [0, 0, 0]}]}\n",
+              {"'parts[0].axis'"});
+  ExpectError(head + ", parts: [{name: r, shape: box, size_m: [0.1, 0.1, 0.1], center_m: [0, 0, 0], "
+                     "joint: {anchor_m: [0, 0, 0], stiffness_nm_per_rad: 1}}]}\n",
+              {"'parts[0].joint'", "root"});
+  ExpectError(head + ", parts: [" + root + ", {name: l, shape: box, size_m: [0.1, 0.1, 0.1], center_m: [0, 0, 0], "
+                     "joint: {anchor_m: [0, 0, 0], stiffness_nm_per_rad: 0}}]}\n",
+              {"'parts[1].joint.stiffness_nm_per_rad'", "> 0"});
+  ExpectError(head + ", parts: [" + root + ", {name: l, shape: box, size_m: [0.1, 0.1, 0.1], center_m: [0, 0, 0], "
+                     "joint: {anchor_m: [0, 0.2, 0], stiffness_nm_per_rad: 1}}]}\n",
+              {"'parts[1].joint.anchor_m'", "inside"});
+  ExpectError(head + ", parts: [" + root + "], soft: {stiffness_npm: -3}}\n",
+              {"'soft.stiffness_npm'", "> 0"});
+  ExpectError(head + ", parts: [" + root + "], soft: {stifness_npm: 3}}\n",
+              {"'stifness_npm'", "unknown field"});
+  ExpectError("objects:\n  - {name: a, shape: box, size_m: [1, 1, 1], mass_kg: 1, parts: []}\n",
+              {"'parts'", "only a compound"});
+  // A soft primitive is fine.
+  EXPECT_TRUE(ObjectCatalog::Parse("objects:\n  - {name: a, shape: box, size_m: [1, 1, 1], mass_kg: 1, "
+                                   "soft: {stiffness_npm: 200}}\n",
+                                   "cat.yaml")
+                  .Get("a")
+                  .soft);
 }
 
 TEST(ObjectCatalogTest, MissingFileSaysSo) {

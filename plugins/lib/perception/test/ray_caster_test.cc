@@ -67,5 +67,25 @@ TEST(RayCasterTest, RotatedBoxIsHitOnItsRotatedFace) {
   EXPECT_NEAR(hit.distance_m, 1 - 0.1 * std::sqrt(2.0), 1e-9);
 }
 
+// Tests that a compound object is cast part by part: rays down onto the bear's head
+// and a leg hit their tops, one beside its legs the table.
+TEST(RayCasterTest, CompoundIsCastPartByPart) {
+  const ObjectCatalog c = ObjectCatalog::Load(SSG_THESIS_OBJECTS);
+  const Scene s = Scene::Parse("objects:\n  - {object: teddy_bear, x_m: 0.7, y_m: 0}\n", "s.yaml", c);
+  AnalyticRayCaster caster;
+  caster.AddScene(s, c);
+  EXPECT_EQ(caster.num_bodies(), 7u);  // the table and six parts
+  RayHit hit;
+  const Eigen::Vector3d down(0, 0, -1);
+  const double top = -0.02 + 0.173;
+  ASSERT_TRUE(caster.Cast({0.7, 0.0, 1.0}, down, 2.0, &hit));  // the head's crown
+  EXPECT_NEAR(hit.distance_m, 1.0 - top, 1e-9);
+  ASSERT_TRUE(caster.Cast({0.72, 0.08, 1.0}, down, 2.0, &hit));  // the right leg's top
+  EXPECT_NEAR(hit.distance_m, 1.0 - (-0.02 + 0.06), 1e-9);
+  ASSERT_TRUE(caster.Cast({0.79, 0.09, 1.0}, down, 2.0, &hit));  // beside the legs
+  EXPECT_NEAR(hit.distance_m, 1.02, 1e-9);
+  EXPECT_EQ(hit.body, 0);
+}
+
 }  // namespace
 }  // namespace ssg::perception

@@ -173,45 +173,77 @@ struct ObjectGeom {
   std::string type;
   std::string size;
   Eigen::Quaterniond q_box_geom = Eigen::Quaterniond::Identity();
+  double volume_m3 = 0;  // of the MuJoCo geom as built
 };
 
-// The MuJoCo primitive that fills an object's box (docs/formats.md). MuJoCo's cylinders
-// and capsules are round: an elliptic cross-section takes the mean diameter.
-ObjectGeom GeomOf(const perception::ObjectSpec& o) {
-  const Eigen::Vector3d h = o.size_m / 2;
+// The MuJoCo primitive that fills the box `full` with `shape` (docs/formats.md).
+// MuJoCo's cylinders and capsules are round: an elliptic cross-section takes the mean
+// diameter.
+ObjectGeom GeomOf(perception::Shape shape, const Eigen::Vector3d& full, int axis) {
+  const Eigen::Vector3d h = full / 2;
   ObjectGeom g;
-  switch (o.shape) {
+  switch (shape) {
     case perception::Shape::kBox:
       g.type = "box";
       g.size = V(h);
+      g.volume_m3 = full.prod();
       break;
     case perception::Shape::kEllipsoid:
       g.type = "ellipsoid";
       g.size = V(h);
+      g.volume_m3 = 4.0 / 3.0 * M_PI * h.prod();
       break;
     case perception::Shape::kSphere:
       g.type = "sphere";
       g.size = F(h.mean());
+      g.volume_m3 = 4.0 / 3.0 * M_PI * std::pow(h.mean(), 3);
       break;
     case perception::Shape::kCylinder:
     case perception::Shape::kCapsule: {
-      const int a = o.axis;
+      const int a = axis;
       const double r = 0.5 * (h[(a + 1) % 3] + h[(a + 2) % 3]);
       const double half = h[a];
-      if (o.shape == perception::Shape::kCylinder) {
+      if (shape == perception::Shape::kCylinder) {
         g.type = "cylinder";
         g.size = F(r) + " " + F(half);
+        g.volume_m3 = M_PI * r * r * 2 * half;
       } else {
         g.type = "capsule";
         const double rr = std::min(r, half);
         g.size = F(rr) + " " + F(half - rr);
+        g.volume_m3 = M_PI * rr * rr * 2 * (half - rr) + 4.0 / 3.0 * M_PI * rr * rr * rr;
       }
       if (a == 0) g.q_box_geom = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY());
       if (a == 1) g.q_box_geom = Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitX());
       break;
     }
+    case perception::Shape::kCompound:
+      throw SimError("GeomOf: a compound has no single geom (its parts do)");
   }
   return g;
+}
+
+// [-] the soft contacts' constant impedance (solimp): the stiffness below holds for it.
+constexpr double kSoftImpedance = 0.95;
+
+// A soft object's contact parameters on a body whose translational inverse weight
+// (MuJoCo's body_invweight0, the diagonal it scales a contact's regulariser with) is
+// `invweight`: MuJoCo's static contact stiffness is then K / ((1 - d) invweight) for
+// solref = (-K, -B) and a constant impedance d (solimp d d), so K follows from the
+// catalog's N/m; B from the damping ratio on the effective mass 1 / invweight. Exact
+// against the table and any fixed or much heavier body; against a light one (a
+// finger) the pair's inverse weights add and the contact is softer by their ratio.
+std::string SoftContactXml(const perception::Softness& soft, double invweight) {
+  const double d = kSoftImpedance;
+  const double k = soft.stiffness_npm * (1 - d) * invweight;
+  const double c = 2 * soft.damping_ratio * std::sqrt(soft.stiffness_npm / invweight);
+  const double b = c * (1 - d) * invweight;
+  // Priority 2, the hand parts' with their own friction (scoop, phalanxes): at equal
+  // priority MuJoCo takes the larger friction and mixes solref/solimp by solmix, which
+  // then gives the soft object's (weight 1 - 1e-9), so a plush is soft against the hand
+  // too. Without it the scoop's and fingers' stiff defaults would win every hand pair.
+  return " priority=\"2\" solmix=\"1e9\" solref=\"" + F(-k) + " " + F(-b) + "\" solimp=\"" +
+         F(d) + " " + F(d) + " 0.001\"";
 }
 
 // The bevelled scoop as a convex mesh in the scoop body's frame: a prism across the
@@ -491,6 +523,25 @@ void ValidateSpec(const WorldSpec& spec, const arm::RobotModel& robot) {
     RequireFinite(what + " yaw_rad", placed.yaw_rad);
     RequireNonNegative(what + " lift_m", placed.lift_m, "m");
     Require(o.axis >= 0 && o.axis <= 2, "world spec: " + what + " axis must be 0, 1 or 2");
+    Require(o.shape != perception::Shape::kCompound || !o.parts.empty(),
+            "world spec: " + what + " is a compound without parts");
+    for (const auto& part : o.parts) {
+      const std::string pw = what + " part '" + part.name + "'";
+      Require(part.shape != perception::Shape::kCompound,
+              "world spec: " + pw + " is a compound (parts are primitives)");
+      for (int k = 0; k < 3; ++k) RequirePositive(pw + " size_m", part.size_m[k], "m");
+      Require(part.axis >= 0 && part.axis <= 2, "world spec: " + pw + " axis must be 0, 1 or 2");
+      if (part.joint) {
+        RequirePositive(pw + " joint.stiffness_nm_per_rad", part.joint->stiffness_nm_per_rad,
+                        "N*m/rad");
+        RequireNonNegative(pw + " joint.damping_nms_per_rad", part.joint->damping_nms_per_rad,
+                           "N*m*s/rad");
+      }
+    }
+    if (o.soft) {
+      RequirePositive(what + " soft.stiffness_npm", o.soft->stiffness_npm, "N/m");
+      RequirePositive(what + " soft.damping_ratio", o.soft->damping_ratio, "");
+    }
   }
 }
 
@@ -498,7 +549,8 @@ namespace {
 
 // The MJCF with the arm joints' damping `kd` (computed from the mass matrix, below).
 std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
-                     const arm::JointVector& kd, const std::array<double, 2>& rope_m) {
+                     const arm::JointVector& kd, const std::array<double, 2>& rope_m,
+                     const std::map<std::string, double>& object_invweight = {}) {
   const hand::HandGeometry& g = spec.hand;
   const HandPhysics& hp = spec.hand_physics;
   const hand::HandModel hand_model(g);
@@ -803,18 +855,74 @@ std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
     const auto& placed = spec.scene.objects[i];
     const auto& o = spec.catalog.Get(placed.object);
     const Eigen::Isometry3d X = perception::PlacedObjectPose(placed, o, t);
-    const ObjectGeom geom = GeomOf(o);
     const std::string body = ObjectBody(static_cast<int>(i));
+    const std::string friction = F(o.friction.value_or(0.5)) + " 0.005 0.0001";
+    const std::string rgba = kObjectColours[i % 6];
+    // A soft object's contact parameters on `b`, from its inverse weight in the first
+    // compile (BuildMjcf); before that, from the object's mass.
+    auto soft_xml = [&](const std::string& b) -> std::string {
+      if (!o.soft) return {};
+      const auto it = object_invweight.find(b);
+      return SoftContactXml(*o.soft, it != object_invweight.end() ? it->second : 1 / o.mass_kg);
+    };
     x << "    <body name=\"" << body << "\" " << Pose(X) << ">\n"
       << "      <!-- " << CommentText(object_names[i]) << " -->\n"
-      << "      <freejoint name=\"" << body << "\"/>\n"
-      << "      <geom class=\"object\" name=\"" << body << "\" type=\"" << geom.type << "\" size=\""
-      << geom.size << "\" quat=\"" << Q(geom.q_box_geom) << "\" mass=\"" << F(o.mass_kg)
-      << "\" friction=\"" << F(o.friction.value_or(0.5)) << " 0.005 0.0001\" rgba=\""
-      << kObjectColours[i % 6] << "\"/>\n"
-      << "    </body>\n";
+      << "      <freejoint name=\"" << body << "\"/>\n";
+    if (o.shape != perception::Shape::kCompound) {
+      const ObjectGeom geom = GeomOf(o.shape, o.size_m, o.axis);
+      x << "      <geom class=\"object\" name=\"" << body << "\" type=\"" << geom.type
+        << "\" size=\"" << geom.size << "\" quat=\"" << Q(geom.q_box_geom) << "\" mass=\""
+        << F(o.mass_kg) << "\" friction=\"" << friction << "\"" << soft_xml(body) << " rgba=\""
+        << rgba << "\"/>\n";
+    } else {
+      // A compound: the first part on the free body, the others on it, rigidly or on a
+      // ball joint with a spring (a plush toy's limbs); the mass spread by volume
+      // (uniform density), docs/formats.md.
+      std::vector<ObjectGeom> geoms;
+      double volume = 0;
+      for (const auto& part : o.parts) {
+        geoms.push_back(GeomOf(part.shape, part.size_m, part.axis));
+        volume += geoms.back().volume_m3;
+      }
+      for (size_t k = 0; k < o.parts.size(); ++k) {
+        const auto& part = o.parts[k];
+        const std::string name = k == 0 ? body : body + "_" + part.name;
+        std::string in = "      ";
+        Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+        const std::string b = part.joint ? name : body;
+        if (part.joint) {
+          origin = part.joint->anchor_m;
+          x << in << "<body name=\"" << name << "\" pos=\"" << V(origin) << "\">\n";
+          in += "  ";
+          x << in << "<joint name=\"" << name << "\" type=\"ball\" stiffness=\""
+            << F(part.joint->stiffness_nm_per_rad) << "\" damping=\""
+            << F(part.joint->damping_nms_per_rad) << "\"/>\n";
+        }
+        x << in << "<geom class=\"object\" name=\"" << name << "\" type=\"" << geoms[k].type
+          << "\" size=\"" << geoms[k].size << "\" pos=\"" << V(part.center_m - origin)
+          << "\" quat=\"" << Q(geoms[k].q_box_geom) << "\" mass=\""
+          << F(o.mass_kg * geoms[k].volume_m3 / volume) << "\" friction=\"" << friction << "\""
+          << soft_xml(b) << " rgba=\"" << rgba << "\"/>\n";
+        if (part.joint) x << "      </body>\n";
+      }
+    }
+    x << "    </body>\n";
   }
   x << "  </worldbody>\n";
+  // A compound's jointed parts overlap one another where the real object is one piece
+  // (a plush's limbs sewn to its body): their springs, not contacts, keep them apart.
+  // MuJoCo already skips each part against the free body it hangs on.
+  std::string excludes;
+  for (size_t i = 0; i < spec.scene.objects.size(); ++i) {
+    const auto& o = spec.catalog.Get(spec.scene.objects[i].object);
+    std::vector<std::string> jointed;
+    for (const auto& part : o.parts)
+      if (part.joint) jointed.push_back(ObjectBody(static_cast<int>(i)) + "_" + part.name);
+    for (size_t a = 0; a < jointed.size(); ++a)
+      for (size_t b = a + 1; b < jointed.size(); ++b)
+        excludes += "    <exclude body1=\"" + jointed[a] + "\" body2=\"" + jointed[b] + "\"/>\n";
+  }
+  if (!excludes.empty()) x << "  <contact>\n" << excludes << "  </contact>\n";
 
   // Tendons: one through both fingers with a pulley between the branches (the
   // differential: one tension in both, a blocked finger lets the other go on), one for
@@ -887,7 +995,19 @@ std::string BuildMjcf(const WorldSpec& spec, const arm::RobotModel& robot) {
   const std::array<double, 2> rope = {
       d->ten_length[mj_name2id(m.get(), mjOBJ_TENDON, names::kFingerTendon)],
       d->ten_length[mj_name2id(m.get(), mjOBJ_TENDON, names::kScoopTendon)]};
-  return Generate(spec, robot, kd, rope);
+  // The soft objects' bodies' inverse weights, which scale their contacts' stiffness.
+  std::map<std::string, double> invweight;
+  for (size_t i = 0; i < spec.scene.objects.size(); ++i) {
+    if (!spec.catalog.Get(spec.scene.objects[i].object).soft) continue;
+    const std::string root = ObjectBody(static_cast<int>(i));
+    for (int b = 1; b < m->nbody; ++b) {
+      const char* name = mj_id2name(m.get(), mjOBJ_BODY, b);
+      if (name == nullptr || m->body_rootid[b] != mj_name2id(m.get(), mjOBJ_BODY, root.c_str()))
+        continue;
+      invweight[name] = m->body_invweight0[2 * b];
+    }
+  }
+  return Generate(spec, robot, kd, rope, invweight);
 }
 
 mjModel* CompileMjcf(const std::string& xml) {

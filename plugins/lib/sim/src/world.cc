@@ -460,10 +460,13 @@ std::vector<ObjectState> World::Objects() const {
   for (int c = 0; c < w.d->ncon; ++c) {
     const mjContact& k = w.d->contact[c];
     const int b1 = w.m->geom_bodyid[k.geom1], b2 = w.m->geom_bodyid[k.geom2];
+    // A compound object's parts hang below its free body.
+    const int r1 = w.m->body_rootid[b1], r2 = w.m->body_rootid[b2];
     for (size_t i = 0; i < w.object_body.size(); ++i) {
       const int ob = w.object_body[i];
-      if (b1 != ob && b2 != ob) continue;
-      const int other = b1 == ob ? b2 : b1;
+      if (r1 != ob && r2 != ob) continue;
+      if (r1 == r2) continue;  // one part on another
+      const int other = r1 == ob ? b2 : b1;
       const char* name = mj_id2name(w.m, mjOBJ_BODY, other);
       const std::string n = name != nullptr ? name : "";
       if (other == scoop) out[i].touches_scoop = true;

@@ -112,10 +112,15 @@ TEST(PhysicsTest, ObjectsComeToRestWithoutDrift) {
     std::printf("%-14s settled %.4f mm, then drifted %.5f mm in 2 s, v %.1e m/s\n",
                 placed[i].name.c_str(), 1e3 * settle, 1e3 * drift, later[i].v_base_mps.norm());
     // No bounce: the contacts' sink, and the round banana (a 34 mm capsule in a 33 mm
-    // high box) rising 0.5 mm.
-    EXPECT_LT(settle, 1e-3) << placed[i].name;
+    // high box) rising 0.5 mm. A soft object (the plush bear) sinks into its springs:
+    // at most as if its whole weight stood on one of them.
+    const perception::ObjectSpec& o = spec.catalog.Get(spec.scene.objects[i].object);
+    const double sink = o.soft ? o.mass_kg * 9.81 / o.soft->stiffness_npm : 0.0;
+    // Its plush is damped (damping ratio 10: a time constant 2 x 10 x sqrt(m / k) of
+    // 0.4 s on the bear's mass), so it is still sinking, slowly, at the end.
+    EXPECT_LT(settle, 1e-3 + sink) << placed[i].name;
     EXPECT_LT(drift, 1e-3) << placed[i].name;
-    EXPECT_LT(later[i].v_base_mps.norm(), 1e-4) << placed[i].name;
+    EXPECT_LT(later[i].v_base_mps.norm(), o.soft ? 1e-3 : 1e-4) << placed[i].name;
   }
 }
 

@@ -16,11 +16,40 @@ class FormatError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// The primitive that approximates an object (docs/formats.md).
-enum class Shape { kBox, kCylinder, kSphere, kCapsule, kEllipsoid };
+/// The primitive that approximates an object (docs/formats.md); kCompound is made of
+/// ObjectSpec::parts.
+enum class Shape { kBox, kCylinder, kSphere, kCapsule, kEllipsoid, kCompound };
 
 /// "box", "cylinder", ...
 const char* ShapeName(Shape shape);
+
+/// A compliant joint that hangs a part on the first part of its object (a plush toy's
+/// limb or head): a ball joint with a rotational spring, at rest where the catalog
+/// places the part.
+struct PartJoint {
+  Eigen::Vector3d anchor_m = Eigen::Vector3d::Zero();  ///< [m] in the object's box frame
+  double stiffness_nm_per_rad = 0.0;                   ///< [N*m/rad] > 0
+  double damping_nms_per_rad = 0.0;                    ///< [N*m*s/rad] >= 0
+};
+
+/// One primitive of a compound object, in the object's box frame (origin at the box
+/// centre, x along w, y along l, z up).
+struct ObjectPart {
+  std::string name;
+  Shape shape = Shape::kBox;                           ///< any but kCompound
+  Eigen::Vector3d size_m = Eigen::Vector3d::Zero();    ///< [m] extents along x, y, z
+  Eigen::Vector3d center_m = Eigen::Vector3d::Zero();  ///< [m] centre of its box
+  int axis = 2;  ///< cylinders and capsules: 0 = x, 1 = y, 2 = z
+  /// Without one the part is rigidly fixed to the first part (the first never has one).
+  std::optional<PartJoint> joint;
+};
+
+/// A compliant surface (plush, foam): each contact is a spring-damper of this
+/// stiffness before the surfaces meet as hard as the other objects' do.
+struct Softness {
+  double stiffness_npm = 0.0;  ///< [N/m] > 0, per contact point
+  double damping_ratio = 1.0;  ///< > 0
+};
 
 /// One catalog entry: an object as it lies on the table. The shape exactly fills the
 /// box size_m = [w, l, h] (w along the object's x, l along y, h along z = table
@@ -33,6 +62,9 @@ struct ObjectSpec {
   int axis = 2;
   double mass_kg = 0.0;
   std::optional<double> friction;
+  /// kCompound only: the parts, the first one the root; their boxes span size_m.
+  std::vector<ObjectPart> parts;
+  std::optional<Softness> soft;
 };
 
 /// The object catalog: entries by name, in file order.

@@ -38,7 +38,8 @@ class AnalyticRayCaster final : public RayCaster {
   int AddBody(Shape shape, const Eigen::Vector3d& size_m, const Eigen::Isometry3d& X_world_body,
               int axis = 2);
 
-  /// Adds the table and every object of `scene` (object i is body i + 1, the table 0).
+  /// Adds the table (body 0) and every object of `scene`, in order: one body per
+  /// object, or per part of a compound.
   void AddScene(const Scene& scene, const ObjectCatalog& catalog);
 
   bool Cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double max_distance_m,
