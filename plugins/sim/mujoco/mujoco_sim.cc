@@ -139,6 +139,9 @@ MujocoSim::MujocoSim() {
   DeclareDouble("scoop_tip_thickness_m", 0.0, 0.0, 0.003, "m", "edge at the tip of the bevel");
   DeclareDouble("scoop_friction", 0.0, 0.0, 2.0, "-",
                 "friction of the bevelled scoop against everything; 0 = the object's");
+  DeclareDouble("finger_tendon_slack_m", 0.0, 0.0, 0.02, "m",
+                "play of the finger tendon at the open hand (both fingers can bend back "
+                "together); 0 = taut");
   DeclareDouble("finger_friction", 0.0, 0.0, 2.0, "-",
                 "friction of the finger phalanxes against everything; 0 = the object's");
   DeclareString("render_file", "", {},
@@ -297,6 +300,7 @@ void MujocoSim::ConfigureWorld() {
   spec.hand_physics.scoop_tip_thickness_m = p.GetDouble("scoop_tip_thickness_m");
   spec.hand_physics.scoop_friction = p.GetDouble("scoop_friction");
   spec.hand_physics.finger_friction = p.GetDouble("finger_friction");
+  spec.hand_physics.finger_tendon_slack_m = p.GetDouble("finger_tendon_slack_m");
   try {
     world_ = std::make_unique<World>(spec);
   } catch (const std::exception& e) {

@@ -481,6 +481,9 @@ void ValidateSpec(const WorldSpec& spec, const arm::RobotModel& robot) {
   RequireNonNegative("hand_physics.scoop_tip_thickness_m", p.scoop_tip_thickness_m, "m");
   RequireNonNegative("hand_physics.scoop_friction", p.scoop_friction, "");
   RequireNonNegative("hand_physics.finger_friction", p.finger_friction, "");
+  RequireNonNegative("hand_physics.finger_tendon_slack_m", p.finger_tendon_slack_m, "m");
+  Require(p.finger_tendon_slack_m <= 0.02,
+          "world spec: hand_physics.finger_tendon_slack_m must be at most 0.02 m");
   Require(p.scoop_bevel_length_m < spec.hand.scoop_length_m,
           "world spec: hand_physics.scoop_bevel_length_m must be shorter than the scoop (" +
               F(spec.hand.scoop_length_m) + " m)");
@@ -933,7 +936,8 @@ std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
       "\" limited=\"true\" solreflimit=\"0.002 1\" "
       "solimplimit=\"0.99 0.999 0.001\" width=\"0.0008\" "
       "rgba=\"0.9 0.9 0.2 1\" range=\"0 ";
-  x << "  <tendon>\n    <spatial name=\"" << names::kFingerTendon << rope << F(rope_m[0])
+  x << "  <tendon>\n    <spatial name=\"" << names::kFingerTendon << rope
+    << F(rope_m[0] + spec.hand_physics.finger_tendon_slack_m)
     << "\">\n";
   for (hand::Side side : {hand::Side::kLeft, hand::Side::kRight}) {
     const std::string s = SideName(side);

@@ -408,7 +408,9 @@ void World::SetFingerSetting(const hand::FingerSetting& setting) {
   // The ropes' entries lie on the dovetail axes, so their lengths do not change; set
   // them anyway, so that a geometry where they do stays right.
   for (int k = 0; k < 2; ++k)
-    w.m->tendon_range[2 * w.servo_tendon[k] + 1] = w.RestLength(w.servo_tendon[k]);
+    w.m->tendon_range[2 * w.servo_tendon[k] + 1] =
+        w.RestLength(w.servo_tendon[k]) +
+        (k == 0 ? w.spec.hand_physics.finger_tendon_slack_m : 0.0);
   mj_step1(w.m, w.d);
 }
 

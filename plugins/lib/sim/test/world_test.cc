@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <cstdio>
 #include <cstring>
+#include <string>
 #include <thread>
 
 #include "sim_test_rig.h"
@@ -280,6 +282,64 @@ TEST(WorldTest, FingerSettingChangesOnlyWithTheHandOpen) {
   w.Step(1000);
   w.SetFingerSetting({M_PI / 2, -M_PI / 2});
   EXPECT_EQ(w.finger_setting().theta_left_rad, M_PI / 2);
+}
+
+// Sum of the bends of one finger's hinges (negative: bent back, away from its bend direction).
+double FingerBend(const World& w, const std::string& side) {
+  const mjModel* m = w.raw_model();
+  double sum = 0;
+  for (int k = 1; k <= 3; ++k) {
+    const std::string name = "finger_" + side + "_hinge_" + std::to_string(k);
+    const int j = mj_name2id(m, mjOBJ_JOINT, name.c_str());
+    EXPECT_GE(j, 0) << side << " hinge " << k;
+    if (j >= 0) sum += w.raw_data()->qpos[m->jnt_qposadr[j]];
+  }
+  return sum;
+}
+
+// Tests the finger tendon's play (HandPhysics::finger_tendon_slack_m, docs/arm.md "Objects
+// wider than the open fingers"): an object pushing both open fingertips apart (0.05 N
+// each, against their bend direction) bends both back only when the rope has play; taut,
+// the differential lets one finger bend back only as far as the other bends forward.
+TEST(WorldTest, FingerTendonSlackLetsBothOpenFingersBendBack) {
+  double bent_back[2] = {0, 0};
+  for (int with_slack = 0; with_slack < 2; ++with_slack) {
+    WorldSpec spec;
+    spec.q_initial_rad = kHome;
+    spec.hand_physics.finger_tendon_slack_m = with_slack ? 0.003 : 0.0;
+    World w(spec);
+    const mjModel* m = w.raw_model();
+    const int tendon = mj_name2id(m, mjOBJ_TENDON, "finger_tendon");
+    w.Step(300);
+    const double before = FingerBend(w, "left") + FingerBend(w, "right");
+    const Eigen::Vector3d push = w.X_base_hand().linear().col(2) * 0.05;  // C1: bend is -z
+    for (const char* body : {"finger_left_4", "finger_right_4"}) {
+      const int b = mj_name2id(m, mjOBJ_BODY, body);
+      ASSERT_GE(b, 0) << body;
+      for (int i = 0; i < 3; ++i) w.raw_data()->xfrc_applied[6 * b + i] = push[i];
+    }
+    w.Step(1000);
+    bent_back[with_slack] = before - (FingerBend(w, "left") + FingerBend(w, "right"));
+    EXPECT_LE(w.raw_data()->ten_length[tendon], m->tendon_range[2 * tendon + 1] + 1e-4);
+    std::printf("slack %.3f m: both fingers bent back by %.4f rad in all (left %.4f, right %.4f)\n",
+                spec.hand_physics.finger_tendon_slack_m, bent_back[with_slack],
+                FingerBend(w, "left"), FingerBend(w, "right"));
+  }
+  EXPECT_LT(bent_back[0], 0.02) << "taut: the rope holds the pair";
+  EXPECT_GT(bent_back[1], 0.1) << "with play both bend back";
+}
+
+TEST(WorldTest, FingerTendonSlackOutsideItsRangeIsRefused) {
+  for (double slack : {-0.001, 0.03}) {
+    WorldSpec spec;
+    spec.hand_physics.finger_tendon_slack_m = slack;
+    try {
+      World w(spec);
+      ADD_FAILURE() << "slack " << slack << " accepted";
+    } catch (const SimError& e) {
+      EXPECT_NE(std::string(e.what()).find("finger_tendon_slack_m"), std::string::npos) << e.what();
+    }
+  }
 }
 
 // Tests the reference points of section 3.2 on the open hand against the kinematic hand

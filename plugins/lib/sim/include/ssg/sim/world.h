@@ -68,6 +68,12 @@ struct HandPhysics {
   /// Spring rest angles chosen so that the unloaded fingers are straight when {H} z
   /// points up (the grasp pose), instead of sagging under their own weight.
   bool finger_pretilt = true;
+  /// [m] rope in the finger tendon beyond its length with both fingers straight and the
+  /// shaft at 0 (the open hand): the play of a cord drive, which lets both open fingers
+  /// bend back together when an object pushes them apart; 0 = taut, one finger bends
+  /// back only as far as the other bends forward (docs/arm.md, "Objects wider than the
+  /// open fingers").
+  double finger_tendon_slack_m = 0.0;
   /// [m] tendon below the phalanx axis, on the bending side (the moment arm at rest).
   double tendon_offset_m = 0.0055;
   double scoop_thickness_m = 0.003;  ///< [m] the printed plate
