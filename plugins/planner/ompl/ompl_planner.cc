@@ -5,6 +5,7 @@
 #include "ssg/arm/arm_error.h"
 #include "ssg/arm/gripper_geometry.h"
 #include "ssg/arm_msgs/joint_trajectory_msg.h"
+#include "ssg/framework/error.h"
 #include "ssg/framework/registry.h"
 #include "ssg/msgs/eigen.h"
 
@@ -68,6 +69,12 @@ OmplPlanner::OmplPlanner() {
   DeclareDouble("table_height_m", -0.02, -1.0, 1.0, "m", "table top in the base frame");
   DeclareDouble("target_margin_m", 0.005, 0.0, 0.05, "m", "growth of the target's box");
   DeclareDouble("obstacle_margin_m", 0.02, 0.0, 0.2, "m", "growth of the other objects' boxes");
+  DeclareDouble("pre_grasp_standoff_m", arm::kThesisPreGraspStandoffM, 0.05, 0.5, "m",
+                "palm to the target's near face at the pre-grasp (thesis eqs. 3.3.1/3.3.3: "
+                "0.1)");
+  DeclareDouble("clear_fingers_standoff_m", 0.0, 0.0, 0.5, "m",
+                "when the open fingers collide with the target at every pre-grasp, the "
+                "standoff tried next (their tips clear of it); 0 = none");
   DeclareInt("seed", 1, 0, 1 << 30, "", "OMPL random seed (process-wide, set once)");
   DeclareString("urdf_file", "", {}, "robot model; empty = the installed iiwa7_ssg.urdf");
   DeclareString("frame_id", "base", {}, "frame of the trajectory header");
@@ -97,6 +104,14 @@ void OmplPlanner::OnConfigure() {
   scene_.table_height_m = p.GetDouble("table_height_m");
   scene_.target_margin_m = p.GetDouble("target_margin_m");
   scene_.obstacle_margin_m = p.GetDouble("obstacle_margin_m");
+  pre_grasp_standoff_m_ = p.GetDouble("pre_grasp_standoff_m");
+  clear_fingers_standoff_m_ = p.GetDouble("clear_fingers_standoff_m");
+  if (clear_fingers_standoff_m_ > 0 && clear_fingers_standoff_m_ <= pre_grasp_standoff_m_) {
+    throw ParameterError(fmt::format(
+        "ssg.planner.ompl: parameter 'clear_fingers_standoff_m' = {} m must be 0 (none) or "
+        "larger than 'pre_grasp_standoff_m' = {} m: it is the standoff tried after that one",
+        clear_fingers_standoff_m_, pre_grasp_standoff_m_));
+  }
   frame_id_ = p.GetString("frame_id");
   joint_names_.clear();
   for (const auto& j : model_->joints()) joint_names_.push_back(j.name);
@@ -155,7 +170,8 @@ void OmplPlanner::OnConfiguration(const ssg_msgs_GraspConfiguration& msg) {
     world_->SetFingerShapes(arm::OpenFingerShapes(msg.theta_left_rad, msg.theta_right_rad));
     const arm::GraspPlan plan =
         arm::PlanToPreGrasp(config, objects_, target, arm::HomePosition(), scene_, planner_options_,
-                            {}, world_.get(), planner_.get());
+                            {}, world_.get(), planner_.get(), pre_grasp_standoff_m_,
+                            clear_fingers_standoff_m_);
     last_target_ = target;
     last_config_ = config;
     Report(plan, "home -> pre-grasp (" + config + ")", velocity_limits_);
@@ -203,7 +219,13 @@ void OmplPlanner::Report(const arm::GraspPlan& plan, const std::string& what,
       what, plan.plan.path.size(), plan.plan.path_length_rad, timed.back().time_s,
       arm::PeakHandSpeed(*model_, timed), plan.plan.planning_time_s * 1e3,
       plan.plan.collision_checks,
-      plan.pre_grasp.success ? fmt::format(", {} side", arm::ToString(plan.pre_grasp.side)) : "");
+      plan.pre_grasp.success
+          ? fmt::format(", {} side, standoff {:.3f} m{}", arm::ToString(plan.pre_grasp.side),
+                        plan.standoff_m,
+                        plan.standoff_m != pre_grasp_standoff_m_
+                            ? " (the open fingers collide with the target nearer)"
+                            : "")
+          : "");
   Info("{}", detail);
   ssg_msgs_TaskStatus s{};
   s.state = ssg_msgs_TASK_PLANNING;

@@ -59,6 +59,8 @@ class OmplPlanner final : public Component {
   std::unique_ptr<arm::MotionPlanner> planner_;
   arm::PlannerOptions planner_options_;
   arm::SceneOptions scene_;
+  double pre_grasp_standoff_m_ = arm::kThesisPreGraspStandoffM;
+  double clear_fingers_standoff_m_ = 0.0;  // 0: no second standoff
   arm::JointVector acceleration_limits_;
   arm::JointVector velocity_limits_;        // to the pre-grasp
   arm::JointVector carry_velocity_limits_;  // holding the object, to q_final

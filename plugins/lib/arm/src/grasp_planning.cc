@@ -1,6 +1,7 @@
 #include "ssg/arm/grasp_planning.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "ssg/arm/arm_error.h"
 
@@ -9,7 +10,8 @@ namespace ssg::arm {
 GraspPlan PlanToPreGrasp(const std::string& config, const std::vector<ObjectBox>& objects,
                          int target, const JointVector& start, const SceneOptions& scene,
                          const PlannerOptions& planner_options, const IkOptions& ik_options,
-                         CollisionWorld* world, MotionPlanner* planner) {
+                         CollisionWorld* world, MotionPlanner* planner, double standoff_m,
+                         double clear_standoff_m) {
   if (target < 0 || target >= static_cast<int>(objects.size()))
     throw ArmError("pre-grasp planning: target index " + std::to_string(target) +
                    " is not one of the " + std::to_string(objects.size()) + " objects");
@@ -19,9 +21,25 @@ GraspPlan PlanToPreGrasp(const std::string& config, const std::vector<ObjectBox>
   GraspPlan out;
   IkOptions ik = ik_options;
   ik.preferred = start;
-  out.pre_grasp = SolvePreGrasp(
-      world->model(), axis, objects[target],
-      [world](const JointVector& q) { return world->IsCollisionFree(q); }, ik);
+  const auto free = [world](const JointVector& q) { return world->IsCollisionFree(q); };
+  out.standoff_m = standoff_m;
+  out.pre_grasp = SolvePreGrasp(world->model(), axis, objects[target], free, ik, standoff_m);
+  if (!out.pre_grasp.success && out.pre_grasp.failure == PreGraspFailure::kInCollision &&
+      clear_standoff_m > standoff_m) {
+    PreGraspResult clear =
+        SolvePreGrasp(world->model(), axis, objects[target], free, ik, clear_standoff_m);
+    char at[96];
+    std::snprintf(at, sizeof at, "standoff %.3f m: ", standoff_m);
+    std::string detail = at + out.pre_grasp.detail;
+    std::snprintf(at, sizeof at, "; the open fingers' standoff %.3f m: ", clear_standoff_m);
+    clear.detail = detail + at + clear.detail;
+    if (clear.success || clear.failure == PreGraspFailure::kInCollision) {
+      out.pre_grasp = std::move(clear);
+      out.standoff_m = clear_standoff_m;
+    } else {
+      out.pre_grasp.detail = clear.detail;  // still in_collision at the first standoff
+    }
+  }
   if (!out.pre_grasp.success) {
     out.failure = ToString(out.pre_grasp.failure);
     out.detail = out.pre_grasp.detail;

@@ -73,15 +73,26 @@ const char* ToString(PreGraspFailure f) {
 
 Eigen::Matrix3d R_ToolHand() { return Rx(M_PI / 2); }
 
-Eigen::Isometry3d PreGraspPose(ApproachAxis axis, const ObjectBox& box, ApproachSide side) {
+void ValidatePreGraspStandoff(double standoff_m, const std::string& what) {
+  if (!(standoff_m > 0 && standoff_m <= 0.5)) {
+    std::ostringstream os;
+    os << what << ": pre-grasp standoff " << standoff_m
+       << " m is outside (0, 0.5] m (the thesis's is 0.1 m)";
+    throw ArmError(os.str());
+  }
+}
+
+Eigen::Isometry3d PreGraspPose(ApproachAxis axis, const ObjectBox& box, ApproachSide side,
+                               double standoff_m) {
+  ValidatePreGraspStandoff(standoff_m, "pre-grasp pose");
   // Section 3.3.2: offsets (3.3.1)/(3.3.3) and rotations (3.3.2)/(3.3.4), object frame.
   Eigen::Vector3d offset;
   Eigen::Matrix3d R_object_tool;
   if (axis == ApproachAxis::kObjectX) {
-    offset = Eigen::Vector3d(-(box.size_m.x() / 2 + 0.1), 0.0, 0.05);
+    offset = Eigen::Vector3d(-(box.size_m.x() / 2 + standoff_m), 0.0, 0.05);
     R_object_tool = Rz(-M_PI / 2) * Rx(-M_PI / 2);
   } else {
-    offset = Eigen::Vector3d(0.0, -(box.size_m.y() / 2 + 0.1), 0.05);
+    offset = Eigen::Vector3d(0.0, -(box.size_m.y() / 2 + standoff_m), 0.05);
     R_object_tool = Rx(-M_PI / 2);
   }
   if (side == ApproachSide::kOpposite) {
@@ -102,15 +113,16 @@ Eigen::Isometry3d PreGraspPose(ApproachAxis axis, const ObjectBox& box, Approach
 
 PreGraspResult SolvePreGrasp(const RobotModel& model, ApproachAxis axis, const ObjectBox& box,
                              const std::function<bool(const JointVector&)>& collision_free,
-                             const IkOptions& options) {
+                             const IkOptions& options, double standoff_m) {
   ValidateObjectBox(box, "pre-grasp");
+  ValidatePreGraspStandoff(standoff_m, "pre-grasp");
   const InverseKinematics ik(model, model.X_7_hand());
   PreGraspResult out;
   bool any_reachable = false;
   bool any_colliding = false;
   std::ostringstream detail;
   for (ApproachSide side : {ApproachSide::kPrimary, ApproachSide::kOpposite}) {
-    const Eigen::Isometry3d X = PreGraspPose(axis, box, side);
+    const Eigen::Isometry3d X = PreGraspPose(axis, box, side, standoff_m);
     detail << ToString(side) << ": ";
     if (!WithinReach(model, X)) {
       detail << "wrist beyond the arm's reach; ";

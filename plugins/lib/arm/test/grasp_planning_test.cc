@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <string>
+
 #include "ssg/arm/arm_error.h"
+#include "ssg/arm/gripper_geometry.h"
 
 namespace ssg::arm {
 namespace {
@@ -27,6 +31,33 @@ TEST_F(GraspPlanningTest, PlansToPreGraspAmongObstacles) {
   const JointVector margin = (r.pre_grasp.q - model_.lower_limits())
                                  .cwiseMin(model_.upper_limits() - r.pre_grasp.q);
   EXPECT_GT(margin.minCoeff(), 0.05) << r.pre_grasp.q.transpose();
+}
+
+// Tests the second standoff (docs/arm.md, "Objects wider than the open fingers"): the open
+// C2 fingers collide with a 72 mm bottle at the thesis's 0.1 m; with clear_standoff_m the
+// pre-grasp is planned 0.16 m from it, the path ends there, and the plan says so. Without
+// it the answer stays in_collision; an object that fits keeps the thesis's standoff.
+TEST_F(GraspPlanningTest, ClearStandoffWhenTheOpenFingersCollide) {
+  world_.SetFingerShapes(OpenFingerShapes(3 * M_PI / 4, -M_PI / 4));
+  const std::vector<ObjectBox> bottle{ObjectOnTable(0.7, 0.0, 0.3, 0.072, 0.072, 0.237)};
+  const GraspPlan thesis =
+      PlanToPreGrasp("C2", bottle, 0, HomePosition(), {}, {}, {}, &world_, &planner_);
+  EXPECT_FALSE(thesis.success);
+  EXPECT_EQ(thesis.failure, "in_collision") << thesis.detail;
+  const GraspPlan clear = PlanToPreGrasp("C2", bottle, 0, HomePosition(), {}, {}, {}, &world_,
+                                         &planner_, kThesisPreGraspStandoffM, 0.16);
+  ASSERT_TRUE(clear.success) << clear.failure << ": " << clear.detail;
+  EXPECT_DOUBLE_EQ(clear.standoff_m, 0.16);
+  EXPECT_NE(clear.detail.find("standoff 0.100 m"), std::string::npos) << clear.detail;
+  const Eigen::Vector3d p_end = model_.CalcHandPose(clear.plan.path.back()).translation();
+  const Eigen::Vector3d p_pre =
+      PreGraspPose(ApproachAxis::kObjectY, bottle[0], clear.pre_grasp.side, 0.16).translation();
+  EXPECT_LT((p_end - p_pre).norm(), 1e-5);
+  const std::vector<ObjectBox> thin{ObjectOnTable(0.7, 0.0, 0.3, 0.05, 0.05, 0.185)};
+  const GraspPlan fits = PlanToPreGrasp("C2", thin, 0, HomePosition(), {}, {}, {}, &world_,
+                                        &planner_, kThesisPreGraspStandoffM, 0.16);
+  ASSERT_TRUE(fits.success) << fits.failure << ": " << fits.detail;
+  EXPECT_DOUBLE_EQ(fits.standoff_m, kThesisPreGraspStandoffM);
 }
 
 TEST_F(GraspPlanningTest, UnreachableIsTyped) {

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <string>
+
 #include "ssg/arm/arm_error.h"
 #include "ssg/arm/collision_world.h"
 #include "ssg/arm/gripper_geometry.h"
@@ -58,6 +61,50 @@ TEST(PreGraspTest, ThesisRotationComposesWithToolToHand) {
   EXPECT_TRUE(X.linear().isApprox(Eigen::Matrix3d::Identity(), 1e-12));
   EXPECT_TRUE(X.translation().isApprox(Eigen::Vector3d(0.6 - GripperMidPlaneX(), -0.15, 0.055), 1e-12));
   EXPECT_GT(GripperMidPlaneX(), 0.02) << "the test means something only with the offset";
+}
+
+// Tests that a larger standoff only moves the hand back along its approach ({H} y): the
+// same orientation, height and centre plane, (s - 0.1) m further from the object.
+TEST(PreGraspTest, StandoffMovesTheHandBackAlongTheApproach) {
+  const ObjectBox box = ObjectOnTable(0.7, 0.05, 0.3, 0.072, 0.072, 0.237);
+  for (ApproachAxis axis : {ApproachAxis::kObjectX, ApproachAxis::kObjectY})
+    for (ApproachSide side : {ApproachSide::kPrimary, ApproachSide::kOpposite}) {
+      const Eigen::Isometry3d a = PreGraspPose(axis, box, side);
+      const Eigen::Isometry3d b = PreGraspPose(axis, box, side, 0.16);
+      EXPECT_TRUE(b.linear().isApprox(a.linear(), 1e-12));
+      const Eigen::Vector3d back = a.linear().transpose() * (b.translation() - a.translation());
+      EXPECT_TRUE(back.isApprox(Eigen::Vector3d(0, -0.06, 0), 1e-12)) << back.transpose();
+    }
+}
+
+// Tests why the simulation deployments use a 0.16 m standoff (docs/arm.md): the open C2
+// fingers (144.5 mm, 63 mm apart) straddle a 72 mm bottle at the thesis's pre-grasp and
+// collide with it; 0.16 m puts their tips clear of its near face and the pre-grasp is free.
+TEST(PreGraspTest, StandoffClearsTheOpenC2FingersOfAWideBottle) {
+  const RobotModel m = RobotModel::FromUrdfFile(SSG_ARM_TEST_URDF);
+  CollisionWorld world(m);
+  world.SetFingerShapes(OpenFingerShapes(3 * M_PI / 4, -M_PI / 4));
+  const ObjectBox bottle = ObjectOnTable(0.7, 0.0, 0.3, 0.072, 0.072, 0.237);
+  world.SetEnvironment(MakeScene({}, {bottle}, 0));
+  const auto free = [&](const JointVector& q) { return world.IsCollisionFree(q); };
+  const PreGraspResult thesis = SolvePreGrasp(m, ApproachAxis::kObjectY, bottle, free);
+  EXPECT_FALSE(thesis.success);
+  EXPECT_EQ(thesis.failure, PreGraspFailure::kInCollision) << thesis.detail;
+  const PreGraspResult clear = SolvePreGrasp(m, ApproachAxis::kObjectY, bottle, free, {}, 0.16);
+  ASSERT_TRUE(clear.success) << clear.detail;
+  EXPECT_EQ(world.DescribeCollision(clear.q), "");
+}
+
+TEST(PreGraspTest, StandoffOutsideItsRangeIsRefused) {
+  const ObjectBox box = ObjectOnTable(0.7, 0, 0, 0.05, 0.1, 0.05);
+  for (double s : {0.0, -0.1, 0.51, std::nan("")}) {
+    try {
+      PreGraspPose(ApproachAxis::kObjectY, box, ApproachSide::kPrimary, s);
+      ADD_FAILURE() << "standoff " << s << " accepted";
+    } catch (const ArmError& e) {
+      EXPECT_NE(std::string(e.what()).find("standoff"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(PreGraspTest, UnknownConfigIsRefused) { EXPECT_THROW(ApproachAxisForConfig("C4"), ArmError); }

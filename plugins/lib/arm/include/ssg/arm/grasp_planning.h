@@ -19,15 +19,24 @@ struct GraspPlan {
   std::string detail;  ///< human-readable: what was tried
   PreGraspResult pre_grasp;
   PlanResult plan;
+  double standoff_m = kThesisPreGraspStandoffM;  ///< [m] of the pre-grasp planned to
 };
 
 /// Start -> pre-grasp of `objects[target]` with finger configuration `config`: sets the
 /// world's environment (table, camera stand, every object, the target with its small
 /// margin), solves the pre-grasp with the opposite-side fallback, plans to it.
+/// `standoff_m`: the palm's distance from the target's near face (PreGraspPose). When
+/// every pre-grasp there collides and `clear_standoff_m` is larger (0 = none), the
+/// pre-grasp is solved again at `clear_standoff_m`: the open fingers reach 144.5 mm out of
+/// the palm, past the scoop, and straddle an object wider than their opening at the
+/// thesis's 0.1 m; further back their tips are clear of it and the slide brings them
+/// along its sides (docs/arm.md). GraspPlan::standoff_m says which one was used.
 GraspPlan PlanToPreGrasp(const std::string& config, const std::vector<ObjectBox>& objects,
                          int target, const JointVector& start, const SceneOptions& scene,
                          const PlannerOptions& planner_options, const IkOptions& ik_options,
-                         CollisionWorld* world, MotionPlanner* planner);
+                         CollisionWorld* world, MotionPlanner* planner,
+                         double standoff_m = kThesisPreGraspStandoffM,
+                         double clear_standoff_m = 0.0);
 
 /// Current -> q_final after the grasp: the target leaves the environment and rides on the
 /// scoop (CarriedObjectInHand), so it counts as part of the robot.

@@ -33,12 +33,21 @@ const char* ToString(ApproachSide side);  ///< "primary", "opposite"
 /// flange; y normal to the scoop, away from the fingers) to {H}: R_TH = R_x(π/2).
 Eigen::Matrix3d R_ToolHand();
 
+/// [m] the thesis's distance from the palm to the object's near face at the pre-grasp
+/// (the 0.1 of eqs. 3.3.1 and 3.3.3).
+inline constexpr double kThesisPreGraspStandoffM = 0.1;
+
 /// X_base_H of the pre-grasp, section 3.3.2: in the object frame, C1 puts {T} at
-/// [-(x_box/2 + 0.1), 0, 0.05] with R = R_z(-π/2) R_x(-π/2) (eqs. 3.3.1, 3.3.2), C2/C3 at
-/// [0, -(y_box/2 + 0.1), 0.05] with R = R_x(-π/2) (eqs. 3.3.3, 3.3.4); {H} = {T} R_TH.
-/// kOpposite mirrors the offset along the same axis and turns the hand by π about the
-/// object's z, so that it still faces the object.
-Eigen::Isometry3d PreGraspPose(ApproachAxis axis, const ObjectBox& box, ApproachSide side);
+/// [-(x_box/2 + s), 0, 0.05] with R = R_z(-π/2) R_x(-π/2) (eqs. 3.3.1, 3.3.2), C2/C3 at
+/// [0, -(y_box/2 + s), 0.05] with R = R_x(-π/2) (eqs. 3.3.3, 3.3.4); {H} = {T} R_TH.
+/// s = `standoff_m`, the thesis's 0.1 by default (docs/arm.md: a larger one keeps the open
+/// fingertips clear of the object). kOpposite mirrors the offset along the same axis and
+/// turns the hand by π about the object's z, so that it still faces the object.
+Eigen::Isometry3d PreGraspPose(ApproachAxis axis, const ObjectBox& box, ApproachSide side,
+                               double standoff_m = kThesisPreGraspStandoffM);
+
+/// Throws ArmError naming `what` unless 0 < standoff_m <= 0.5 m.
+void ValidatePreGraspStandoff(double standoff_m, const std::string& what);
 
 enum class PreGraspFailure { kNone, kUnreachable, kInCollision, kNoIk };
 /// "", "unreachable", "in_collision", "no_ik".
@@ -58,8 +67,10 @@ struct PreGraspResult {
 
 /// Solves the pre-grasp of section 3.3.2 with the thesis's fallback: the primary side,
 /// then the opposite one. `collision_free` judges each IK solution (null: all accepted).
+/// `standoff_m` as PreGraspPose.
 PreGraspResult SolvePreGrasp(const RobotModel& model, ApproachAxis axis, const ObjectBox& box,
                              const std::function<bool(const JointVector&)>& collision_free,
-                             const IkOptions& options = {});
+                             const IkOptions& options = {},
+                             double standoff_m = kThesisPreGraspStandoffM);
 
 }  // namespace ssg::arm
