@@ -220,8 +220,8 @@ void OmplPlanner::Report(const arm::GraspPlan& plan, const std::string& what,
       arm::PeakHandSpeed(*model_, timed), plan.plan.planning_time_s * 1e3,
       plan.plan.collision_checks,
       plan.pre_grasp.success
-          ? fmt::format(", {} side, standoff {:.3f} m{}", arm::ToString(plan.pre_grasp.side),
-                        plan.standoff_m,
+          ? fmt::format(", {} side{}, standoff {:.3f} m{}", arm::ToString(plan.pre_grasp.side),
+                        plan.pre_grasp.turned ? " of the turned box" : "", plan.standoff_m,
                         plan.standoff_m != pre_grasp_standoff_m_
                             ? " (the open fingers collide with the target nearer)"
                             : "")

@@ -1,7 +1,10 @@
 #include "ssg/arm/pre_grasp.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "ssg/arm/arm_error.h"
 #include "ssg/arm/gripper_geometry.h"
@@ -111,6 +114,18 @@ Eigen::Isometry3d PreGraspPose(ApproachAxis axis, const ObjectBox& box, Approach
   return box.X_base_object * X_object_hand;
 }
 
+bool HasSquareFootprint(const ObjectBox& box) {
+  const double w = box.size_m.x(), l = box.size_m.y();
+  return std::abs(l - w) <= kSquareFootprintTolerance * std::max(w, l);
+}
+
+ObjectBox TurnedAboutZ(const ObjectBox& box) {
+  ObjectBox out = box;
+  out.X_base_object.linear() = box.X_base_object.linear() * Rz(M_PI / 2);
+  std::swap(out.size_m.x(), out.size_m.y());
+  return out;
+}
+
 PreGraspResult SolvePreGrasp(const RobotModel& model, ApproachAxis axis, const ObjectBox& box,
                              const std::function<bool(const JointVector&)>& collision_free,
                              const IkOptions& options, double standoff_m) {
@@ -121,36 +136,41 @@ PreGraspResult SolvePreGrasp(const RobotModel& model, ApproachAxis axis, const O
   bool any_reachable = false;
   bool any_colliding = false;
   std::ostringstream detail;
-  for (ApproachSide side : {ApproachSide::kPrimary, ApproachSide::kOpposite}) {
-    const Eigen::Isometry3d X = PreGraspPose(axis, box, side, standoff_m);
-    detail << ToString(side) << ": ";
-    if (!WithinReach(model, X)) {
-      detail << "wrist beyond the arm's reach; ";
-      continue;
-    }
-    any_reachable = true;
-    IkOptions o = options;
-    o.accept = collision_free;
-    const IkResult r = ik.Solve(X, {options.preferred}, o);
-    if (r.success) {
-      out.success = true;
-      out.side = side;
-      out.X_base_hand = X;
-      out.q = r.q;
+  std::vector<ObjectBox> readings = {box};
+  if (HasSquareFootprint(box)) readings.push_back(TurnedAboutZ(box));
+  for (size_t k = 0; k < readings.size(); ++k) {
+    for (ApproachSide side : {ApproachSide::kPrimary, ApproachSide::kOpposite}) {
+      const Eigen::Isometry3d X = PreGraspPose(axis, readings[k], side, standoff_m);
+      detail << (k == 0 ? "" : "turned ") << ToString(side) << ": ";
+      if (!WithinReach(model, X)) {
+        detail << "wrist beyond the arm's reach; ";
+        continue;
+      }
+      any_reachable = true;
+      IkOptions o = options;
+      o.accept = collision_free;
+      const IkResult r = ik.Solve(X, {options.preferred}, o);
+      if (r.success) {
+        out.success = true;
+        out.side = side;
+        out.turned = k > 0;
+        out.X_base_hand = X;
+        out.q = r.q;
+        out.ik = r;
+        detail << "IK converged (" << r.iterations << " iterations, " << r.seeds_tried
+               << " seeds, residual " << r.position_error_m << " m)";
+        out.detail = detail.str();
+        return out;
+      }
+      if (r.converged_but_refused > 0) {
+        any_colliding = true;
+        detail << r.converged_but_refused << " IK solution(s), all in collision; ";
+      } else {
+        detail << "IK did not converge from " << r.seeds_tried << " seeds (best residual "
+               << r.position_error_m << " m, " << r.orientation_error_rad << " rad); ";
+      }
       out.ik = r;
-      detail << "IK converged (" << r.iterations << " iterations, " << r.seeds_tried
-             << " seeds, residual " << r.position_error_m << " m)";
-      out.detail = detail.str();
-      return out;
     }
-    if (r.converged_but_refused > 0) {
-      any_colliding = true;
-      detail << r.converged_but_refused << " IK solution(s), all in collision; ";
-    } else {
-      detail << "IK did not converge from " << r.seeds_tried << " seeds (best residual "
-             << r.position_error_m << " m, " << r.orientation_error_rad << " rad); ";
-    }
-    out.ik = r;
   }
   out.failure = any_colliding   ? PreGraspFailure::kInCollision
                 : any_reachable ? PreGraspFailure::kNoIk

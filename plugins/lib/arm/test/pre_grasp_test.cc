@@ -153,6 +153,45 @@ TEST(PreGraspTest, FallsBackToOppositeSideWhenInCollision) {
   EXPECT_EQ(r.side, ApproachSide::kOpposite) << r.detail;
 }
 
+TEST(PreGraspTest, SquareFootprintsAndTheTurnedBox) {
+  EXPECT_TRUE(HasSquareFootprint(ObjectOnTable(0.6, 0, 0, 0.065, 0.065, 0.057)));
+  EXPECT_TRUE(HasSquareFootprint(ObjectOnTable(0.6, 0, 0, 0.0585, 0.065, 0.057)));   // 10 %
+  EXPECT_FALSE(HasSquareFootprint(ObjectOnTable(0.6, 0, 0, 0.0580, 0.065, 0.057)));  // 10.8 %
+  const ObjectBox box = ObjectOnTable(0.6, 0.1, 0.3, 0.06, 0.065, 0.057);
+  const ObjectBox t = TurnedAboutZ(box);
+  EXPECT_LT((t.X_base_object.translation() - box.X_base_object.translation()).norm(), 1e-15);
+  EXPECT_LT((t.X_base_object.linear().col(0) - box.X_base_object.linear().col(1)).norm(), 1e-12);
+  EXPECT_LT((t.X_base_object.linear().col(1) + box.X_base_object.linear().col(0)).norm(), 1e-12);
+  EXPECT_EQ(t.size_m, Eigen::Vector3d(0.065, 0.06, 0.057));
+}
+
+// Tests the square footprint's other reading: with every pre-grasp along the box's x
+// refused, a cube is approached along its y (the turned box), a long box is not.
+TEST(PreGraspTest, SquareFootprintFallsBackToTheTurnedBox) {
+  const RobotModel m = RobotModel::FromUrdfFile(SSG_ARM_TEST_URDF);
+  const auto across_x = [&](const ObjectBox& b) {
+    return [&m, b](const JointVector& q) {
+      const Eigen::Vector3d y_hand = m.CalcHandPose(q).linear().col(1);
+      return std::abs(y_hand.dot(b.X_base_object.linear().col(0))) < 0.1;
+    };
+  };
+  const ObjectBox cube = ObjectOnTable(0.7, 0.0, 0.3, 0.064, 0.066, 0.057);
+  const PreGraspResult r = SolvePreGrasp(m, ApproachAxis::kObjectX, cube, across_x(cube));
+  ASSERT_TRUE(r.success) << r.detail;
+  EXPECT_TRUE(r.turned) << r.detail;
+  const Eigen::Isometry3d expected = PreGraspPose(ApproachAxis::kObjectX, TurnedAboutZ(cube), r.side);
+  EXPECT_LT((r.X_base_hand.matrix() - expected.matrix()).norm(), 1e-12);
+  EXPECT_EQ(r.detail.rfind("primary: ", 0), 0u) << r.detail;
+  EXPECT_NE(r.detail.find("all in collision; "), std::string::npos) << r.detail;
+  EXPECT_NE(r.detail.find("turned "), std::string::npos) << r.detail;
+
+  const ObjectBox bar = ObjectOnTable(0.7, 0.0, 0.3, 0.05, 0.12, 0.05);
+  const PreGraspResult b = SolvePreGrasp(m, ApproachAxis::kObjectX, bar, across_x(bar));
+  EXPECT_FALSE(b.success) << b.detail;
+  EXPECT_EQ(b.failure, PreGraspFailure::kInCollision);
+  EXPECT_EQ(b.detail.find("turned"), std::string::npos) << b.detail;
+}
+
 TEST(PreGraspTest, TypedFailures) {
   const RobotModel m = RobotModel::FromUrdfFile(SSG_ARM_TEST_URDF);
   IkOptions fast;

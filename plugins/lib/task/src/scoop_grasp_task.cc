@@ -66,8 +66,18 @@ Eigen::Vector3d ApproachAxisAtPreGrasp(const arm::RobotModel& model,
                                        const Eigen::Vector3d& approach_axis) {
   const Eigen::Vector3d y_hand = model.CalcHandPose(q_pre_grasp_rad).linear().col(1);
   const Eigen::Vector2d y_table = y_hand.head<2>();
-  return y_table.dot(approach_axis.head<2>()) < 0 ? Eigen::Vector3d(-approach_axis)
-                                                  : approach_axis;
+  const Eigen::Vector3d turned = Eigen::Vector3d::UnitZ().cross(approach_axis);
+  Eigen::Vector3d best = approach_axis;
+  double best_dot = y_table.dot(approach_axis.head<2>());
+  for (const Eigen::Vector3d& c : {Eigen::Vector3d(-approach_axis), turned,
+                                   Eigen::Vector3d(-turned)}) {
+    const double d = y_table.dot(c.head<2>());
+    if (d > best_dot) {
+      best_dot = d;
+      best = c;
+    }
+  }
+  return best;
 }
 
 namespace {

@@ -513,6 +513,23 @@ TEST(ScoopGraspTask, ApproachAxisFollowsThePreGraspSide) {
     const Eigen::Vector3d got = ApproachAxisAtPreGrasp(Model(), r.q, axis);
     EXPECT_LT((got - sign * axis).norm(), 1e-12) << arm::ToString(c.side);
   }
+  // The cube approached along its y (the planner's turned box: every pre-grasp along its
+  // x refused here): the goal's axis is the turned box's x.
+  arm::ObjectBox cube;
+  cube.X_base_object.translation() = Eigen::Vector3d(0.7, 0.0, 0.0285);
+  cube.X_base_object.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  cube.size_m = Eigen::Vector3d(0.064, 0.066, 0.057);
+  const Eigen::Vector3d x_cube = cube.X_base_object.linear().col(0);
+  const auto r = arm::SolvePreGrasp(Model(), arm::ApproachAxis::kObjectX, cube,
+                                    [&](const arm::JointVector& q) {
+                                      const Eigen::Vector3d y = Model().CalcHandPose(q).linear().col(1);
+                                      return std::abs(y.dot(x_cube)) < 0.1;
+                                    });
+  ASSERT_TRUE(r.success) << r.detail;
+  ASSERT_TRUE(r.turned) << r.detail;
+  const double sign = r.side == arm::ApproachSide::kPrimary ? 1.0 : -1.0;
+  const Eigen::Vector3d expected = sign * arm::TurnedAboutZ(cube).X_base_object.linear().col(0);
+  EXPECT_LT((ApproachAxisAtPreGrasp(Model(), r.q, x_cube) - expected).norm(), 1e-12);
 }
 
 // Tests that losing the detections fails a detecting attempt with the typed reason

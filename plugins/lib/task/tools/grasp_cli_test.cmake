@@ -1,6 +1,7 @@
 # ssg-grasp end to end: bad arguments exit 2 with a message; a trial in simulation on an
-# object the arm cannot reach (too close to the base for a C1 pre-grasp) ends, never
-# hangs, with exit code 3, the JSON keys and a typed failure. Which one is not fixed:
+# object the arm cannot reach (too close to the base for a C1 pre-grasp: the banana, whose
+# long footprint has one C1 axis; the cube there is approached along its other axis,
+# docs/arm.md) ends, never hangs, with exit code 3, the JSON keys and a typed failure. Which one is not fixed:
 # near the base the planner's IK sometimes finds a pre-grasp (no_ik otherwise) whose
 # path the simulated arm cannot follow (controller_abort "blocked"), depending on the
 # detection's noise and on when it arrives (docs/sim.md, "End to end").
@@ -20,7 +21,7 @@ expect_bad_args("missing catalog" --objects ${OUT_DIR}/none.yaml --object cbox)
 expect_bad_args("non-numeric x" --objects ${OBJECTS} --object cbox --x abc)
 expect_bad_args("negative seed" --objects ${OBJECTS} --object cbox --seed -1)
 
-execute_process(COMMAND ${GRASP} --objects ${OBJECTS} --object cbox --x 0.25 --y 0.0
+execute_process(COMMAND ${GRASP} --objects ${OBJECTS} --object banana --x 0.25 --y 0.0
                         --seed 1 --json --domain ${DOMAIN}
                 WORKING_DIRECTORY ${SOURCE_DIR}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE json ERROR_VARIABLE err)

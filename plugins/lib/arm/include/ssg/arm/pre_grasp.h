@@ -49,6 +49,18 @@ Eigen::Isometry3d PreGraspPose(ApproachAxis axis, const ObjectBox& box, Approach
 /// Throws ArmError naming `what` unless 0 < standoff_m <= 0.5 m.
 void ValidatePreGraspStandoff(double standoff_m, const std::string& what);
 
+/// How much two footprint sides may differ, relative to the longer one, and still count
+/// as equal: the thesis's x is "parallel to the shortest side w" (section 4.1), and
+/// when w and l differ by less than the detection noise which side that is, is chance.
+inline constexpr double kSquareFootprintTolerance = 0.1;
+
+/// True when the box's sides on the table differ by at most kSquareFootprintTolerance.
+bool HasSquareFootprint(const ObjectBox& box);
+
+/// The same box described from its other side: x along the old y, y along the old -x,
+/// w and l swapped (a turn by π/2 about the box's z).
+ObjectBox TurnedAboutZ(const ObjectBox& box);
+
 enum class PreGraspFailure { kNone, kUnreachable, kInCollision, kNoIk };
 /// "", "unreachable", "in_collision", "no_ik".
 const char* ToString(PreGraspFailure failure);
@@ -59,6 +71,8 @@ struct PreGraspResult {
   /// side, else kNoIk if a side was within reach, else kUnreachable.
   PreGraspFailure failure = PreGraspFailure::kNone;
   ApproachSide side = ApproachSide::kPrimary;  ///< the side used
+  /// The pre-grasp is on the turned box (TurnedAboutZ): a square footprint's other axis.
+  bool turned = false;
   Eigen::Isometry3d X_base_hand = Eigen::Isometry3d::Identity();
   JointVector q = JointVector::Zero();
   IkResult ik;
@@ -66,8 +80,11 @@ struct PreGraspResult {
 };
 
 /// Solves the pre-grasp of section 3.3.2 with the thesis's fallback: the primary side,
-/// then the opposite one. `collision_free` judges each IK solution (null: all accepted).
-/// `standoff_m` as PreGraspPose.
+/// then the opposite one. On a square footprint (HasSquareFootprint) the other axis is
+/// an equally valid reading of the thesis's "x along the shortest side", so when both
+/// sides fail the two sides of the turned box are tried too (`turned` in the result).
+/// `collision_free` judges each IK solution (null: all accepted). `standoff_m` as
+/// PreGraspPose.
 PreGraspResult SolvePreGrasp(const RobotModel& model, ApproachAxis axis, const ObjectBox& box,
                              const std::function<bool(const JointVector&)>& collision_free,
                              const IkOptions& options = {},

@@ -174,8 +174,10 @@ struct Outcome {
 /// The direction the scoop slides along from the planned pre-grasp `q_pre_grasp_rad`:
 /// the selector's `approach_axis`, or its reverse when the planner took the thesis's
 /// fallback (section 3.3.2: the pre-grasp on the object's opposite side, the hand turned
-/// by pi about the table normal, `ssg::arm::ApproachSide::kOpposite`), i.e. whichever of
-/// the two is nearer to the hand's {H} y there, in the table plane (normal {base} z).
+/// by pi about the table normal, `ssg::arm::ApproachSide::kOpposite`), or, on a square
+/// footprint, the axis turned by ±pi/2 about the table normal (the planner's turned
+/// reading, `ssg::arm::TurnedAboutZ`): whichever of the four is nearest to the hand's
+/// {H} y there, in the table plane (normal {base} z).
 /// The selector sees only the object; which side the arm reaches is the planner's
 /// choice, so the grasp goal must follow the plan.
 Eigen::Vector3d ApproachAxisAtPreGrasp(const arm::RobotModel& model,
