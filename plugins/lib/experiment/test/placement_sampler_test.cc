@@ -93,7 +93,9 @@ TEST(PlacementSamplerTest, RejectsPlacementsWithoutAPreGrasp) {
   far.yaw_min_rad = 1.4;
   far.yaw_max_rad = 1.57;
   PlacementSampler n(far, 1, 5);
-  const Placement p = n.Sample(catalog.Get("cbox"), 0);
+  // Not the cube: its square footprint is also tried along its other axis, which
+  // reaches it there from the side (docs/arm.md, "Square footprints").
+  const Placement p = n.Sample(catalog.Get("water_bottle"), 0);
   EXPECT_FALSE(p.reachable);
   EXPECT_EQ(p.draws, 0);
   EXPECT_NE(p.why_not.find("unreachable"), std::string::npos) << p.why_not;
