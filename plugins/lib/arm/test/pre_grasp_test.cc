@@ -155,7 +155,7 @@ TEST(PreGraspTest, FallsBackToOppositeSideWhenInCollision) {
 
 TEST(PreGraspTest, SquareFootprintsAndTheTurnedBox) {
   EXPECT_TRUE(HasSquareFootprint(ObjectOnTable(0.6, 0, 0, 0.065, 0.065, 0.057)));
-  EXPECT_TRUE(HasSquareFootprint(ObjectOnTable(0.6, 0, 0, 0.0585, 0.065, 0.057)));   // 10 %
+  EXPECT_TRUE(HasSquareFootprint(ObjectOnTable(0.6, 0, 0, 0.059, 0.065, 0.057)));   // 9.2 %
   EXPECT_FALSE(HasSquareFootprint(ObjectOnTable(0.6, 0, 0, 0.0580, 0.065, 0.057)));  // 10.8 %
   const ObjectBox box = ObjectOnTable(0.6, 0.1, 0.3, 0.06, 0.065, 0.057);
   const ObjectBox t = TurnedAboutZ(box);

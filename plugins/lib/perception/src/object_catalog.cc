@@ -67,13 +67,15 @@ std::string ReadString(const YAML::Node& n, const Where& w, const std::string& f
   return n.Scalar();
 }
 
-void CheckKeys(const YAML::Node& n, const Where& w, const std::set<std::string>& allowed) {
+// `prefix` names the map inside the entry ("parts[2].", "soft."), "" for the entry itself.
+void CheckKeys(const YAML::Node& n, const Where& w, const std::set<std::string>& allowed,
+               const std::string& prefix = "") {
   for (const auto& kv : n) {
     std::string key = kv.first.Scalar();
     if (!allowed.count(key)) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      w.Fail(key, "unknown field (allowed: " + list + ")");
+      w.Fail(prefix + key, "unknown field (allowed: " + list + ")");
     }
   }
 }
@@ -95,7 +97,9 @@ Shape ParseShape(const std::string& s, const Where& w, bool compound_allowed,
   if (s == "ellipsoid") return Shape::kEllipsoid;
   if (s == "compound" && compound_allowed) return Shape::kCompound;
   w.Fail(field, "'" + s + "' is not one of box, cylinder, sphere, capsule, ellipsoid" +
-                      (compound_allowed ? ", compound" : " (a part cannot be a compound)"));
+                      (compound_allowed ? ", compound"
+                                         : s == "compound" ? " (a part cannot be a compound)"
+                                                           : ""));
 }
 
 // The shape, size and axis of an entry or a part: `size` is checked > 0 by the caller.
@@ -152,7 +156,7 @@ std::vector<ObjectPart> ParseParts(const YAML::Node& list, const Eigen::Vector3d
     const YAML::Node e = list[i];
     const std::string prefix = "parts[" + std::to_string(i) + "].";
     if (!e.IsMap()) w.Fail(prefix + "-", "a part must be a map");
-    CheckKeys(e, w, {"name", "shape", "size_m", "center_m", "axis", "joint"});
+    CheckKeys(e, w, {"name", "shape", "size_m", "center_m", "axis", "joint"}, prefix);
     ObjectPart part;
     part.name = ReadString(e["name"], w, prefix + "name");
     if (!IsSnakeCase(part.name)) w.Fail(prefix + "name", "must be snake_case ([a-z][a-z0-9_]*)");
@@ -178,7 +182,8 @@ std::vector<ObjectPart> ParseParts(const YAML::Node& list, const Eigen::Vector3d
     if (const YAML::Node j = e["joint"]) {
       if (i == 0) w.Fail(prefix + "joint", "the first part is the root: it has no joint");
       if (!j.IsMap()) w.Fail(prefix + "joint", "must be a map");
-      CheckKeys(j, w, {"anchor_m", "stiffness_nm_per_rad", "damping_nms_per_rad"});
+      CheckKeys(j, w, {"anchor_m", "stiffness_nm_per_rad", "damping_nms_per_rad"},
+                prefix + "joint.");
       PartJoint joint;
       joint.anchor_m = ReadVector(j["anchor_m"], w, prefix + "joint.anchor_m");
       for (int k = 0; k < 3; ++k) {
@@ -211,13 +216,12 @@ std::vector<ObjectPart> ParseParts(const YAML::Node& list, const Eigen::Vector3d
 
 Softness ParseSoft(const YAML::Node& n, const Where& w) {
   if (!n.IsMap()) w.Fail("soft", "must be a map with stiffness_npm and optional damping_ratio");
-  CheckKeys(n, w, {"stiffness_npm", "damping_ratio"});
+  CheckKeys(n, w, {"stiffness_npm", "damping_ratio"}, "soft.");
   Softness s;
   s.stiffness_npm = ReadPositive(n["stiffness_npm"], w, "soft.stiffness_npm");
   if (n["damping_ratio"]) s.damping_ratio = ReadPositive(n["damping_ratio"], w, "soft.damping_ratio");
   return s;
 }
-
 
 }  // namespace
 

@@ -106,7 +106,14 @@ TEST(ObjectCatalogTest, MalformedCompoundsAndSoftnessAreRefused) {
   ExpectError(head + ", parts: [" + root + "], soft: {stiffness_npm: -3}}\n",
               {"'soft.stiffness_npm'", "> 0"});
   ExpectError(head + ", parts: [" + root + "], soft: {stifness_npm: 3}}\n",
-              {"'stifness_npm'", "unknown field"});
+              {"'soft.stifness_npm'", "unknown field"});
+  ExpectError(head + ", parts: [" + root + ", {name: l, shape: box, size_m: [0.1, 0.1, 0.1], centre_m: [0, 0, 0]}]}\n",
+              {"'parts[1].centre_m'", "unknown field"});
+  ExpectError(head + ", parts: [" + root + ", {name: l, shape: box, size_m: [0.1, 0.1, 0.1], center_m: [0, 0, 0], "
+                     "joint: {anchor_m: [0, 0, 0], stiffness_nm_per_rad: 1, damping: 1}}]}\n",
+              {"'parts[1].joint.damping'", "unknown field"});
+  ExpectError(head + ", parts: [{name: r, shape: cone, size_m: [0.1, 0.1, 0.1], center_m: [0, 0, 0]}]}\n",
+              {"'parts[0].shape'", "'cone' is not one of box, cylinder, sphere, capsule, ellipsoid"});
   ExpectError("objects:\n  - {name: a, shape: box, size_m: [1, 1, 1], mass_kg: 1, parts: []}\n",
               {"'parts'", "only a compound"});
   // A soft primitive is fine.

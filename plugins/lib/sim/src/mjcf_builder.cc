@@ -238,10 +238,13 @@ std::string SoftContactXml(const perception::Softness& soft, double invweight) {
   const double k = soft.stiffness_npm * (1 - d) * invweight;
   const double c = 2 * soft.damping_ratio * std::sqrt(soft.stiffness_npm / invweight);
   const double b = c * (1 - d) * invweight;
-  // Priority 2, the hand parts' with their own friction (scoop, phalanxes): at equal
-  // priority MuJoCo takes the larger friction and mixes solref/solimp by solmix, which
-  // then gives the soft object's (weight 1 - 1e-9), so a plush is soft against the hand
-  // too. Without it the scoop's and fingers' stiff defaults would win every hand pair.
+  // Priority 2, the hand parts' with their own friction (scoop, phalanxes), so that a
+  // plush is soft against the hand too (at a lower priority the hand's stiff defaults
+  // would win every hand pair). At equal priority MuJoCo takes the larger friction (the
+  // soft object's, e.g. the bear's 0.9 against the scoop's 0.3: docs/sim.md, "Soft
+  // objects"), the element-wise minimum of the solrefs when one is in the direct
+  // (negative) format, which is the soft object's, and the solmix-weighted mean of the
+  // solimps, which with 1e9 is the soft object's.
   return " priority=\"2\" solmix=\"1e9\" solref=\"" + F(-k) + " " + F(-b) + "\" solimp=\"" +
          F(d) + " " + F(d) + " 0.001\"";
 }
@@ -261,19 +264,16 @@ std::string ScoopBevelAsset(const hand::HandGeometry& g, const HandPhysics& p) {
          vertices + "\"/>\n  </asset>\n";
 }
 
-// The phalanxes' own friction for every pair they are in (priority above the objects',
-// as the scoop's; between the two MuJoCo takes the larger), or nothing: the object's.
-std::string FingerFrictionXml(const HandPhysics& p) {
-  if (!(p.finger_friction > 0)) return {};
-  return " priority=\"2\" friction=\"" + F(p.finger_friction) + " 0.005 0.0001\"";
+// A hand part's own friction `mu` (the scoop's, the phalanxes') for every pair it is in
+// (priority above the objects'; between two such parts MuJoCo takes the larger), or
+// nothing when `mu` is 0: the object's.
+std::string OwnFrictionXml(double mu) {
+  if (!(mu > 0)) return {};
+  return " priority=\"2\" friction=\"" + F(mu) + " 0.005 0.0001\"";
 }
 
-// The scoop's own friction for every pair it is in (priority above the objects'), or
-// nothing: the object's.
-std::string ScoopFrictionXml(const HandPhysics& p) {
-  if (!(p.scoop_friction > 0)) return {};
-  return " priority=\"2\" friction=\"" + F(p.scoop_friction) + " 0.005 0.0001\"";
-}
+// The body (and geom, joint) name of a compound's part `part` on object body `body`.
+std::string PartBody(const std::string& body, const std::string& part) { return body + "_" + part; }
 
 // Text that may stand in an XML comment (no "--").
 std::string CommentText(std::string s) {
@@ -483,7 +483,8 @@ void ValidateSpec(const WorldSpec& spec, const arm::RobotModel& robot) {
   RequireNonNegative("hand_physics.finger_friction", p.finger_friction, "");
   RequireNonNegative("hand_physics.finger_tendon_slack_m", p.finger_tendon_slack_m, "m");
   Require(p.finger_tendon_slack_m <= 0.02,
-          "world spec: hand_physics.finger_tendon_slack_m must be at most 0.02 m");
+          "world spec: hand_physics.finger_tendon_slack_m = " + F(p.finger_tendon_slack_m) +
+              " m: must be at most 0.02 m");
   Require(p.scoop_bevel_length_m < spec.hand.scoop_length_m,
           "world spec: hand_physics.scoop_bevel_length_m must be shorter than the scoop (" +
               F(spec.hand.scoop_length_m) + " m)");
@@ -528,13 +529,20 @@ void ValidateSpec(const WorldSpec& spec, const arm::RobotModel& robot) {
     Require(o.axis >= 0 && o.axis <= 2, "world spec: " + what + " axis must be 0, 1 or 2");
     Require(o.shape != perception::Shape::kCompound || !o.parts.empty(),
             "world spec: " + what + " is a compound without parts");
+    Require(o.shape == perception::Shape::kCompound || o.parts.empty(),
+            "world spec: " + what + " has parts but is not a compound");
+    Require(o.parts.empty() || !o.parts.front().joint,
+            "world spec: " + what + " part '" + (o.parts.empty() ? "" : o.parts.front().name) +
+                "' is the root (the first part): it has no joint");
     for (const auto& part : o.parts) {
       const std::string pw = what + " part '" + part.name + "'";
       Require(part.shape != perception::Shape::kCompound,
               "world spec: " + pw + " is a compound (parts are primitives)");
       for (int k = 0; k < 3; ++k) RequirePositive(pw + " size_m", part.size_m[k], "m");
+      for (int k = 0; k < 3; ++k) RequireFinite(pw + " center_m", part.center_m[k]);
       Require(part.axis >= 0 && part.axis <= 2, "world spec: " + pw + " axis must be 0, 1 or 2");
       if (part.joint) {
+        for (int k = 0; k < 3; ++k) RequireFinite(pw + " joint.anchor_m", part.joint->anchor_m[k]);
         RequirePositive(pw + " joint.stiffness_nm_per_rad", part.joint->stiffness_nm_per_rad,
                         "N*m/rad");
         RequireNonNegative(pw + " joint.damping_nms_per_rad", part.joint->damping_nms_per_rad,
@@ -781,7 +789,7 @@ std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
   if (bevel) {
     x << indent << "    <geom class=\"hand\" name=\"" << names::kScoopBevel
       << "\" type=\"mesh\" mesh=\"" << names::kScoopBevel << "\" contype=\"32\""
-      << ScoopFrictionXml(hp) << " rgba=\"0.35 0.35 0.4 1\"/>\n";
+      << OwnFrictionXml(hp.scoop_friction) << " rgba=\"0.35 0.35 0.4 1\"/>\n";
   }
   x << indent << "    <site name=\"scoop_anchor\" pos=\"" << V({mid, g.scoop_length_m / 2, 0})
     << "\"/>\n";
@@ -806,7 +814,7 @@ std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
     const double dz = g.dovetail_offset_m;
     x << in << "  <geom class=\"hand\" name=\"" << base << "_phalanx\" type=\"box\" size=\""
       << rigid_size << "\" pos=\"" << V({0, rl / 2, dz}) << "\" mass=\"" << F(masses.rigid_kg)
-      << "\"" << FingerFrictionXml(hp) << "/>\n";
+      << "\"" << OwnFrictionXml(hp.finger_friction) << "/>\n";
     x << in << "  <geom class=\"flex\" name=\"" << base << "_flex\" type=\"box\" size=\""
       << flex_size << "\" pos=\"" << V({0, rl + fl / 4, dz}) << "\" mass=\"" << F(masses.flex_kg / 2)
       << "\"/>\n";
@@ -828,7 +836,7 @@ std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
         << "\"/>\n";
       x << in << "  <geom class=\"hand\" name=\"" << body << "_phalanx\" type=\"box\" size=\""
         << rigid_size << "\" pos=\"" << V({0, fl / 2 + rl / 2, 0}) << "\" mass=\""
-        << F(masses.rigid_kg) << "\"" << FingerFrictionXml(hp) << "/>\n";
+        << F(masses.rigid_kg) << "\"" << OwnFrictionXml(hp.finger_friction) << "/>\n";
       if (k < g.rigid_modules) {
         x << in << "  <geom class=\"flex\" name=\"" << body << "_flex\" type=\"box\" size=\""
           << flex_size << "\" pos=\"" << V({0, fl / 2 + rl + fl / 4, 0}) << "\" mass=\""
@@ -889,7 +897,7 @@ std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
       }
       for (size_t k = 0; k < o.parts.size(); ++k) {
         const auto& part = o.parts[k];
-        const std::string name = k == 0 ? body : body + "_" + part.name;
+        const std::string name = k == 0 ? body : PartBody(body, part.name);
         std::string in = "      ";
         Eigen::Vector3d origin = Eigen::Vector3d::Zero();
         const std::string b = part.joint ? name : body;
@@ -920,7 +928,7 @@ std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
     const auto& o = spec.catalog.Get(spec.scene.objects[i].object);
     std::vector<std::string> jointed;
     for (const auto& part : o.parts)
-      if (part.joint) jointed.push_back(ObjectBody(static_cast<int>(i)) + "_" + part.name);
+      if (part.joint) jointed.push_back(PartBody(ObjectBody(static_cast<int>(i)), part.name));
     for (size_t a = 0; a < jointed.size(); ++a)
       for (size_t b = a + 1; b < jointed.size(); ++b)
         excludes += "    <exclude body1=\"" + jointed[a] + "\" body2=\"" + jointed[b] + "\"/>\n";

@@ -26,7 +26,8 @@ struct GraspPlan {
 /// world's environment (table, camera stand, every object, the target with its small
 /// margin), solves the pre-grasp with the opposite-side fallback, plans to it.
 /// `standoff_m`: the palm's distance from the target's near face (PreGraspPose). When
-/// every pre-grasp there collides and `clear_standoff_m` is larger (0 = none), the
+/// the pre-grasp there fails with kInCollision (some side had only colliding IK
+/// solutions, none a free one) and `clear_standoff_m` is larger (0 = none), the
 /// pre-grasp is solved again at `clear_standoff_m`: the open fingers reach 144.5 mm out of
 /// the palm, past the scoop, and straddle an object wider than their opening at the
 /// thesis's 0.1 m; further back their tips are clear of it and the slide brings them
