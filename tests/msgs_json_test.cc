@@ -212,6 +212,8 @@ TEST(MsgsJsonTest, GraspConfiguration) {
   m.closure_point_m = {0.4, 0.05, 0.02};
   m.approach_axis = {0.0, -1.0, 0.0};
   m.alignment_angle_rad = 0.1234567890123;
+  m.has_object_distance = true;
+  m.object_distance_m = 0.0915;
 
   const json j = Print(m);
   ExpectHeader(j.at("header"));
@@ -223,6 +225,8 @@ TEST(MsgsJsonTest, GraspConfiguration) {
   ExpectVector3(j.at("closure_point_m"), 0.4, 0.05, 0.02);
   ExpectVector3(j.at("approach_axis"), 0.0, -1.0, 0.0);
   EXPECT_NEAR(j.at("alignment_angle_rad").get<double>(), 0.1234567890123, kTol);
+  EXPECT_TRUE(j.at("has_object_distance").get<bool>());
+  EXPECT_NEAR(j.at("object_distance_m").get<double>(), 0.0915, kTol);
 }
 
 TEST(MsgsJsonTest, JointState) {

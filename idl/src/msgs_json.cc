@@ -136,7 +136,9 @@ Json ToJson(const GraspConfiguration& m, bool) {
               {"closure_direction", ToJson(m.closure_direction)},
               {"closure_point_m", ToJson(m.closure_point_m)},
               {"approach_axis", ToJson(m.approach_axis)},
-              {"alignment_angle_rad", Real(m.alignment_angle_rad)}};
+              {"alignment_angle_rad", Real(m.alignment_angle_rad)},
+              {"has_object_distance", m.has_object_distance},
+              {"object_distance_m", Real(m.object_distance_m)}};
 }
 
 Json ToJson(const JointState& m, bool) {

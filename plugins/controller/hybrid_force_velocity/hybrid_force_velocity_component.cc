@@ -164,6 +164,10 @@ HybridForceVelocityComponent::HybridForceVelocityComponent() {
                 "low-pass tracking the sliding friction (object detection baseline)");
   DeclareDouble("post_contact_slide_s", l.post_contact_slide_s, 0.0, 30.0, "s",
                 "slide after the object contact (section 3.3.3: 2 s)");
+  DeclareBool("hold_height_after_contact", l.hold_height_after_contact,
+              "true: after the object contact the hand keeps its height and slides at most "
+              "at k_s slide_force_n, so that fingers pressing on the object's top do not "
+              "lift it; false: the slide's force loop goes on (the thesis)");
   DeclareDouble("max_descent_time_s", l.max_descent_time_s, 0.1, 300.0, "s",
                 "FAILED table_not_found after this long descending");
   DeclareDouble("max_slide_distance_m", l.max_slide_distance_m, 0.001, 2.0, "m",
@@ -287,6 +291,7 @@ void HybridForceVelocityComponent::OnConfigure() {
   lp.object_blanking_s = p.GetDouble("object_blanking_s");
   lp.baseline_tau_s = p.GetDouble("baseline_tau_s");
   lp.post_contact_slide_s = p.GetDouble("post_contact_slide_s");
+  lp.hold_height_after_contact = p.GetBool("hold_height_after_contact");
   lp.max_descent_time_s = p.GetDouble("max_descent_time_s");
   lp.max_slide_distance_m = p.GetDouble("max_slide_distance_m");
   lp.tilt_gain = p.GetDouble("tilt_gain");
@@ -542,6 +547,14 @@ void HybridForceVelocityComponent::OnGoal(const ssg_msgs_GraspConfiguration& msg
                        a.x(), a.y(), a.z(), alpha));
     return;
   }
+  if (msg.has_object_distance &&
+      !(std::isfinite(msg.object_distance_m) && msg.object_distance_m >= 0)) {
+    Reject(stamp, "bad_goal",
+           fmt::format("object_distance_m {} (the scoop edge to the object's near face) must "
+                       "be finite and >= 0",
+                       msg.object_distance_m));
+    return;
+  }
   const Eigen::Vector3d& n = table_normal_;
   const Eigen::Vector3d a_plane = a - a.dot(n) * n;
   if (a_plane.norm() < 1e-3) {
@@ -568,6 +581,7 @@ void HybridForceVelocityComponent::OnGoal(const ssg_msgs_GraspConfiguration& msg
   goal_.approach_B = a_unit;
   goal_.tilt_axis_B = a_unit.cross(n).normalized();  // {H} x at the grasp (Fig. 3.17)
   goal_.alpha_target_rad = alpha;
+  goal_object_distance_m_ = msg.has_object_distance ? msg.object_distance_m : object_distance_m_;
   command_stamp_ns_ = stamp;
   follower_.reset();
   law_active_ = false;
@@ -577,9 +591,10 @@ void HybridForceVelocityComponent::OnGoal(const ssg_msgs_GraspConfiguration& msg
   bias_->Reset();
   Enter(Phase::kBias,
         fmt::format("grasp goal {} (object {}): approach [{:.3f}, {:.3f}, {:.3f}], alpha {:.3f} "
-                    "rad; taking the F/T bias at rest",
+                    "rad, object {:.4f} m ahead ({}); taking the F/T bias at rest",
                     msg.name ? msg.name : "", msg.object_id, a_unit.x(), a_unit.y(), a_unit.z(),
-                    alpha));
+                    alpha, goal_object_distance_m_,
+                    msg.has_object_distance ? "the goal's" : "object_distance_m"));
 }
 
 void HybridForceVelocityComponent::OnCommand(const ssg_msgs_ControllerCommand& msg) {
@@ -808,7 +823,7 @@ void HybridForceVelocityComponent::StepGrasp(double dt_s, const Kinematics& k,
   in.height_m = height_m_;
   in.alpha_rad = alpha_rad_;
   const double progress = (k.X_B_H.translation() - p_H_descent_start_).dot(goal_.approach_B);
-  in.distance_to_go_m = object_distance_m_ - progress;
+  in.distance_to_go_m = goal_object_distance_m_ - progress;
   const Law::Phase before = law_->phase();
   law_out_ = law_->Step(dt_s, in);
 

@@ -32,7 +32,9 @@ namespace ssg::controller {
 /// - `trajectory` (JointTrajectory, optional): follow it, interpolated at `rate_hz`.
 /// - `grasp_goal` (GraspConfiguration, optional): start a grasp from where the arm is
 ///   (the pre-grasp pose): approach_axis and alignment_angle_rad in `base_frame_id`;
-///   the table plane and the object distance are parameters.
+///   the table plane is a parameter; the distance from the scoop edge to the object's
+///   near face is the goal's `object_distance_m` when `has_object_distance` (finite,
+///   >= 0, else refused with `bad_goal`), else the parameter `object_distance_m`.
 /// - `command` (ControllerCommand, optional): HOLD, ABORT, RESET.
 /// A new trajectory or goal preempts the one in execution (not in ABORTED).
 ///
@@ -128,6 +130,8 @@ class HybridForceVelocityComponent final : public Component {
   Eigen::Vector3d table_normal_ = Eigen::Vector3d::UnitZ();
   double table_offset_m_ = 0;  // n . p on the table plane
   double object_distance_m_ = 0.03;
+  /// The grasp in execution's: the goal's object_distance_m, or the parameter's.
+  double goal_object_distance_m_ = 0.03;
   double max_misalignment_rad_ = 0.35;
   double period_s_ = 1e-3;
   double status_period_s_ = 0.02;

@@ -377,8 +377,22 @@ void ScoopGraspComponent::Apply(const Action& a) {
       auto m = config_msg(*chosen_);
       if (!planned_.empty()) {
         // The pre-grasp may be on the object's other side (the planner's fallback).
-        m.approach_axis = msgs::ToMsg(
-            ApproachAxisAtPreGrasp(*model_, planned_.back().q, msgs::ToEigen(m.approach_axis)));
+        const Eigen::Vector3d axis =
+            ApproachAxisAtPreGrasp(*model_, planned_.back().q, msgs::ToEigen(m.approach_axis));
+        m.approach_axis = msgs::ToMsg(axis);
+        // And at the planner's standoff (the thesis's, or clear_fingers_standoff_m's):
+        // the controller's contact by distance counts from the scoop edge there.
+        if (task_->target()) {
+          const double d = ScoopEdgeToNearFace(*model_, planned_.back().q, axis, *task_->target());
+          if (d < 0) {
+            Warn(
+                "the scoop edge at the planned pre-grasp is {:.4f} m past the target's near "
+                "face: the grasp goal's object_distance_m is 0",
+                -d);
+          }
+          m.has_object_distance = true;
+          m.object_distance_m = std::max(d, 0.0);
+        }
       }
       m.header.stamp_ns = NowNs();
       awaited_stamp_ns_ = m.header.stamp_ns;

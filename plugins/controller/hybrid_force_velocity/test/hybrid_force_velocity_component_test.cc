@@ -3,12 +3,15 @@
 // tests run on the simulation clock in lock-step (deterministic, faster than real
 // time); one watchdog test runs on the wall clock at 1 kHz.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -158,6 +161,7 @@ TEST(ControllerPluginTest, IsAControllerWithDocumentedParameters) {
   EXPECT_DOUBLE_EQ(c->parameters().GetDouble("force_limit_n"), 15.0);
   EXPECT_DOUBLE_EQ(c->parameters().GetDouble("slide_force_n"), 1.0);
   EXPECT_DOUBLE_EQ(c->parameters().GetDouble("post_contact_slide_s"), 2.0);
+  EXPECT_FALSE(c->parameters().GetBool("hold_height_after_contact"));
   EXPECT_DOUBLE_EQ(c->parameters().GetDouble("table_height_m"), -0.02);
   EXPECT_THROW(c->mutable_parameters().Set("rate_hz", 0.0), ParameterError);
   EXPECT_THROW(c->mutable_parameters().Set("table_normal", std::vector<double>{0, 1}),
@@ -590,6 +594,86 @@ TEST(ControllerPluginTest, RefusesAGoalTheHandIsNotAlignedWith) {
       << refused->rejection;
   EXPECT_EQ(sink.First(ssg_msgs_CONTROLLER_BIAS), nullptr);
   for (const auto& c : arm.commands) EXPECT_EQ(c.q, o.q0);
+}
+
+// The x the hand has slid from the descent start when the object counts as met by
+// distance (no object in the fake world: only vision_contact_overrun_m can say it),
+// with the grasp goal's object_distance_m when `goal_distance_m` is set.
+double SlideToContactByDistance(std::optional<double> goal_distance_m) {
+  const double table_z = -0.02;
+  const Eigen::Vector3d p_hand0(0.55, 0.0, table_z + 0.003 + 0.01);
+  Harness h(/*sim_clock=*/true, /*run_for_s=*/14.0);
+  h.Set("object_distance_m", 0.03);
+  h.Set("vision_contact_overrun_m", 0.02);
+  FakeArm::Options o;
+  o.q0 = rig::FlatHandJoints(p_hand0);
+  o.table_height_m = table_z;
+  FakeArm& arm = h.AddArm(o);
+  h.Send<ssg_msgs_GraspConfiguration>("grasp_goal", 0.2, [&](auto& out, int64_t) {
+    ssg_msgs_GraspConfiguration g{};
+    g.approach_axis = {1, 0, 0};
+    if (goal_distance_m) {
+      g.has_object_distance = true;
+      g.object_distance_m = *goal_distance_m;
+    }
+    out.Publish(g);
+  });
+  StatusSink& sink = h.AddSink([](const StatusSink::Status& s) {
+    return s.phase == ssg_msgs_CONTROLLER_POST_CONTACT_SLIDE;
+  });
+  EXPECT_EQ(h.Run(), 0);
+  const auto* post = sink.First(ssg_msgs_CONTROLLER_POST_CONTACT_SLIDE);
+  if (post == nullptr) {
+    ADD_FAILURE() << "no object contact: " << sink.statuses.back().detail;
+    return 0;
+  }
+  const FakeArm::Record* at = nullptr;
+  for (const auto& r : arm.records)
+    if (!at && r.t_s >= post->t_s) at = &r;
+  if (at == nullptr) at = &arm.records.back();
+  return at->p_hand.x() - p_hand0.x();
+}
+
+// Tests that the contact by distance fires vision_contact_overrun_m past the grasp
+// goal's object_distance_m when the goal sets it (the task's, for a farther pre-grasp),
+// and past the parameter's when it does not.
+TEST(ControllerPluginTest, ContactByDistanceUsesTheGoalsObjectDistance) {
+  EXPECT_NEAR(SlideToContactByDistance(std::nullopt), 0.03 + 0.02, 0.003);
+  EXPECT_NEAR(SlideToContactByDistance(0.09), 0.09 + 0.02, 0.003);
+  EXPECT_NEAR(SlideToContactByDistance(0.0), 0.0 + 0.02, 0.003);
+}
+
+// Tests that a goal setting a non-finite or negative object_distance_m is refused with
+// the value in the message, and nothing moves.
+TEST(ControllerPluginTest, RefusesAGoalWithABadObjectDistance) {
+  for (const double d :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(), -0.01}) {
+    const Eigen::Vector3d p_hand0(0.55, 0.0, 0.003);
+    Harness h(/*sim_clock=*/true, /*run_for_s=*/0.5);
+    FakeArm::Options o;
+    o.q0 = rig::FlatHandJoints(p_hand0);
+    FakeArm& arm = h.AddArm(o);
+    h.Send<ssg_msgs_GraspConfiguration>("grasp_goal", 0.1, [&](auto& out, int64_t) {
+      ssg_msgs_GraspConfiguration g{};
+      g.approach_axis = {1, 0, 0};
+      g.has_object_distance = true;
+      g.object_distance_m = d;
+      out.Publish(g);
+    });
+    StatusSink& sink = h.AddSink();
+    ASSERT_EQ(h.Run(), 0);
+    const StatusSink::Status* refused = nullptr;
+    for (const auto& s : sink.statuses)
+      if (!refused && !s.rejection.empty()) refused = &s;
+    ASSERT_NE(refused, nullptr) << d;
+    EXPECT_NE(refused->rejection.find("bad_goal: object_distance_m " + fmt::format("{}", d) +
+                                      " (the scoop edge to the object's near face) must be "
+                                      "finite and >= 0"),
+              std::string::npos)
+        << refused->rejection;
+    EXPECT_EQ(sink.First(ssg_msgs_CONTROLLER_BIAS), nullptr);
+    for (const auto& c : arm.commands) EXPECT_EQ(c.q, o.q0);
+  }
 }
 
 }  // namespace

@@ -101,5 +101,6 @@ std::vector<Shape> OpenFingerShapes(double theta_left_rad, double theta_right_ra
 
 double GripperWristDepth() { return GetDimensions().wrist_depth_m; }
 double GripperMidPlaneX() { return GetDimensions().mid_plane_x_m; }
+double GripperScoopLength() { return GetDimensions().scoop_length_m; }
 
 }  // namespace ssg::arm

@@ -137,6 +137,11 @@ HybridForceVelocityController::Output HybridForceVelocityController::Step(double
       v_normal_target = -p.force_gain_mps_per_n * (p.slide_force_n - normal_force_filtered_n_);
       v_slide_target =
           std::clamp(p.slide_gain_mps_per_n * normal_force_filtered_n_, 0.0, p.max_slide_speed_mps);
+      if (phase_ == Phase::kPostContactSlide && p.hold_height_after_contact) {
+        // The fingers' push on the object reads as normal force: no rise, no speed-up.
+        v_normal_target = 0.0;
+        v_slide_target = std::min(v_slide_target, p.slide_gain_mps_per_n * p.slide_force_n);
+      }
       // Eq. 3.3.9 with the angle in feedback: with d the distance still to go, the
       // error falls linearly with the distance slid and vanishes at the object.
       const double d = std::max(in.distance_to_go_m, p.min_tilt_distance_m);

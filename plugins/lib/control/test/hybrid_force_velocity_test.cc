@@ -255,6 +255,70 @@ TEST(HybridForceVelocityTest, LightObjectIsMetByDistanceWhenAsked) {
   EXPECT_FALSE(c.object_met_by_distance());
 }
 
+// The highest the hand gets above where it was at the object contact, and the fastest
+// it slides, during the post-contact slide with `finger_push_n` pushing it up from the
+// contact on (closing fingers pressing on the object's top read as normal force).
+struct AfterContact {
+  double rise_m = 0, max_slide_speed_mps = 0;
+  bool done = false;
+};
+AfterContact PostContactUnderAPush(bool hold_height, double finger_push_n) {
+  Plant plant;
+  HybridForceVelocityController::Params p = Defaults();
+  p.hold_height_after_contact = hold_height;
+  HybridForceVelocityController c(p);
+  c.Start(Goal(0.0));
+  const double dt = 0.001;
+  Twist6 twist = Twist6::Zero();
+  AfterContact r;
+  double z_contact = 0;
+  bool after = false;
+  for (int k = 0; k * dt < 30.0; ++k) {
+    plant.extra_force_z_n = after ? finger_push_n : 0.0;
+    const Eigen::Vector3d f = plant.Step(dt, twist);
+    HybridForceVelocityController::Input in;
+    in.f_ext_B_n = f;
+    in.height_m = plant.z_m;
+    in.alpha_rad = plant.alpha_rad;
+    in.distance_to_go_m = plant.object_x_m - plant.x_m;
+    const auto out = c.Step(dt, in);
+    twist = out.twist_B;
+    if (!after && out.phase == Phase::kPostContactSlide) {
+      after = true;
+      z_contact = plant.z_m;
+    }
+    if (after) {
+      r.rise_m = std::max(r.rise_m, plant.z_m - z_contact);
+      r.max_slide_speed_mps = std::max(r.max_slide_speed_mps, twist[0]);
+    }
+    if (out.phase == Phase::kDone || out.phase == Phase::kFailed) {
+      r.done = out.phase == Phase::kDone;
+      break;
+    }
+  }
+  return r;
+}
+
+// Tests hold_height_after_contact: 3 N of finger push after the object contact lifts
+// the hand by centimetres under the slide's force loop (the thesis's law, kept by
+// default) and speeds the slide up to its clamp; with the hold it rises by less than
+// 0.5 mm and slides at most at k_s slide_force_n.
+TEST(HybridForceVelocityTest, HoldHeightAfterContactKeepsTheHandDownUnderTheFingersPush) {
+  const AfterContact loop = PostContactUnderAPush(false, 3.0);
+  ASSERT_TRUE(loop.done);
+  EXPECT_GT(loop.rise_m, 0.01);
+  EXPECT_GT(loop.max_slide_speed_mps, 0.025);
+  const AfterContact held = PostContactUnderAPush(true, 3.0);
+  ASSERT_TRUE(held.done);
+  EXPECT_LT(held.rise_m, 5e-4);
+  const HybridForceVelocityController::Params d = Defaults();
+  EXPECT_LE(held.max_slide_speed_mps, d.slide_gain_mps_per_n * d.slide_force_n + 1e-9);
+  // Without a push it keeps its height too.
+  const AfterContact quiet = PostContactUnderAPush(true, 0.0);
+  ASSERT_TRUE(quiet.done);
+  EXPECT_LT(quiet.rise_m, 5e-4);
+}
+
 TEST(HybridForceVelocityTest, FailsWhenTheTableIsNeverFound) {
   Plant plant;
   plant.table_k = 0.0;  // no table

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "ssg/arm/gripper_geometry.h"
 #include "ssg/arm/inverse_kinematics.h"
 
 namespace ssg::task {
@@ -78,6 +79,27 @@ Eigen::Vector3d ApproachAxisAtPreGrasp(const arm::RobotModel& model,
     }
   }
   return best;
+}
+
+double ScoopEdgeToNearFace(const arm::RobotModel& model, const arm::JointVector& q_pre_grasp_rad,
+                           const Eigen::Vector3d& approach_axis_B, const DetectedBox& box) {
+  Eigen::Vector3d a = approach_axis_B;
+  a.z() = 0;
+  if (!a.allFinite() || a.norm() < 1e-6 || !q_pre_grasp_rad.allFinite() ||
+      !box.X_base_box.matrix().allFinite() || !box.size_m.allFinite()) {
+    throw std::invalid_argument(
+        "ScoopEdgeToNearFace: the approach axis must be finite with a component in the table "
+        "plane, the joints and the box finite");
+  }
+  a.normalize();
+  const Eigen::Isometry3d X_B_H = model.CalcHandPose(q_pre_grasp_rad);
+  const Eigen::Vector3d edge = X_B_H * Eigen::Vector3d(0, arm::GripperScoopLength(), 0);
+  // The box's support along -a: its centre less the half sides' reach along a.
+  const Eigen::Matrix3d& R = box.X_base_box.linear();
+  double reach = 0;
+  for (int i = 0; i < 3; ++i) reach += std::abs(a.dot(R.col(i))) * box.size_m[i] / 2;
+  const double near_face = a.dot(box.X_base_box.translation()) - reach;
+  return near_face - a.dot(edge);
 }
 
 namespace {

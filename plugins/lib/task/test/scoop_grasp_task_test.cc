@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
+#include "ssg/arm/gripper_geometry.h"
 #include "ssg/arm/inverse_kinematics.h"
 #include "ssg/arm/pre_grasp.h"
 
@@ -530,6 +532,60 @@ TEST(ScoopGraspTask, ApproachAxisFollowsThePreGraspSide) {
   const double sign = r.side == arm::ApproachSide::kPrimary ? 1.0 : -1.0;
   const Eigen::Vector3d expected = sign * arm::TurnedAboutZ(cube).X_base_object.linear().col(0);
   EXPECT_LT((ApproachAxisAtPreGrasp(Model(), r.q, x_cube) - expected).norm(), 1e-12);
+}
+
+// Tests the grasp goal's object distance: from the planned pre-grasp (forward
+// kinematics of its joints) the scoop edge lies the standoff less the 70 mm plate
+// before the detected box's near face, at the thesis's 0.1 m and at a farther 0.16 m,
+// on either side of the box and along either of its axes (the near face of a turned box
+// is its corner nearest along the axis); an axis along the table normal is refused.
+TEST(ScoopGraspTask, ScoopEdgeToNearFaceFollowsThePlannedStandoff) {
+  struct Case {
+    arm::ApproachAxis axis;
+    Eigen::Vector3d centre, size;
+    double yaw;
+  };
+  const Case cases[] = {
+      {arm::ApproachAxis::kObjectX, {0.6, 0.0, 0.0085}, {0.065, 0.065, 0.057}, 0.6},
+      {arm::ApproachAxis::kObjectY, {0.7, 0.0, 0.0595}, {0.057, 0.126, 0.159}, 0.4},
+      {arm::ApproachAxis::kObjectX, {0.62, 0.1, 0.105}, {0.072, 0.072, 0.25}, -0.3}};
+  for (const Case& c : cases) {
+    arm::ObjectBox box;
+    box.X_base_object.translation() = c.centre;
+    box.X_base_object.linear() =
+        Eigen::AngleAxisd(c.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    box.size_m = c.size;
+    DetectedBox detected;
+    detected.X_base_box = box.X_base_object;
+    detected.size_m = box.size_m;
+    const Eigen::Vector3d axis =
+        box.X_base_object.linear().col(c.axis == arm::ApproachAxis::kObjectX ? 0 : 1);
+    for (const double standoff : {arm::kThesisPreGraspStandoffM, 0.16}) {
+      const auto r = arm::SolvePreGrasp(Model(), c.axis, box, nullptr, {}, standoff);
+      ASSERT_TRUE(r.success) << r.detail;
+      const Eigen::Vector3d goal_axis = ApproachAxisAtPreGrasp(Model(), r.q, axis);
+      EXPECT_NEAR(ScoopEdgeToNearFace(Model(), r.q, goal_axis, detected),
+                  standoff - arm::GripperScoopLength(), 1e-4)
+          << "standoff " << standoff << ", " << arm::ToString(r.side);
+      // The same box turned by pi/2 about z with its sides swapped has the same near
+      // face: the support along the axis, not the box's own x.
+      DetectedBox turned = detected;
+      turned.X_base_box.linear() =
+          detected.X_base_box.linear() *
+          Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      turned.size_m = Eigen::Vector3d(c.size.y(), c.size.x(), c.size.z());
+      EXPECT_NEAR(ScoopEdgeToNearFace(Model(), r.q, goal_axis, turned),
+                  ScoopEdgeToNearFace(Model(), r.q, goal_axis, detected), 1e-12);
+    }
+  }
+  EXPECT_NEAR(arm::GripperScoopLength(), 0.070, 1e-12);
+  DetectedBox b;
+  b.size_m = Eigen::Vector3d(0.05, 0.05, 0.05);
+  EXPECT_THROW(ScoopEdgeToNearFace(Model(), arm::HomePosition(), Eigen::Vector3d::UnitZ(), b),
+               std::invalid_argument);
+  EXPECT_THROW(
+      ScoopEdgeToNearFace(Model(), arm::HomePosition(), Eigen::Vector3d(std::nan(""), 1, 0), b),
+      std::invalid_argument);
 }
 
 // Tests that losing the detections fails a detecting attempt with the typed reason

@@ -32,5 +32,8 @@ double GripperWristDepth();
 /// [m] x in {H} of the hand's centre plane (the fingers' mid-plane, docs/hand.md): the
 /// wrist and the scoop are centred on it, and so is the flange axis.
 double GripperMidPlaneX();
+/// [m] length of the scoop plate along y of {H}, from the hinge ({H}'s origin) to its
+/// edge.
+double GripperScoopLength();
 
 }  // namespace ssg::arm

@@ -43,7 +43,8 @@ class DebouncedThreshold {
 ///   baseline (the table friction, tracked by a slow filter) by `object_force_n` for
 ///   `object_debounce_s` -> kPostContactSlide, and close_gripper turns true (section
 ///   3.3.4: the fingers close while the arm still slides, to pull the object on).
-/// - kPostContactSlide: the slide goes on for `post_contact_slide_s` (2 s) -> kDone.
+/// - kPostContactSlide: the slide goes on for `post_contact_slide_s` (2 s) -> kDone;
+///   with `hold_height_after_contact` the hand keeps its height meanwhile.
 /// - kFailed: no table within `max_descent_time_s`, or no object within
 ///   `max_slide_distance_m` of slide; see failure().
 ///
@@ -75,6 +76,13 @@ class HybridForceVelocityController {
     double object_blanking_s = 0.5;  ///< [s] no object detection this soon after the slide starts
     double baseline_tau_s = 0.2;     ///< [s] slow filter tracking the sliding friction
     double post_contact_slide_s = 2.0;     ///< [s] slide after the object contact (section 3.3.3)
+    /// true: in kPostContactSlide the hand keeps its height (no normal speed: the force
+    /// loop would ratchet it down on the sensor's noise if it could only press) and the
+    /// slide speed is capped at k_s `slide_force_n`: the closing fingers pressing on an
+    /// object's top (1.2-4 N on the lying box, docs/sim.md) read as normal force and
+    /// would lift the hand and droop the plate against the object's face. false: the
+    /// force loop of the slide goes on (the thesis).
+    bool hold_height_after_contact = false;
     double max_descent_time_s = 20.0;      ///< [s] kFailed/kTableNotFound after this
     double max_slide_distance_m = 0.3;     ///< [m] kFailed/kObjectNotFound after this much slide
     /// [m] > 0: also take the object as met once the scoop tip is this far past where

@@ -184,6 +184,18 @@ Eigen::Vector3d ApproachAxisAtPreGrasp(const arm::RobotModel& model,
                                        const arm::JointVector& q_pre_grasp_rad,
                                        const Eigen::Vector3d& approach_axis);
 
+/// [m] The distance in the table plane (normal {base} z), along `approach_axis_B`
+/// (the grasp goal's, ApproachAxisAtPreGrasp), from the scoop edge at the planned
+/// pre-grasp `q_pre_grasp_rad` (forward kinematics: {H}'s origin plus the plate's
+/// `arm::GripperScoopLength()` along {H} y) to the near face of the detected `box` (its
+/// corner furthest back along the axis): the grasp goal's `object_distance_m`, so that
+/// the controller's contact by distance is right for whatever standoff the planner
+/// took (the thesis's 3 cm, or `clear_fingers_standoff_m`'s farther one). Negative when
+/// the edge is already past the face. Throws std::invalid_argument when the axis has no
+/// component in the table plane or an input is not finite.
+double ScoopEdgeToNearFace(const arm::RobotModel& model, const arm::JointVector& q_pre_grasp_rad,
+                           const Eigen::Vector3d& approach_axis_B, const DetectedBox& box);
+
 /// The scoop grasp of one object as an explicit state machine, with no transport in
 /// it: events in (On*), actions out (Step). Time is the framework clock in seconds,
 /// passed to every call; Step() also runs the timeouts. Used by the plugin
