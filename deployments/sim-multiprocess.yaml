@@ -38,7 +38,8 @@ processes:
           seed: 1
           scoop_bevel_length_m: 0.02
           scoop_friction: 0.3
-          finger_friction: 1.2
+          finger_friction: 1.0
+          finger_tendon_slack_m: 0.001
           # Every process below is on the simulation clock: the first step waits for
           # all five (their start order does not matter).
           wait_for_clock_readers: 5
@@ -58,7 +59,7 @@ processes:
         plugin: ssg.selector.thesis
       - name: planner
         plugin: ssg.planner.ompl
-        parameters: {velocity_scale: 0.5, simplify: ompl_default}   # as sim.yaml
+        parameters: {velocity_scale: 0.5, simplify: ompl_default, clear_fingers_standoff_m: 0.16}   # as sim.yaml
         remap: {configuration: plan_request, trajectory: planned_trajectory, status: planner_status}
   - name: control
     clock: sim
@@ -66,7 +67,8 @@ processes:
     components:
       - name: controller
         plugin: ssg.controller.hybrid_force_velocity
-        parameters: {tilt_gain: 0, force_limit_n: 60, object_force_n: 0.15, vision_contact_overrun_m: 0.02}
+        parameters: {tilt_gain: 0, force_limit_n: 60, object_force_n: 0.15, vision_contact_overrun_m: 0.02,
+                     hold_height_after_contact: true, object_force_window_m: 0.02}
         remap: {trajectory: arm_trajectory, command: controller_command, close_gripper: gripper_command}
       - name: gripper
         plugin: ssg.gripper.ssg

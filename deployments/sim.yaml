@@ -27,8 +27,13 @@ processes:
           scoop_friction: 0.3
           # Fingers with more friction than the table (an estimate for the TPU modules on
           # cardboard): closing on a flat top they drag the object onto the plate instead
-          # of sliding over it (docs/sim.md, "Fingers that drag").
-          finger_friction: 1.2
+          # of sliding over it (docs/sim.md, "Fingers that drag"). 1.0 with the controller's
+          # hold_height_after_contact (the lying box 10/10; 7/10 without the hold); 1.2
+          # knocked the upright water bottle over more often (5/10 against 10/10).
+          # 1 mm of play in the finger tendon: the open C2 fingers bend back along a bottle
+          # wider than their opening (docs/arm.md, "Objects wider than the open fingers").
+          finger_friction: 1.0
+          finger_tendon_slack_m: 0.001
       - name: segmenter
         plugin: ssg.segmenter.tabletop
       - name: selector
@@ -40,7 +45,9 @@ processes:
         # trials (chapter 4), `carry_hand_speed_mps` (default 0.10). OMPL's full path
         # simplification: the C1 approach 7.2 -> 4.9 rad, C3 6.3 -> 2.6 rad of joint path
         # for 50-140 ms of planning (the cube and the red box at 0.7, 0, 0.3).
-        parameters: {velocity_scale: 0.5, simplify: ompl_default}
+        # A second pre-grasp 0.16 m back when the open fingers collide with the target at
+        # every one at 0.1 m (the C2 bottles, docs/arm.md).
+        parameters: {velocity_scale: 0.5, simplify: ompl_default, clear_fingers_standoff_m: 0.16}
         remap: {configuration: plan_request, trajectory: planned_trajectory, status: planner_status}
       - name: controller
         plugin: ssg.controller.hybrid_force_velocity
@@ -59,9 +66,16 @@ processes:
         # (which aborted at 40 N, then succeeded with the limit out of the way). It is the
         # grip, not a collision; collisions on the way home were seen at 59 N and more.
         # A 2 cm overrun past the detected face counts as the object met too: the 12 g
-        # candy tube pushes back with 0.05 N, under object_force_n.
+        # candy tube pushes back with 0.05 N, under object_force_n (counted from the grasp
+        # goal's object distance, the task's). A force rise counts only within 2 cm of the
+        # detected face: the open C2 fingers sliding along a bottle's sides read 0.15 N
+        # 6 cm early and closed on nothing (docs/arm.md, "Objects wider than the open
+        # fingers"). The hand keeps its height after the contact: the C1 fingers pressing
+        # on the lying box's top (1.2-4 N) would lift it and droop the plate against the
+        # box (docs/sim.md, "Fingers that drag").
         parameters: {tilt_gain: 0, force_limit_n: 60, object_force_n: 0.15,
-                     vision_contact_overrun_m: 0.02}
+                     vision_contact_overrun_m: 0.02, hold_height_after_contact: true,
+                     object_force_window_m: 0.02}
         remap: {trajectory: arm_trajectory, command: controller_command, close_gripper: gripper_command}
       - name: gripper
         plugin: ssg.gripper.ssg

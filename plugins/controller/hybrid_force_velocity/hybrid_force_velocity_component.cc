@@ -158,6 +158,10 @@ HybridForceVelocityComponent::HybridForceVelocityComponent() {
   DeclareDouble("vision_contact_overrun_m", l.vision_contact_overrun_m, 0.0, 0.3, "m",
                 "> 0: the object also counts as met once the scoop tip is this far past "
                 "object_distance_m (for objects too light to push back); 0 = force only");
+  DeclareDouble("object_force_window_m", l.object_force_window_m, 0.0, 0.5, "m",
+                "> 0: a force rise counts as the object only once the scoop tip is within "
+                "this of the goal's object distance (the baseline follows the force before); "
+                "0 = anywhere (the thesis)");
   DeclareDouble("object_blanking_s", l.object_blanking_s, 0.0, 10.0, "s",
                 "no object detection this soon after the slide starts");
   DeclareDouble("baseline_tau_s", l.baseline_tau_s, 0.0, 10.0, "s",
@@ -288,6 +292,7 @@ void HybridForceVelocityComponent::OnConfigure() {
   lp.object_force_n = p.GetDouble("object_force_n");
   lp.object_debounce_s = p.GetDouble("object_debounce_s");
   lp.vision_contact_overrun_m = p.GetDouble("vision_contact_overrun_m");
+  lp.object_force_window_m = p.GetDouble("object_force_window_m");
   lp.object_blanking_s = p.GetDouble("object_blanking_s");
   lp.baseline_tau_s = p.GetDouble("baseline_tau_s");
   lp.post_contact_slide_s = p.GetDouble("post_contact_slide_s");

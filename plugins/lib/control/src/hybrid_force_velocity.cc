@@ -57,10 +57,10 @@ HybridForceVelocityController::HybridForceVelocityController(const Params& param
   if (!(params.force_gain_mps_per_n > 0) || !(params.slide_gain_mps_per_n > 0) ||
       !(params.max_normal_accel_mps2 > 0) || !(params.max_slide_accel_mps2 > 0) ||
       !(params.max_angular_accel_radps2 > 0) || !(params.min_tilt_distance_m > 0) ||
-      !(params.vision_contact_overrun_m >= 0)) {
+      !(params.vision_contact_overrun_m >= 0) || !(params.object_force_window_m >= 0)) {
     throw std::invalid_argument(
         "HybridForceVelocityController: gains, acceleration limits and min_tilt_distance_m "
-        "must be > 0, vision_contact_overrun_m >= 0");
+        "must be > 0, vision_contact_overrun_m and object_force_window_m >= 0");
   }
 }
 
@@ -155,7 +155,9 @@ HybridForceVelocityController::Output HybridForceVelocityController::Step(double
         }
         const double rise = along_force_filtered_n_ - along_baseline_n_;
         const bool armed = phase_time_s_ >= p.object_blanking_s;
-        const bool object = object_contact_.Step(dt_s, armed ? rise : 0.0);
+        const bool near = p.object_force_window_m <= 0 ||
+                          in.distance_to_go_m < p.object_force_window_m;
+        const bool object = object_contact_.Step(dt_s, armed && near ? rise : 0.0);
         const bool by_distance = armed && p.vision_contact_overrun_m > 0 &&
                                  in.distance_to_go_m < -p.vision_contact_overrun_m;
         if (object || by_distance) {
@@ -164,7 +166,7 @@ HybridForceVelocityController::Output HybridForceVelocityController::Step(double
         } else {
           // Track the friction only while nothing is pushing back, so that a slow
           // object contact cannot be absorbed into the baseline.
-          if (rise < 0.5 * p.object_force_n) {
+          if (rise < 0.5 * p.object_force_n || !near) {
             along_baseline_n_ =
                 LowPass(along_baseline_n_, along_force_filtered_n_, dt_s, p.baseline_tau_s);
           }

@@ -319,6 +319,48 @@ TEST(HybridForceVelocityTest, HoldHeightAfterContactKeepsTheHandDownUnderTheFing
   EXPECT_LT(quiet.rise_m, 5e-4);
 }
 
+// Tests object_force_window_m: a steady resistance that starts 6 cm before where vision
+// put the object's face (open fingers sliding along a bottle's sides) is taken for the
+// object at once without the window; with a 2 cm window it goes into the baseline and
+// the object is met by distance, 2 cm past the seen face (vision_contact_overrun_m).
+TEST(HybridForceVelocityTest, ForceWindowIgnoresAResistanceFarFromTheSeenFace) {
+  for (const double window : {0.0, 0.02}) {
+    Plant plant;
+    plant.object_x_m = 0.06;  // where the force starts (the fingers' drag)
+    HybridForceVelocityController::Params p = Defaults();
+    p.object_force_window_m = window;
+    p.vision_contact_overrun_m = 0.02;
+    HybridForceVelocityController c(p);
+    c.Start(Goal(0.0));
+    const double face_seen_m = 0.12;
+    const double dt = 0.001;
+    Twist6 twist = Twist6::Zero();
+    double x_detect = -1;
+    for (int k = 0; k * dt < 40.0 && x_detect < 0; ++k) {
+      const Eigen::Vector3d f = plant.Step(dt, twist);
+      HybridForceVelocityController::Input in;
+      in.f_ext_B_n = f;
+      in.height_m = plant.z_m;
+      in.alpha_rad = plant.alpha_rad;
+      in.distance_to_go_m = face_seen_m - plant.x_m;
+      const auto out = c.Step(dt, in);
+      twist = out.twist_B;
+      if (out.phase == Phase::kPostContactSlide) x_detect = plant.x_m;
+      if (out.phase == Phase::kFailed) break;
+    }
+    ASSERT_GT(x_detect, 0) << window;
+    if (window == 0) {
+      EXPECT_LT(x_detect, 0.075);
+    } else {
+      EXPECT_NEAR(x_detect, face_seen_m + 0.02, 2e-3);
+      EXPECT_TRUE(c.object_met_by_distance());
+    }
+  }
+  HybridForceVelocityController::Params bad = Defaults();
+  bad.object_force_window_m = -0.01;
+  EXPECT_THROW(HybridForceVelocityController c(bad), std::invalid_argument);
+}
+
 TEST(HybridForceVelocityTest, FailsWhenTheTableIsNeverFound) {
   Plant plant;
   plant.table_k = 0.0;  // no table

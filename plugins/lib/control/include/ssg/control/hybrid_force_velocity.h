@@ -89,6 +89,11 @@ class HybridForceVelocityController {
     /// vision put the object's face (Input::distance_to_go_m < -this), for objects too
     /// light to push back (a 12 g tube resists with 0.05 N). 0 = force only (the thesis).
     double vision_contact_overrun_m = 0.0;
+    /// [m] > 0: a force rise counts as the object only once the scoop tip is within this
+    /// of where vision put the object's face (Input::distance_to_go_m < this); before, the
+    /// baseline follows the force against the slide whatever it is (open fingers sliding
+    /// along an object wider than their opening, docs/arm.md). 0 = anywhere (the thesis).
+    double object_force_window_m = 0.0;
     double tilt_gain = 1.0;                ///< [-] k_alpha of eq. 3.3.9 (1 = the thesis)
     double min_tilt_distance_m = 0.005;    ///< [m] floor of d in eq. 3.3.9
     double max_angular_speed_radps = 0.5;  ///< [rad/s]
