@@ -336,12 +336,7 @@ void ScoopGraspComponent::Apply(const Action& a) {
     case Action::Kind::kResetController:
       if (controller_aborted_) {
         // Leave the abort so the recovery can move the arm.
-        ssg_msgs_ControllerCommand c{};
-        dds::Borrow(c.header.frame_id, frame_id_);
-        c.command = ssg_msgs_CONTROLLER_CMD_RESET;
-        const std::string why = "task recovery";
-        dds::Borrow(c.reason, why);
-        controller_command_->Publish(c);
+        PublishControllerCommand(ssg_msgs_CONTROLLER_CMD_RESET, "task recovery");
         controller_aborted_ = false;
         reset_sent_ = true;
       }
@@ -413,18 +408,22 @@ void ScoopGraspComponent::Apply(const Action& a) {
       planned_.clear();
       break;  // the kReturning status (TASK_RETURNING) is the request
     case Action::Kind::kStopArm: {
-      ssg_msgs_ControllerCommand c{};
-      dds::Borrow(c.header.frame_id, frame_id_);
-      c.command = ssg_msgs_CONTROLLER_CMD_HOLD;
-      const std::string why = "task: perception lost";
-      dds::Borrow(c.reason, why);
-      controller_command_->Publish(c);
+      PublishControllerCommand(ssg_msgs_CONTROLLER_CMD_HOLD, "task: perception lost");
       // The HOLD status that follows still names the interrupted command: it is not
       // that command's end.
       awaiting_ = Awaiting::kNothing;
       break;
     }
   }
+}
+
+void ScoopGraspComponent::PublishControllerCommand(ssg_msgs_ControllerCommandType command,
+                                                   const std::string& reason) {
+  ssg_msgs_ControllerCommand c{};
+  dds::Borrow(c.header.frame_id, frame_id_);
+  c.command = command;
+  dds::Borrow(c.reason, reason);
+  controller_command_->Publish(c);
 }
 
 void ScoopGraspComponent::PublishTrajectory(const std::vector<arm::TrajectoryPoint>& traj) {

@@ -39,6 +39,8 @@ class ScoopGraspComponent final : public Component {
   void OnControllerStatus(const ssg_msgs_ControllerStatus& msg);
   void OnGripperStatus(const ssg_msgs_GripperMotorStatus& msg);
   void OnJointStates(const ssg_msgs_JointState& msg);
+  /// One command to the controller (RESET, HOLD) with `reason` for its log.
+  void PublishControllerCommand(ssg_msgs_ControllerCommandType command, const std::string& reason);
   void PublishTrajectory(const std::vector<arm::TrajectoryPoint>& points);
   void PublishStatus(Stage stage, int attempt, const std::string& detail);
   void PublishOutcome();

@@ -371,6 +371,12 @@ class StatusSink final : public Component {
       if (s.phase == phase) return &s;
     return nullptr;
   }
+  /// The first status that carries a rejection (nullptr if none).
+  const Status* FirstRejection() const {
+    for (const auto& s : statuses)
+      if (!s.rejection.empty()) return &s;
+    return nullptr;
+  }
   /// The distinct phases in the order they were reported.
   std::vector<ssg_msgs_ControllerPhase> Phases() const {
     std::vector<ssg_msgs_ControllerPhase> out;

@@ -554,9 +554,7 @@ TEST(ControllerPluginTest, RefusesAMalformedTrajectoryAndResetsAfterAnAbort) {
   StatusSink& sink = h.AddSink();
   ASSERT_EQ(h.Run(), 0);
 
-  const StatusSink::Status* refused = nullptr;
-  for (const auto& s : sink.statuses)
-    if (!refused && !s.rejection.empty()) refused = &s;
+  const StatusSink::Status* refused = sink.FirstRejection();
   ASSERT_NE(refused, nullptr);
   EXPECT_EQ(refused->rejection,
             "bad_trajectory: point 0 has 6 positions and 6 velocities; the arm has 7 joints");
@@ -585,9 +583,7 @@ TEST(ControllerPluginTest, RefusesAGoalTheHandIsNotAlignedWith) {
   });
   StatusSink& sink = h.AddSink();
   ASSERT_EQ(h.Run(), 0);
-  const StatusSink::Status* refused = nullptr;
-  for (const auto& s : sink.statuses)
-    if (!refused && !s.rejection.empty()) refused = &s;
+  const StatusSink::Status* refused = sink.FirstRejection();
   ASSERT_NE(refused, nullptr);
   EXPECT_NE(refused->rejection.find("bad_goal: the hand's approach axis ({H} y) is 90.0 deg"),
             std::string::npos)
@@ -662,9 +658,7 @@ TEST(ControllerPluginTest, RefusesAGoalWithABadObjectDistance) {
     });
     StatusSink& sink = h.AddSink();
     ASSERT_EQ(h.Run(), 0);
-    const StatusSink::Status* refused = nullptr;
-    for (const auto& s : sink.statuses)
-      if (!refused && !s.rejection.empty()) refused = &s;
+    const StatusSink::Status* refused = sink.FirstRejection();
     ASSERT_NE(refused, nullptr) << d;
     EXPECT_NE(refused->rejection.find("bad_goal: object_distance_m " + fmt::format("{}", d) +
                                       " (the scoop edge to the object's near face) must be "
