@@ -5,6 +5,18 @@ configure_file(${PROJECT_SOURCE_DIR}/framework/version.h.in
 
 ssg_idl_generate(core_idl_sources ssg/core.idl)
 
+# ssg/param_fields.h: how a library's parameter struct describes its fields (header
+# only, no dependency), so that the domain libraries need not link the framework.
+add_library(ssg_param_fields INTERFACE)
+add_library(ssg::param_fields ALIAS ssg_param_fields)
+target_include_directories(ssg_param_fields INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/param_fields/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(ssg_param_fields INTERFACE cxx_std_17)
+set_target_properties(ssg_param_fields PROPERTIES EXPORT_NAME param_fields)
+install(TARGETS ssg_param_fields EXPORT ssgTargets)
+install(DIRECTORY param_fields/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
 add_library(ssg_framework SHARED
   ${core_idl_sources}
   src/clock.cc
@@ -27,7 +39,7 @@ target_include_directories(ssg_framework PUBLIC
   $<BUILD_INTERFACE:${SSG_IDL_GEN_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(ssg_framework
-  PUBLIC CycloneDDS::ddsc fmt::fmt Threads::Threads
+  PUBLIC ssg::param_fields CycloneDDS::ddsc fmt::fmt Threads::Threads
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_features(ssg_framework PUBLIC cxx_std_17)
 target_compile_definitions(ssg_framework PRIVATE SSG_PLUGIN_INSTALL_RELDIR="${SSG_PLUGIN_INSTALL_DIR}")

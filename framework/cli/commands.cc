@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "ssg/framework/deployment.h"
 #include "ssg/framework/plugin_loader.h"
+#include "ssg/framework/registry.h"
 
 namespace ssg::cli {
 namespace {
@@ -48,6 +49,97 @@ int Plugins(bool json) {
   }
   for (const auto& p : loader.problems()) std::cerr << "ssg: warning: " << p.message << "\n";
   return loader.problems().empty() ? 0 : 1;
+}
+
+namespace {
+
+std::string RangeCell(const ParamSpec& s) {
+  std::string out;
+  if (!s.choices.empty()) {
+    out = "one of";
+    for (size_t i = 0; i < s.choices.size(); ++i) out += (i ? ", " : " ") + s.choices[i];
+    return out;
+  }
+  auto num = [](double x) { return fmt::format("{}", x); };
+  if (s.type == ParamType::kDoubleList && s.list_size) out = fmt::format("{} values", *s.list_size);
+  std::string range;
+  if (s.min && s.max) range = fmt::format("[{}, {}]", num(*s.min), num(*s.max));
+  else if (s.min) range = ">= " + num(*s.min);
+  else if (s.max) range = "<= " + num(*s.max);
+  if (!range.empty()) {
+    if (s.type == ParamType::kDoubleList) out += (out.empty() ? "each " : ", each ") + range;
+    else out = range;
+  }
+  return out;
+}
+
+std::string MarkdownCell(std::string text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '|') out += "\\|";
+    else if (c == '\n') out += ' ';
+    else out += c;
+  }
+  return out;
+}
+
+nlohmann::json ToJson(const ParamValue& v) {
+  switch (v.index()) {
+    case 0: return std::get<bool>(v);
+    case 1: return std::get<int64_t>(v);
+    case 2: return std::get<double>(v);
+    case 3: return std::get<std::string>(v);
+    default: return std::get<std::vector<double>>(v);
+  }
+}
+
+}  // namespace
+
+int PluginParams(const std::string& id, bool json, bool markdown) {
+  PluginLoader loader;
+  loader.LoadAll();
+  const PluginDescriptor& d = loader.registry().Find(id);
+  const std::unique_ptr<Component> c = d.factory();
+  const ParameterSet& ps = c->parameters();
+  if (json) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const std::string& name : ps.names()) {
+      const ParamSpec& s = ps.spec(name);
+      nlohmann::json p = {{"name", name},
+                          {"type", ParamTypeName(s.type)},
+                          {"unit", s.unit},
+                          {"default", ToJson(s.default_value)},
+                          {"min", s.min ? nlohmann::json(*s.min) : nlohmann::json()},
+                          {"max", s.max ? nlohmann::json(*s.max) : nlohmann::json()},
+                          {"description", s.description}};
+      if (!s.choices.empty()) p["choices"] = s.choices;
+      if (s.list_size) p["size"] = *s.list_size;
+      out.push_back(std::move(p));
+    }
+    std::cout << nlohmann::json({{"id", d.id}, {"kind", PluginKindName(d.kind)},
+                                 {"parameters", out}})
+                     .dump(2)
+              << "\n";
+  } else if (markdown) {
+    std::cout << "| parameter | type | unit | default | allowed | description |\n"
+              << "|---|---|---|---|---|---|\n";
+    for (const std::string& name : ps.names()) {
+      const ParamSpec& s = ps.spec(name);
+      std::cout << fmt::format("| `{}` | {} | {} | `{}` | {} | {} |\n", name, ParamTypeName(s.type),
+                               MarkdownCell(s.unit), MarkdownCell(FormatParamValue(s.default_value)),
+                               MarkdownCell(RangeCell(s)), MarkdownCell(s.description));
+    }
+    if (ps.names().empty()) std::cout << "| (none) | | | | | |\n";
+  } else {
+    for (const std::string& name : ps.names()) {
+      const ParamSpec& s = ps.spec(name);
+      std::cout << fmt::format("{} [{}]: {} = {}{}; {}\n", name, s.unit.empty() ? "-" : s.unit,
+                               ParamTypeName(s.type), FormatParamValue(s.default_value),
+                               RangeCell(s).empty() ? "" : ", " + RangeCell(s), s.description);
+    }
+  }
+  for (const auto& p : loader.problems()) std::cerr << "ssg: warning: " << p.message << "\n";
+  return 0;
 }
 
 int Validate(const std::string& file, bool json) {

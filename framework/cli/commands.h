@@ -13,6 +13,8 @@ struct BusOptions {
 };
 
 int Plugins(bool json);
+/// The parameters of plugin `id`: a table, JSON (`json`) or the README's Markdown table.
+int PluginParams(const std::string& id, bool json, bool markdown);
 int Validate(const std::string& file, bool json);
 int Run(const std::string& file, const std::string& process, const std::string& host, int domain);
 int Topics(const BusOptions& bus, double duration_s, bool json);

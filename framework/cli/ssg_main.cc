@@ -60,6 +60,12 @@ int main(int argc, char** argv) {
   bool json = false;
   auto* plugins = app.add_subcommand("plugins", "List every plugin found: id, kind, library, version");
   plugins->add_flag("--json", json, "JSON on stdout");
+  std::string params_of;
+  bool markdown = false;
+  plugins->add_option("--params", params_of,
+                      "list every parameter of this plugin: name, type, unit, default, range, "
+                      "description");
+  plugins->add_flag("--markdown", markdown, "with --params: the README table (Markdown)");
 
   std::string file;
   auto* validate = app.add_subcommand("validate", "Check a deployment file before anything starts");
@@ -106,6 +112,11 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
+    if (*plugins && !params_of.empty()) return ssg::cli::PluginParams(params_of, json, markdown);
+    if (*plugins && markdown) {
+      std::cerr << "ssg plugins: --markdown needs --params ID\n";
+      return 2;
+    }
     if (*plugins) return ssg::cli::Plugins(json);
     if (*validate) return ssg::cli::Validate(file, json);
     if (*run) return ssg::cli::Run(file, process, host, domain);

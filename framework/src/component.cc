@@ -21,6 +21,11 @@ const char* PluginKindName(PluginKind kind) {
   return "?";
 }
 
+void Component::Configure() {
+  for (const auto& load : param_loaders_) load();
+  OnConfigure();
+}
+
 void OutputBase::WriteRaw(const void* sample) {
   if (entity_ <= 0) {
     throw DdsError("output '" + name_ + "' published before the component was activated");

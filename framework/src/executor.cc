@@ -486,7 +486,7 @@ int Executor::Run() {
   }
 
   for (auto& e : entries_) {
-    e->configured = Guarded(*e, "OnConfigure", [&] { e->component->OnConfigure(); });
+    e->configured = Guarded(*e, "OnConfigure", [&] { e->component->Configure(); });
     if (!e->configured) e->failure = "configure: " + e->failure;
     if (stop_.load()) break;
   }

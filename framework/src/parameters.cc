@@ -138,6 +138,7 @@ void ParameterSet::Declare(ParamSpec spec) {
         fmt::format("default of parameter '{}' is not acceptable: {}", spec.name, why));
   }
   values_[spec.name] = spec.default_value;
+  order_.push_back(spec.name);
   specs_.emplace(spec.name, std::move(spec));
 }
 

@@ -29,6 +29,8 @@ function(ssg_framework_test name)
 endfunction()
 
 ssg_framework_test(parameters_test)
+find_package(Eigen3 REQUIRED NO_MODULE)  # the archive reads fixed Eigen vectors
+ssg_framework_test(param_archive_test Eigen3::Eigen)
 ssg_framework_test(plugin_loader_test)
 ssg_framework_test(deployment_test)
 ssg_framework_test(executor_test)

@@ -32,14 +32,63 @@ Eigen::Matrix<double, 6, arm::kNumJoints> LinearFirst(const arm::Jacobian& J) {
 using msgs::ToEigen;
 using msgs::ToMsg;
 
-Eigen::Vector3d Vector3Param(const ParameterSet& p, const std::string& name) {
-  const auto& v = p.GetDoubleList(name);
-  return {v[0], v[1], v[2]};
-}
-
 double Deg(double rad) { return rad * 180.0 / M_PI; }
 
 }  // namespace
+
+template <typename Archive>
+void HybridForceVelocityComponent::Params::Describe(Archive* a) {
+  a->Visit("rate_hz", &rate_hz, {"Hz", 10.0, 4000.0, "control rate (the arm's servo rate)"});
+  a->Visit("status_rate_hz", &status_rate_hz,
+           {"Hz", 0.1, 1000.0, "rate of controller_status (phase changes are published at once)"});
+  a->Visit("urdf_file", &urdf_file, {"robot model; empty = the installed iiwa7_ssg.urdf"});
+  a->Visit("sensor_link", &sensor_link,
+           {"URDF link whose frame is the F/T sensor frame S (rigidly below the flange)"});
+  a->Visit("base_frame_id", &base_frame_id,
+           {"frame of the goal's vectors and the outputs' headers (the arm base)"});
+  a->Visit("negate_wrench", &negate_wrench,
+           {"negate the raw reading (a source that reports the wrench ON the tool)"});
+  a->Visit("tool_mass_kg", &tool_mass_kg,
+           {"kg", -1.0, 50.0, "mass below the sensor; < 0 = the URDF's links below sensor_link"});
+  a->Visit("tool_com_m", &tool_com_m,
+           {"m", -1.0, 1.0, "tool CoM in S (used when tool_mass_kg >= 0)"});
+  a->Visit("tool_inertia_kgm2", &tool_inertia_kgm2,
+           {"kg*m^2", -10.0, 10.0,
+            "tool inertia about its CoM in S axes: Ixx Iyy Izz Ixy Ixz Iyz (used when "
+            "tool_mass_kg >= 0)"});
+  a->Visit("gravity_mps2", &gravity_mps2, {"m/s^2", -20.0, 20.0, "gravity in the base frame"});
+  a->Visit("acceleration_filter_tau_s", &acceleration_filter_tau_s,
+           {"s", 0.0, 1.0, "low-pass of q̈ (differentiated q̇) for the inertial compensation"});
+  a->Visit("table_height_m", &table_height_m,
+           {"m", -2.0, 2.0,
+            "table plane: the point (0, 0, table_height_m) of the base frame lies on it"});
+  a->Visit("table_normal", &table_normal,
+           {"", -1.0, 1.0, "table normal in the base frame, pointing up (normalised)"});
+  a->Visit("object_distance_m", &object_distance_m,
+           {"m", 0.0, 1.0,
+            "x-y distance from the scoop tip to the object at the descent start when the goal "
+            "has none (d of eq. 3.3.9; the pre-grasp of section 3.3.2 leaves 3 cm)"});
+  a->Visit("max_approach_misalignment_rad", &max_approach_misalignment_rad,
+           {"rad", 0.0, M_PI,
+            "refuse a goal whose approach axis is further than this from the hand's {H} y"});
+  a->Visit("", &law);  // the hybrid force-velocity law (ssg::control, docs/control.md)
+  a->Visit("bias", &bias);
+  a->Visit("bias_timeout_s", &bias_timeout_s,
+           {"s", 0.05, 60.0, "FAILED bias_not_settled if no window at rest completes within this"});
+  a->Visit("", &safety);
+  a->Visit("", &dls);
+  a->Visit("cartesian_velocity_scale", &cartesian_velocity_scale,
+           {"", 0.01, 1.0, "share of the joint velocity limits allowed in Cartesian control"});
+  a->Visit("trajectory_start_tolerance_rad", &trajectory_start_tolerance_rad,
+           {"rad", 0.0, 1.0,
+            "a trajectory starting at t = 0 must start this close to the commanded position"});
+  a->Visit("trajectory_blend_s", &trajectory_blend_s,
+           {"s", 0.0, 5.0, "the start offset of a trajectory is blended out over this"});
+  a->Visit("trajectory_velocity_tolerance", &trajectory_velocity_tolerance,
+           {"", 0.0, 1.0, "relative slack on the joint velocity limits for trajectories"});
+  a->Visit("max_trajectory_delay_s", &max_trajectory_delay_s,
+           {"s", 0.0, 60.0, "refuse a trajectory stamped further in the future than this"});
+}
 
 HybridForceVelocityComponent::HybridForceVelocityComponent() {
   DeclareInput<ssg_msgs_JointState>(
@@ -62,171 +111,13 @@ HybridForceVelocityComponent::HybridForceVelocityComponent() {
   status_ = &DeclareOutput<ssg_msgs_ControllerStatus>("controller_status", Qos::Reliable(32));
   close_gripper_ = &DeclareOutput<ssg_msgs_GripperCommand>("close_gripper", Qos::Reliable(10));
 
-  // Timing.
-  DeclareDouble("rate_hz", 1000.0, 10.0, 4000.0, "Hz", "control rate (the arm's servo rate)");
-  DeclareDouble("status_rate_hz", 50.0, 0.1, 1000.0, "Hz",
-                "rate of controller_status (phase changes are published at once)");
-  // Model and frames.
-  DeclareString("urdf_file", "", {}, "robot model; empty = the installed iiwa7_ssg.urdf");
-  DeclareString("sensor_link", "ft_sensor", {},
-                "URDF link whose frame is the F/T sensor frame S (rigidly below the flange)");
-  DeclareString("base_frame_id", "base", {},
-                "frame of the goal's vectors and the outputs' headers (the arm base)");
-  DeclareBool("negate_wrench", false,
-              "negate the raw reading (a source that reports the wrench ON the tool)");
-  DeclareDouble("tool_mass_kg", -1.0, -1.0, 50.0, "kg",
-                "mass below the sensor; < 0 = the URDF's links below sensor_link");
-  DeclareParameter({"tool_com_m",
-                    ParamType::kDoubleList,
-                    std::vector<double>{0, 0, 0},
-                    -1.0,
-                    1.0,
-                    {},
-                    3,
-                    "m",
-                    "tool CoM in S (used when tool_mass_kg >= 0)"});
-  DeclareParameter({"tool_inertia_kgm2",
-                    ParamType::kDoubleList,
-                    std::vector<double>{0, 0, 0, 0, 0, 0},
-                    -10.0,
-                    10.0,
-                    {},
-                    6,
-                    "kg*m^2",
-                    "tool inertia about its CoM in S axes: Ixx Iyy Izz Ixy Ixz Iyz (used when "
-                    "tool_mass_kg >= 0)"});
-  DeclareParameter({"gravity_mps2",
-                    ParamType::kDoubleList,
-                    std::vector<double>{0, 0, -9.81},
-                    -20.0,
-                    20.0,
-                    {},
-                    3,
-                    "m/s^2",
-                    "gravity in the base frame"});
-  DeclareDouble("acceleration_filter_tau_s", 0.02, 0.0, 1.0, "s",
-                "low-pass of q̈ (differentiated q̇) for the inertial compensation");
-  // Table and goal.
-  DeclareDouble("table_height_m", -0.02, -2.0, 2.0, "m",
-                "table plane: the point (0, 0, table_height_m) of the base frame lies on it");
-  DeclareParameter({"table_normal",
-                    ParamType::kDoubleList,
-                    std::vector<double>{0, 0, 1},
-                    -1.0,
-                    1.0,
-                    {},
-                    3,
-                    "",
-                    "table normal in the base frame, pointing up (normalised)"});
-  DeclareDouble("object_distance_m", 0.03, 0.0, 1.0, "m",
-                "x-y distance from the scoop tip to the object at the descent start (d of "
-                "eq. 3.3.9; the pre-grasp of section 3.3.2 leaves 3 cm)");
-  DeclareDouble("max_approach_misalignment_rad", 0.35, 0.0, M_PI, "rad",
-                "refuse a goal whose approach axis is further than this from the hand's {H} y");
-  // Hybrid force-velocity law (ssg::control, docs/control.md).
-  const Law::Params l;
-  DeclareDouble("schedule_h_unit_m", l.schedule.h_unit_m, 1e-4, 10.0, "m",
-                "one unit of h in f = 2^h (Fig. 3.16): centimetres");
-  DeclareDouble("schedule_h_saturation", l.schedule.h_saturation, 0.0, 10.0, "",
-                "h (in units) above which f is constant (2.3: 4.92 N)");
-  DeclareDouble("force_gain_mps_per_n", l.force_gain_mps_per_n, 1e-5, 1.0, "m/s/N",
-                "k_f: normal speed per N of force error");
-  DeclareDouble("max_normal_speed_mps", l.max_normal_speed_mps, 1e-4, 0.5, "m/s",
-                "clamp of the normal speed");
-  DeclareDouble("slide_force_n", l.slide_force_n, 0.05, 10.0, "N",
-                "F_n kept against the table while sliding");
-  DeclareDouble("slide_gain_mps_per_n", l.slide_gain_mps_per_n, 1e-5, 1.0, "m/s/N",
-                "k_s: slide speed per N of normal force");
-  DeclareDouble("max_slide_speed_mps", l.max_slide_speed_mps, 1e-4, 0.5, "m/s",
-                "clamp of the slide speed");
-  DeclareDouble("max_normal_accel_mps2", l.max_normal_accel_mps2, 1e-3, 10.0, "m/s^2",
-                "ramp of the normal velocity");
-  DeclareDouble("max_slide_accel_mps2", l.max_slide_accel_mps2, 1e-3, 10.0, "m/s^2",
-                "ramp of the slide velocity");
-  DeclareDouble("max_angular_accel_radps2", l.max_angular_accel_radps2, 1e-3, 50.0, "rad/s^2",
-                "ramp of the tilt velocity");
-  DeclareDouble("force_filter_tau_s", l.force_filter_tau_s, 0.0, 1.0, "s",
-                "low-pass of the measured force");
-  DeclareDouble("contact_on_n", l.contact_on_n, 0.01, 10.0, "N", "table contact: F_n above this");
-  DeclareDouble("contact_off_n", l.contact_off_n, 0.0, 10.0, "N",
-                "table contact released below this (<= contact_on_n)");
-  DeclareDouble("contact_debounce_s", l.contact_debounce_s, 0.0, 1.0, "s",
-                "time above/below the contact thresholds");
-  DeclareDouble("object_force_n", l.object_force_n, 0.01, 10.0, "N",
-                "object contact: rise of the force against the slide above its baseline");
-  DeclareDouble("object_debounce_s", l.object_debounce_s, 0.0, 1.0, "s", "time the rise must last");
-  DeclareDouble("vision_contact_overrun_m", l.vision_contact_overrun_m, 0.0, 0.3, "m",
-                "> 0: the object also counts as met once the scoop tip is this far past "
-                "object_distance_m (for objects too light to push back); 0 = force only");
-  DeclareDouble("object_force_window_m", l.object_force_window_m, 0.0, 0.5, "m",
-                "> 0: a force rise counts as the object only once the scoop tip is within "
-                "this of the goal's object distance (the baseline follows the force before); "
-                "0 = anywhere (the thesis)");
-  DeclareDouble("object_blanking_s", l.object_blanking_s, 0.0, 10.0, "s",
-                "no object detection this soon after the slide starts");
-  DeclareDouble("baseline_tau_s", l.baseline_tau_s, 0.0, 10.0, "s",
-                "low-pass tracking the sliding friction (object detection baseline)");
-  DeclareDouble("post_contact_slide_s", l.post_contact_slide_s, 0.0, 30.0, "s",
-                "slide after the object contact (section 3.3.3: 2 s)");
-  DeclareBool("hold_height_after_contact", l.hold_height_after_contact,
-              "true: after the object contact the hand keeps its height and slides at most "
-              "at k_s slide_force_n, so that fingers pressing on the object's top do not "
-              "lift it; false: the slide's force loop goes on (the thesis)");
-  DeclareDouble("max_descent_time_s", l.max_descent_time_s, 0.1, 300.0, "s",
-                "FAILED table_not_found after this long descending");
-  DeclareDouble("max_slide_distance_m", l.max_slide_distance_m, 0.001, 2.0, "m",
-                "FAILED object_not_found after sliding this far");
-  DeclareDouble("tilt_gain", l.tilt_gain, 0.0, 10.0, "", "k_alpha of eq. 3.3.9 (1 = the thesis)");
-  DeclareDouble("min_tilt_distance_m", l.min_tilt_distance_m, 1e-4, 1.0, "m",
-                "floor of d in eq. 3.3.9");
-  DeclareDouble("max_angular_speed_radps", l.max_angular_speed_radps, 1e-3, 5.0, "rad/s",
-                "clamp of the tilt speed");
-  // Bias.
-  const control::BiasEstimator::Params b;
-  DeclareDouble("bias_window_s", b.window_s, 0.01, 10.0, "s", "F/T bias averaging window at rest");
-  DeclareDouble("bias_timeout_s", 3.0, 0.05, 60.0, "s",
-                "FAILED bias_not_settled if no window at rest completes within this");
-  DeclareDouble("bias_max_speed_mps", b.max_linear_speed_mps, 1e-6, 1.0, "m/s",
-                "at rest: sensor origin slower than this (and 10x this in rad/s)");
-  DeclareDouble("bias_max_force_spread_n", b.max_force_spread_n, 1e-3, 20.0, "N",
-                "steady: spread of each force component over the window");
-  DeclareDouble("bias_max_torque_spread_nm", b.max_torque_spread_nm, 1e-4, 5.0, "N*m",
-                "steady: spread of each torque component over the window");
-  // Safety.
-  const control::SafetyMonitor::Params s;
-  DeclareDouble("force_limit_n", s.force_limit_n, 0.1, 500.0, "N",
-                "ABORTED force_limit above this |external force|");
-  DeclareDouble("wrench_timeout_s", s.wrench_timeout_s, 1e-3, 10.0, "s",
-                "ABORTED wrench_timeout after this long without a wrench");
-  DeclareDouble("joint_state_timeout_s", s.joint_state_timeout_s, 1e-3, 10.0, "s",
-                "ABORTED joint_state_timeout after this long without a joint state");
-  // Differential kinematics.
-  const control::DampedLeastSquares::Params d;
-  DeclareDouble("dls_lambda_max", d.lambda_max, 0.0, 1.0, "",
-                "damping of the least squares at a singularity");
-  DeclareDouble("dls_epsilon", d.epsilon, 1e-4, 1.0, "",
-                "smallest singular value below which the damping starts");
-  DeclareDouble("joint_limit_margin_rad", d.position_margin_rad, 0.0, 0.5, "rad",
-                "a joint stops this far inside its position limits in Cartesian control");
-  DeclareDouble("cartesian_velocity_scale", 0.5, 0.01, 1.0, "",
-                "share of the joint velocity limits allowed in Cartesian control");
-  // Trajectories.
-  DeclareDouble("trajectory_start_tolerance_rad", 0.05, 0.0, 1.0, "rad",
-                "a trajectory starting at t = 0 must start this close to the commanded position");
-  DeclareDouble("trajectory_blend_s", 0.2, 0.0, 5.0, "s",
-                "the start offset of a trajectory is blended out over this");
-  DeclareDouble("trajectory_velocity_tolerance", 0.05, 0.0, 1.0, "",
-                "relative slack on the joint velocity limits for trajectories");
-  DeclareDouble("max_trajectory_delay_s", 2.0, 0.0, 60.0, "s",
-                "refuse a trajectory stamped further in the future than this");
+  DeclareParams("", &p_);
 }
 
 HybridForceVelocityComponent::~HybridForceVelocityComponent() = default;
 
 void HybridForceVelocityComponent::OnConfigure() {
-  const auto& p = parameters();
-  const std::string urdf_param = p.GetString("urdf_file");
-  const std::string urdf = urdf_param.empty() ? arm::RobotModel::DefaultUrdfPath() : urdf_param;
+  const std::string urdf = p_.urdf_file.empty() ? arm::RobotModel::DefaultUrdfPath() : p_.urdf_file;
   model_ = std::make_unique<arm::RobotModel>(arm::RobotModel::FromUrdfFile(urdf));
   joint_names_.clear();
   for (const auto& j : model_->joints()) joint_names_.push_back(j.name);
@@ -235,22 +126,19 @@ void HybridForceVelocityComponent::OnConfigure() {
 
   SensorTool sensor;
   try {
-    sensor = ReadSensorToolFile(urdf, kFlangeLink, p.GetString("sensor_link"));
+    sensor = ReadSensorToolFile(urdf, kFlangeLink, p_.sensor_link);
   } catch (const std::invalid_argument& e) {
     throw ParameterError(std::string(e.what()) + " (parameters urdf_file, sensor_link)");
   }
   X_7_sensor_ = model_->X_7_flange() * sensor.X_flange_sensor;
   control::ToolInertia tool = sensor.tool;
-  if (p.GetDouble("tool_mass_kg") >= 0) {
-    tool.mass_kg = p.GetDouble("tool_mass_kg");
-    tool.p_S_com_m = Vector3Param(p, "tool_com_m");
-    const auto& I = p.GetDoubleList("tool_inertia_kgm2");
+  if (p_.tool_mass_kg >= 0) {
+    tool.mass_kg = p_.tool_mass_kg;
+    tool.p_S_com_m = p_.tool_com_m;
+    const auto& I = p_.tool_inertia_kgm2;
     tool.I_com_S_kgm2 << I[0], I[3], I[4], I[3], I[1], I[5], I[4], I[5], I[2];
   }
-  compensator_ =
-      std::make_unique<control::WrenchCompensator>(tool, Vector3Param(p, "gravity_mps2"));
-  negate_wrench_ = p.GetBool("negate_wrench");
-  acceleration_tau_s_ = p.GetDouble("acceleration_filter_tau_s");
+  compensator_ = std::make_unique<control::WrenchCompensator>(tool, p_.gravity_mps2);
 
   // The underside of the scoop plate (ssg::arm::GripperShapes, the planner's geometry):
   // its lowest corner is what meets the table, whatever the tilt.
@@ -266,93 +154,46 @@ void HybridForceVelocityComponent::OnConfigure() {
   if (scoop_corners_H_.empty())
     throw std::logic_error("ssg::arm::GripperShapes() has no gripper_scoop shape");
 
-  base_frame_id_ = p.GetString("base_frame_id");
-  table_normal_ = Vector3Param(p, "table_normal");
+  table_normal_ = p_.table_normal;
   if (table_normal_.norm() < 1e-6) throw ParameterError("parameter 'table_normal' is zero");
   table_normal_.normalize();
-  table_offset_m_ = table_normal_.dot(Eigen::Vector3d(0, 0, p.GetDouble("table_height_m")));
-  object_distance_m_ = p.GetDouble("object_distance_m");
-  max_misalignment_rad_ = p.GetDouble("max_approach_misalignment_rad");
+  table_offset_m_ = table_normal_.dot(Eigen::Vector3d(0, 0, p_.table_height_m));
 
-  Law::Params& lp = law_params_;
-  lp.schedule.h_unit_m = p.GetDouble("schedule_h_unit_m");
-  lp.schedule.h_saturation = p.GetDouble("schedule_h_saturation");
-  lp.force_gain_mps_per_n = p.GetDouble("force_gain_mps_per_n");
-  lp.max_normal_speed_mps = p.GetDouble("max_normal_speed_mps");
-  lp.slide_force_n = p.GetDouble("slide_force_n");
-  lp.slide_gain_mps_per_n = p.GetDouble("slide_gain_mps_per_n");
-  lp.max_slide_speed_mps = p.GetDouble("max_slide_speed_mps");
-  lp.max_normal_accel_mps2 = p.GetDouble("max_normal_accel_mps2");
-  lp.max_slide_accel_mps2 = p.GetDouble("max_slide_accel_mps2");
-  lp.max_angular_accel_radps2 = p.GetDouble("max_angular_accel_radps2");
-  lp.force_filter_tau_s = p.GetDouble("force_filter_tau_s");
-  lp.contact_on_n = p.GetDouble("contact_on_n");
-  lp.contact_off_n = p.GetDouble("contact_off_n");
-  lp.contact_debounce_s = p.GetDouble("contact_debounce_s");
-  lp.object_force_n = p.GetDouble("object_force_n");
-  lp.object_debounce_s = p.GetDouble("object_debounce_s");
-  lp.vision_contact_overrun_m = p.GetDouble("vision_contact_overrun_m");
-  lp.object_force_window_m = p.GetDouble("object_force_window_m");
-  lp.object_blanking_s = p.GetDouble("object_blanking_s");
-  lp.baseline_tau_s = p.GetDouble("baseline_tau_s");
-  lp.post_contact_slide_s = p.GetDouble("post_contact_slide_s");
-  lp.hold_height_after_contact = p.GetBool("hold_height_after_contact");
-  lp.max_descent_time_s = p.GetDouble("max_descent_time_s");
-  lp.max_slide_distance_m = p.GetDouble("max_slide_distance_m");
-  lp.tilt_gain = p.GetDouble("tilt_gain");
-  lp.min_tilt_distance_m = p.GetDouble("min_tilt_distance_m");
-  lp.max_angular_speed_radps = p.GetDouble("max_angular_speed_radps");
   try {
-    law_ = std::make_unique<Law>(lp);
+    law_ = std::make_unique<Law>(p_.law);
   } catch (const std::invalid_argument& e) {
     throw ParameterError(std::string(e.what()) +
-                         " (parameters contact_on_n = " + std::to_string(lp.contact_on_n) +
-                         ", contact_off_n = " + std::to_string(lp.contact_off_n) + ")");
+                         " (parameters contact_on_n = " + std::to_string(p_.law.contact_on_n) +
+                         ", contact_off_n = " + std::to_string(p_.law.contact_off_n) + ")");
   }
+  bias_ = std::make_unique<control::BiasEstimator>(p_.bias);
+  if (p_.bias_timeout_s < p_.bias.window_s)
+    throw ParameterError("parameter 'bias_timeout_s' = " + std::to_string(p_.bias_timeout_s) +
+                         " s is shorter than 'bias_window_s' = " +
+                         std::to_string(p_.bias.window_s) + " s: no bias could ever be taken");
 
-  control::BiasEstimator::Params bp;
-  bp.window_s = p.GetDouble("bias_window_s");
-  bp.max_linear_speed_mps = p.GetDouble("bias_max_speed_mps");
-  bp.max_angular_speed_radps = 10 * bp.max_linear_speed_mps;
-  bp.max_force_spread_n = p.GetDouble("bias_max_force_spread_n");
-  bp.max_torque_spread_nm = p.GetDouble("bias_max_torque_spread_nm");
-  bias_ = std::make_unique<control::BiasEstimator>(bp);
-  bias_timeout_s_ = p.GetDouble("bias_timeout_s");
-  if (bias_timeout_s_ < bp.window_s)
-    throw ParameterError("parameter 'bias_timeout_s' = " + std::to_string(bias_timeout_s_) +
-                         " s is shorter than 'bias_window_s' = " + std::to_string(bp.window_s) +
-                         " s: no bias could ever be taken");
-
-  control::SafetyMonitor::Params sp;
-  sp.force_limit_n = p.GetDouble("force_limit_n");
-  sp.wrench_timeout_s = p.GetDouble("wrench_timeout_s");
-  sp.joint_state_timeout_s = p.GetDouble("joint_state_timeout_s");
+  control::SafetyMonitor::Params sp = p_.safety;
   sp.q_min_rad = model_->lower_limits();
   sp.q_max_rad = model_->upper_limits();
   monitor_ = std::make_unique<control::SafetyMonitor>(sp);
 
-  control::DampedLeastSquares::Params dp;
-  dp.lambda_max = p.GetDouble("dls_lambda_max");
-  dp.epsilon = p.GetDouble("dls_epsilon");
-  dp.position_margin_rad = p.GetDouble("joint_limit_margin_rad");
   dls_ = std::make_unique<control::DampedLeastSquares>(
-      dp, control::DampedLeastSquares::Limits{
-              model_->lower_limits(), model_->upper_limits(),
-              model_->velocity_limits() * p.GetDouble("cartesian_velocity_scale")});
+      p_.dls,
+      control::DampedLeastSquares::Limits{model_->lower_limits(), model_->upper_limits(),
+                                          model_->velocity_limits() * p_.cartesian_velocity_scale});
 
   trajectory_limits_.lower_rad = model_->lower_limits();
   trajectory_limits_.upper_rad = model_->upper_limits();
   trajectory_limits_.velocity_radps = model_->velocity_limits();
-  trajectory_limits_.start_tolerance_rad = p.GetDouble("trajectory_start_tolerance_rad");
-  trajectory_limits_.velocity_tolerance = p.GetDouble("trajectory_velocity_tolerance");
-  trajectory_limits_.blend_s = p.GetDouble("trajectory_blend_s");
-  max_trajectory_delay_s_ = p.GetDouble("max_trajectory_delay_s");
+  trajectory_limits_.start_tolerance_rad = p_.trajectory_start_tolerance_rad;
+  trajectory_limits_.velocity_tolerance = p_.trajectory_velocity_tolerance;
+  trajectory_limits_.blend_s = p_.trajectory_blend_s;
 
-  period_s_ = 1.0 / p.GetDouble("rate_hz");
-  status_period_s_ = 1.0 / p.GetDouble("status_rate_hz");
-  DeclarePeriodic("control", p.GetDouble("rate_hz"), [this] { Tick(); });
+  period_s_ = 1.0 / p_.rate_hz;
+  status_period_s_ = 1.0 / p_.status_rate_hz;
+  DeclarePeriodic("control", p_.rate_hz, [this] { Tick(); });
   Info("sensor frame S = '{}', tool below it: {} ({:.3f} kg, CoM {:.4f} {:.4f} {:.4f} m in S)",
-       p.GetString("sensor_link"), fmt::join(sensor.links, ", "), tool.mass_kg, tool.p_S_com_m.x(),
+       p_.sensor_link, fmt::join(sensor.links, ", "), tool.mass_kg, tool.p_S_com_m.x(),
        tool.p_S_com_m.y(), tool.p_S_com_m.z());
 }
 
@@ -422,7 +263,8 @@ void HybridForceVelocityComponent::OnJointState(const ssg_msgs_JointState& msg) 
     qd = have_q_ && dt > 0 ? arm::JointVector((q - q_meas_) / dt) : qd_meas_;
   }
   if (have_q_ && dt > 0) {
-    const double a = acceleration_tau_s_ > 0 ? 1.0 - std::exp(-dt / acceleration_tau_s_) : 1.0;
+    const double a =
+        p_.acceleration_filter_tau_s > 0 ? 1.0 - std::exp(-dt / p_.acceleration_filter_tau_s) : 1.0;
     qdd_meas_ += a * (arm::JointVector((qd - qd_meas_) / dt) - qdd_meas_);
   }
   if (dt > 0 || last_joint_stamp_ns_ < 0) last_joint_stamp_ns_ = stamp;
@@ -442,7 +284,7 @@ void HybridForceVelocityComponent::OnWrench(const ssg_msgs_Wrench& msg) {
                                     w[0], w[1], w[2], w[3], w[4], w[5]));
     return;
   }
-  raw_wrench_S_ = negate_wrench_ ? control::Wrench6(-w) : w;
+  raw_wrench_S_ = p_.negate_wrench ? control::Wrench6(-w) : w;
   have_wrench_ = true;
   monitor_->OnWrench();
 }
@@ -506,11 +348,11 @@ void HybridForceVelocityComponent::OnTrajectory(const ssg_msgs_JointTrajectory& 
     velocities = velocities && nv == arm::kNumJoints;
   }
   const int64_t now = NowNs();
-  if ((stamp - now) * 1e-9 > max_trajectory_delay_s_) {
+  if ((stamp - now) * 1e-9 > p_.max_trajectory_delay_s) {
     Reject(stamp, "bad_trajectory",
            fmt::format("stamped {:.3f} s in the future (max_trajectory_delay_s = {} s): a clock "
                        "of another source?",
-                       (stamp - now) * 1e-9, max_trajectory_delay_s_));
+                       (stamp - now) * 1e-9, p_.max_trajectory_delay_s));
     return;
   }
   try {
@@ -536,11 +378,11 @@ void HybridForceVelocityComponent::OnGoal(const ssg_msgs_GraspConfiguration& msg
   const int64_t stamp = msg.header.stamp_ns;
   if (!AcceptsCommands(stamp, "grasp goal")) return;
   const std::string frame = msg.header.frame_id ? msg.header.frame_id : "";
-  if (!frame.empty() && frame != base_frame_id_) {
+  if (!frame.empty() && frame != p_.base_frame_id) {
     Reject(stamp, "bad_goal",
            fmt::format("approach_axis is in frame '{}'; the controller works in '{}' "
                        "(parameter base_frame_id)",
-                       frame, base_frame_id_));
+                       frame, p_.base_frame_id));
     return;
   }
   const Eigen::Vector3d a = ToEigen(msg.approach_axis);
@@ -574,19 +416,19 @@ void HybridForceVelocityComponent::OnGoal(const ssg_msgs_GraspConfiguration& msg
   const double misalignment =
       y_plane.norm() < 1e-6 ? M_PI / 2
                             : std::acos(std::clamp(y_plane.normalized().dot(a_unit), -1.0, 1.0));
-  if (misalignment > max_misalignment_rad_) {
+  if (misalignment > p_.max_approach_misalignment_rad) {
     Reject(stamp, "bad_goal",
            fmt::format("the hand's approach axis ({{H}} y) is {:.1f} deg from the goal's in the "
                        "table plane (at most {:.1f} deg, max_approach_misalignment_rad): is the "
                        "arm at the pre-grasp pose?",
-                       Deg(misalignment), Deg(max_misalignment_rad_)));
+                       Deg(misalignment), Deg(p_.max_approach_misalignment_rad)));
     return;
   }
   goal_.n_B = n;
   goal_.approach_B = a_unit;
   goal_.tilt_axis_B = a_unit.cross(n).normalized();  // {H} x at the grasp (Fig. 3.17)
   goal_.alpha_target_rad = alpha;
-  goal_object_distance_m_ = msg.has_object_distance ? msg.object_distance_m : object_distance_m_;
+  goal_object_distance_m_ = msg.has_object_distance ? msg.object_distance_m : p_.object_distance_m;
   command_stamp_ns_ = stamp;
   follower_.reset();
   law_active_ = false;
@@ -626,8 +468,7 @@ void HybridForceVelocityComponent::OnCommand(const ssg_msgs_ControllerCommand& m
         return;
       }
       const double tw = monitor_->wrench_age_s(), tj = monitor_->joint_state_age_s();
-      if (tw > parameters().GetDouble("wrench_timeout_s") ||
-          tj > parameters().GetDouble("joint_state_timeout_s")) {
+      if (tw > p_.safety.wrench_timeout_s || tj > p_.safety.joint_state_timeout_s) {
         Reject(msg.header.stamp_ns, "not_ready",
                fmt::format("RESET refused: last wrench {:.3f} s ago, last joint state {:.3f} s ago",
                            tw, tj));
@@ -733,16 +574,15 @@ void HybridForceVelocityComponent::Tick() {
     switch (trip) {
       case control::AbortReason::kWrenchTimeout:
         detail = fmt::format("no wrench for {:.3f} s (wrench_timeout_s = {} s)",
-                             monitor_->wrench_age_s(), parameters().GetDouble("wrench_timeout_s"));
+                             monitor_->wrench_age_s(), p_.safety.wrench_timeout_s);
         break;
       case control::AbortReason::kJointStateTimeout:
         detail = fmt::format("no joint state for {:.3f} s (joint_state_timeout_s = {} s)",
-                             monitor_->joint_state_age_s(),
-                             parameters().GetDouble("joint_state_timeout_s"));
+                             monitor_->joint_state_age_s(), p_.safety.joint_state_timeout_s);
         break;
       case control::AbortReason::kForceLimit:
         detail = fmt::format("external force {:.2f} N above force_limit_n = {} N",
-                             f_ext_B.head<3>().norm(), parameters().GetDouble("force_limit_n"));
+                             f_ext_B.head<3>().norm(), p_.safety.force_limit_n);
         break;
       case control::AbortReason::kJointLimit: {
         const int j = monitor_->breached_joint();
@@ -795,10 +635,10 @@ void HybridForceVelocityComponent::Tick() {
                           "descending from {:.4f} m above the table",
                           bias_->bias()[0], bias_->bias()[1], bias_->bias()[2], bias_->bias()[3],
                           bias_->bias()[4], bias_->bias()[5], HeightAboveTable(k.X_B_H)));
-      } else if (phase_time_s_ > bias_timeout_s_) {
+      } else if (phase_time_s_ > p_.bias_timeout_s) {
         Fail("bias_not_settled",
              fmt::format("no {:.2f} s at rest with a steady wrench within bias_timeout_s = {} s",
-                         parameters().GetDouble("bias_window_s"), bias_timeout_s_));
+                         p_.bias.window_s, p_.bias_timeout_s));
       }
       break;
     }
@@ -862,7 +702,7 @@ void HybridForceVelocityComponent::StepGrasp(double dt_s, const Kinematics& k,
         Enter(Phase::kPostContactSlide,
               fmt::format("object contact after {:.4f} m of slide: closing the gripper, sliding "
                           "{} s more",
-                          law_->slide_distance_m(), law_params_.post_contact_slide_s));
+                          law_->slide_distance_m(), p_.law.post_contact_slide_s));
         break;
       case Law::Phase::kDone:  // reported once the ramp to rest is over (below)
         break;
@@ -870,8 +710,8 @@ void HybridForceVelocityComponent::StepGrasp(double dt_s, const Kinematics& k,
         Fail(ToString(law_->failure()),
              law_->failure() == Law::Failure::kTableNotFound
                  ? fmt::format("no table contact within {} s (height {:.4f} m)",
-                               law_params_.max_descent_time_s, height_m_)
-                 : fmt::format("no object within {} m of slide", law_params_.max_slide_distance_m));
+                               p_.law.max_descent_time_s, height_m_)
+                 : fmt::format("no object within {} m of slide", p_.law.max_slide_distance_m));
         law_active_ = true;  // ramp down
         break;
       default:
@@ -972,7 +812,7 @@ void HybridForceVelocityComponent::PublishJointCommand() {
 
 void HybridForceVelocityComponent::PublishExternalWrench(const control::Wrench6& f_ext_B) {
   ssg_msgs_Wrench w{};
-  dds::Borrow(w.header.frame_id, base_frame_id_);
+  dds::Borrow(w.header.frame_id, p_.base_frame_id);
   w.force_n = ToMsg(Eigen::Vector3d(f_ext_B.head<3>()));
   w.torque_nm = ToMsg(Eigen::Vector3d(f_ext_B.tail<3>()));
   external_wrench_->Publish(w);
@@ -980,7 +820,7 @@ void HybridForceVelocityComponent::PublishExternalWrench(const control::Wrench6&
 
 void HybridForceVelocityComponent::PublishStatus() {
   ssg_msgs_ControllerStatus s{};
-  dds::Borrow(s.header.frame_id, base_frame_id_);
+  dds::Borrow(s.header.frame_id, p_.base_frame_id);
   s.phase = PhaseToMsg(phase_);
   dds::Borrow(s.reason, reason_);
   dds::Borrow(s.detail, detail_);

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -58,6 +59,38 @@ class HybridForceVelocityComponent final : public Component {
   static constexpr const char* kDescription =
       "arm controller: joint trajectories and the hybrid force-velocity scoop of section 3.3.3";
 
+  /// Every parameter of the component (README.md is generated from it).
+  struct Params {
+    double rate_hz = 1000.0;
+    double status_rate_hz = 50.0;
+    std::string urdf_file;
+    std::string sensor_link = "ft_sensor";
+    std::string base_frame_id = "base";
+    bool negate_wrench = false;
+    double tool_mass_kg = -1.0;
+    Eigen::Vector3d tool_com_m = Eigen::Vector3d::Zero();
+    std::array<double, 6> tool_inertia_kgm2{};
+    Eigen::Vector3d gravity_mps2{0, 0, -9.81};
+    double acceleration_filter_tau_s = 0.02;
+    double table_height_m = -0.02;
+    Eigen::Vector3d table_normal = Eigen::Vector3d::UnitZ();
+    double object_distance_m = 0.03;
+    double max_approach_misalignment_rad = 0.35;
+    control::HybridForceVelocityController::Params law;
+    control::BiasEstimator::Params bias;
+    double bias_timeout_s = 3.0;
+    control::SafetyMonitor::Params safety;
+    control::DampedLeastSquares::Params dls;
+    double cartesian_velocity_scale = 0.5;
+    double trajectory_start_tolerance_rad = 0.05;
+    double trajectory_blend_s = 0.2;
+    double trajectory_velocity_tolerance = 0.05;
+    double max_trajectory_delay_s = 2.0;
+
+    template <typename Archive>
+    void Describe(Archive* a);
+  };
+
   HybridForceVelocityComponent();
   ~HybridForceVelocityComponent() override;
   void OnConfigure() override;
@@ -114,31 +147,24 @@ class HybridForceVelocityComponent final : public Component {
   Output<ssg_msgs_GripperCommand>* close_gripper_ = nullptr;
 
   // Configuration.
+  Params p_;
   std::unique_ptr<arm::RobotModel> model_;
   Eigen::Isometry3d X_7_sensor_ = Eigen::Isometry3d::Identity();
   std::vector<Eigen::Vector3d> scoop_corners_H_;  // underside of the scoop plate, in {H}
   std::unique_ptr<control::WrenchCompensator> compensator_;
   std::unique_ptr<control::BiasEstimator> bias_;
   std::unique_ptr<control::HybridForceVelocityController> law_;
-  control::HybridForceVelocityController::Params law_params_;
   std::unique_ptr<control::DampedLeastSquares> dls_;
   std::unique_ptr<control::SafetyMonitor> monitor_;
   TrajectoryFollower::Limits trajectory_limits_;
   std::vector<std::string> joint_names_;
   std::vector<char*> joint_name_ptrs_;
-  std::string base_frame_id_;
   Eigen::Vector3d table_normal_ = Eigen::Vector3d::UnitZ();
   double table_offset_m_ = 0;  // n . p on the table plane
-  double object_distance_m_ = 0.03;
   /// The grasp in execution's: the goal's object_distance_m, or the parameter's.
   double goal_object_distance_m_ = 0.03;
-  double max_misalignment_rad_ = 0.35;
   double period_s_ = 1e-3;
   double status_period_s_ = 0.02;
-  double bias_timeout_s_ = 3.0;
-  double acceleration_tau_s_ = 0.02;
-  double max_trajectory_delay_s_ = 2.0;
-  bool negate_wrench_ = false;
 
   // Measurements.
   bool have_q_ = false, have_wrench_ = false;

@@ -15,7 +15,7 @@ target_include_directories(ssg_control PUBLIC
 target_compile_features(ssg_control PUBLIC cxx_std_17)
 target_compile_options(ssg_control PRIVATE -Wall -Wextra)
 set_target_properties(ssg_control PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(ssg_control PUBLIC Eigen3::Eigen)
+target_link_libraries(ssg_control PUBLIC Eigen3::Eigen ssg::param_fields)
 
 if(SSG_BUILD_TESTS)
   foreach(t force_schedule wrench_compensation hybrid_force_velocity damped_least_squares

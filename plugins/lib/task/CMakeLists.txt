@@ -7,7 +7,7 @@ target_include_directories(ssg_task PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_compile_features(ssg_task PUBLIC cxx_std_17)
 target_compile_options(ssg_task PRIVATE -Wall -Wextra)
-target_link_libraries(ssg_task PUBLIC ssg::arm)
+target_link_libraries(ssg_task PUBLIC ssg::arm ssg::param_fields)
 set_target_properties(ssg_task PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 if(SSG_BUILD_TESTS)

@@ -9,47 +9,91 @@
 #include "ssg/arm_msgs/joint_trajectory_msg.h"
 #include "ssg/framework/registry.h"
 #include "ssg/msgs/eigen.h"
+#include "ssg/msgs/views.h"
 
 namespace ssg::task {
 namespace {
 
 ssg_msgs_TaskState ToMsg(Stage s) {
   switch (s) {
-    case Stage::kIdle: return ssg_msgs_TASK_IDLE;
-    case Stage::kDetecting: return ssg_msgs_TASK_DETECTING;
+    case Stage::kIdle:
+      return ssg_msgs_TASK_IDLE;
+    case Stage::kDetecting:
+      return ssg_msgs_TASK_DETECTING;
     case Stage::kSelecting:
-    case Stage::kSettingFingers: return ssg_msgs_TASK_SELECTING;
-    case Stage::kPlanning: return ssg_msgs_TASK_PLANNING;
-    case Stage::kApproaching: return ssg_msgs_TASK_APPROACHING;
-    case Stage::kScooping: return ssg_msgs_TASK_SCOOPING;
-    case Stage::kClosing: return ssg_msgs_TASK_CLOSING;
-    case Stage::kLifting: return ssg_msgs_TASK_LIFTING;
+    case Stage::kSettingFingers:
+      return ssg_msgs_TASK_SELECTING;
+    case Stage::kPlanning:
+      return ssg_msgs_TASK_PLANNING;
+    case Stage::kApproaching:
+      return ssg_msgs_TASK_APPROACHING;
+    case Stage::kScooping:
+      return ssg_msgs_TASK_SCOOPING;
+    case Stage::kClosing:
+      return ssg_msgs_TASK_CLOSING;
+    case Stage::kLifting:
+      return ssg_msgs_TASK_LIFTING;
     // The planner plans the way to q_final on TASK_RETURNING: only kReturning says it.
-    case Stage::kReturning: return ssg_msgs_TASK_RETURNING;
-    case Stage::kVerifying: return ssg_msgs_TASK_DETECTING;
-    case Stage::kRecovering: return ssg_msgs_TASK_IDLE;
-    case Stage::kSucceeded: return ssg_msgs_TASK_SUCCEEDED;
-    case Stage::kFailed: return ssg_msgs_TASK_FAILED;
+    case Stage::kReturning:
+      return ssg_msgs_TASK_RETURNING;
+    case Stage::kVerifying:
+      return ssg_msgs_TASK_DETECTING;
+    case Stage::kRecovering:
+      return ssg_msgs_TASK_IDLE;
+    case Stage::kSucceeded:
+      return ssg_msgs_TASK_SUCCEEDED;
+    case Stage::kFailed:
+      return ssg_msgs_TASK_FAILED;
   }
   return ssg_msgs_TASK_IDLE;
 }
 
 GripperPhase ToPhase(ssg_msgs_GripperState s) {
   switch (s) {
-    case ssg_msgs_GRIPPER_FULL_EXTENDED: return GripperPhase::kFullExtended;
-    case ssg_msgs_GRIPPER_FLEXING: return GripperPhase::kFlexing;
-    case ssg_msgs_GRIPPER_CONTACT: return GripperPhase::kContact;
-    case ssg_msgs_GRIPPER_READY_TO_BE_EXTENDED: return GripperPhase::kReadyToBeExtended;
-    default: return GripperPhase::kFault;
+    case ssg_msgs_GRIPPER_FULL_EXTENDED:
+      return GripperPhase::kFullExtended;
+    case ssg_msgs_GRIPPER_FLEXING:
+      return GripperPhase::kFlexing;
+    case ssg_msgs_GRIPPER_CONTACT:
+      return GripperPhase::kContact;
+    case ssg_msgs_GRIPPER_READY_TO_BE_EXTENDED:
+      return GripperPhase::kReadyToBeExtended;
+    default:
+      return GripperPhase::kFault;
   }
 }
 
-std::string Str(const char* s) { return s != nullptr ? s : ""; }
-
 }  // namespace
 
+template <typename Archive>
+void ScoopGraspComponent::Params::Describe(Archive* a) {
+  a->Visit("rate_hz", &rate_hz, {"Hz", 1.0, 1000.0, "rate of the state machine's timeouts"});
+  a->Visit("capture_period_s", &capture_period_s,
+           {"s", 0.0, 10.0,
+            "while detecting or verifying, ask for a depth frame on `capture` this often (a "
+            "camera that renders on request, as the simulator's); 0 = never ask"});
+  a->Visit(
+      "start_delay_s", &start_delay_s,
+      {"s", 0.0, 60.0, "time on the framework clock before the procedure starts (peers discover)"});
+  a->Visit("use_target_hint", &use_target_hint,
+           {"target: the box nearest (target_x_m, target_y_m); false: the box nearest the base"});
+  a->Visit("target_x_m", &target_x_m, {"m", -3.0, 3.0, "target hint x in {base}"});
+  a->Visit("target_y_m", &target_y_m, {"m", -3.0, 3.0, "target hint y in {base}"});
+  a->Visit("", &procedure);
+  a->Visit("max_tracking_error_rad", &max_tracking_error_rad,
+           {"rad", 0.001, 3.0,
+            "a trajectory that ends farther than this from its last point was blocked"});
+  a->Visit("perception_timeout_s", &perception_timeout_s,
+           {"s", 0.0, 600.0,
+            "while detecting or verifying, no detection this long -> perception_lost reported (a "
+            "detecting attempt fails); 0 = only a writer going away counts"});
+  a->Visit("urdf_file", &urdf_file, {"robot model; empty = the installed iiwa7_ssg.urdf"});
+  a->Visit("frame_id", &frame_id, {"frame of the published headers"});
+  a->Visit("exit_when_done", &exit_when_done,
+           {"ask the process to stop when the procedure ends (exit code 0 success, 3 failure)"});
+}
+
 ScoopGraspComponent::ScoopGraspComponent() {
-  const Params d;
   objects_in_ = &DeclareInput<ssg_msgs_DetectedObjects>(
       "objects", Qos::Reliable(10),
       [this](const ssg_msgs_DetectedObjects& m, const SampleInfo&) { OnObjects(m); });
@@ -87,104 +131,16 @@ ScoopGraspComponent::ScoopGraspComponent() {
       &DeclareOutput<ssg_msgs_ControllerCommand>("controller_command", Qos::Reliable(10));
   capture_ = &DeclareOutput<ssg_core_Blob>("capture", Qos::Reliable(10));
 
-  DeclareDouble("rate_hz", 100.0, 1.0, 1000.0, "Hz", "rate of the state machine's timeouts");
-  DeclareDouble("capture_period_s", 0.0, 0.0, 10.0, "s",
-                "while detecting or verifying, ask for a depth frame on `capture` this often "
-                "(a camera that renders on request, as the simulator's); 0 = never ask");
-  DeclareDouble("start_delay_s", 0.5, 0.0, 60.0, "s",
-                "time on the framework clock before the procedure starts (peers discover)");
-  DeclareInt("max_attempts", d.max_attempts, 1, 100, "-", "attempts, the first included");
-  DeclareBool("use_target_hint", false,
-              "target: the box nearest (target_x_m, target_y_m); false: the box nearest the base");
-  DeclareDouble("target_x_m", 0.6, -3.0, 3.0, "m", "target hint x in {base}");
-  DeclareDouble("target_y_m", 0.0, -3.0, 3.0, "m", "target hint y in {base}");
-  DeclareDouble("detection_settle_s", d.detection_settle_s, 0.0, 10.0, "s",
-                "a detection counts if stamped this long after the arm stopped");
-  DeclareDouble("detection_timeout_s", d.detection_timeout_s, 0.1, 600.0, "s",
-                "no object seen this long -> no_object");
-  DeclareDouble("configuration_timeout_s", d.configuration_timeout_s, 0.1, 600.0, "s",
-                "no configuration for the target this long -> no_configuration");
-  DeclareBool("operator_sets_fingers", d.operator_sets_fingers,
-              "real hand: wait for a sample on `confirm` after asking for the dovetail angles");
-  DeclareDouble("finger_settle_s", d.finger_settle_s, 0.0, 10.0, "s",
-                "simulation: wait after setting the dovetails directly");
-  DeclareDouble("operator_timeout_s", d.operator_timeout_s, 1.0, 3600.0, "s",
-                "no confirmation this long -> operator_timeout");
-  DeclareDouble("planning_timeout_s", d.planning_timeout_s, 0.1, 600.0, "s",
-                "no answer from the planner this long -> planning_failed");
-  DeclareDouble("motion_timeout_margin_s", d.motion_timeout_margin_s, 0.1, 600.0, "s",
-                "a trajectory not finished this long after its duration -> timeout");
-  DeclareDouble("scoop_timeout_s", d.scoop_timeout_s, 1.0, 600.0, "s",
-                "descend + slide + post-contact slide longer than this -> timeout");
-  DeclareDouble("closing_timeout_s", d.closing_timeout_s, 0.1, 600.0, "s",
-                "gripper not READY_TO_BE_EXTENDED this long after the slide -> nothing_grasped");
-  DeclareDouble("scoop_pitch_rad", d.scoop_pitch_rad, 0.0, 0.3, "rad",
-                "at the pre-grasp, turn the scoop edge this much down before the descent");
-  DeclareDouble("lift_height_m", d.lift_height_m, 0.01, 0.5, "m", "straight lift after the grasp");
-  DeclareDouble("lift_speed_mps", d.lift_speed_mps, 0.01, 0.5, "m/s", "speed of the lift");
-  DeclareDouble("verify_timeout_s", d.verify_timeout_s, 0.1, 600.0, "s",
-                "no detection to verify this long -> timeout");
-  DeclareDouble("held_torque_nm", d.held_torque_nm, 0.0, 3.1, "N*m",
-                "finger motor load that says something is held");
-  DeclareDouble("table_top_z_m", d.table_top_z_m, -2.0, 2.0, "m", "table top in {base}");
-  DeclareDouble("velocity_scale", d.velocity_scale, 0.01, 1.0, "-",
-                "share of the joint velocity limits for the task's own moves (lift, home)");
-  DeclareDouble("acceleration_radps2", d.acceleration_radps2, 0.1, 20.0, "rad/s^2",
-                "joint acceleration of the task's own moves");
-  DeclareDouble("max_tracking_error_rad", 0.05, 0.001, 3.0, "rad",
-                "a trajectory that ends farther than this from its last point was blocked");
-  DeclareDouble("recovery_lift_m", d.recovery_lift_m, 0.0, 0.5, "m",
-                "after a failure near the table, lift this much before the joint move home");
-  DeclareDouble("recovery_release_s", d.recovery_release_s, 0.0, 10.0, "s",
-                "after a failure, the hand opens this long before the recovery moves the arm");
-  DeclareDouble("perception_timeout_s", 2.0, 0.0, 600.0, "s",
-                "while detecting or verifying, no detection this long -> perception_lost "
-                "reported (a detecting attempt fails); 0 = only a writer going away counts");
-  DeclareDouble("rest_speed_radps", d.rest_speed_radps, 1e-4, 1.0, "rad/s",
-                "after a stop for lost perception, the arm is at rest below this joint speed");
-  DeclareDouble("rest_settle_s", d.rest_settle_s, 0.0, 10.0, "s",
-                "... for this long; then the recovery may move it");
-  DeclareDouble("perception_restore_timeout_s", d.perception_restore_timeout_s, 0.1, 3600.0, "s",
-                "after a stop for lost perception, recover without it after this long");
-  DeclareString("urdf_file", "", {}, "robot model; empty = the installed iiwa7_ssg.urdf");
-  DeclareString("frame_id", "base", {}, "frame of the published headers");
-  DeclareBool("exit_when_done", false,
-              "ask the process to stop when the procedure ends (exit code 0 success, 3 failure)");
+  DeclareParams("", &p_);
 }
 
 void ScoopGraspComponent::OnConfigure() {
-  const auto& ps = parameters();
-  Params p;
-  p.max_attempts = static_cast<int>(ps.GetInt("max_attempts"));
-  if (ps.GetBool("use_target_hint")) {
-    p.target_x_m = ps.GetDouble("target_x_m");
-    p.target_y_m = ps.GetDouble("target_y_m");
+  ssg::task::Params p = p_.procedure;
+  if (p_.use_target_hint) {
+    p.target_x_m = p_.target_x_m;
+    p.target_y_m = p_.target_y_m;
   }
-  p.detection_settle_s = ps.GetDouble("detection_settle_s");
-  p.detection_timeout_s = ps.GetDouble("detection_timeout_s");
-  p.configuration_timeout_s = ps.GetDouble("configuration_timeout_s");
-  p.operator_sets_fingers = ps.GetBool("operator_sets_fingers");
-  p.finger_settle_s = ps.GetDouble("finger_settle_s");
-  p.operator_timeout_s = ps.GetDouble("operator_timeout_s");
-  p.planning_timeout_s = ps.GetDouble("planning_timeout_s");
-  p.motion_timeout_margin_s = ps.GetDouble("motion_timeout_margin_s");
-  p.scoop_timeout_s = ps.GetDouble("scoop_timeout_s");
-  p.closing_timeout_s = ps.GetDouble("closing_timeout_s");
-  p.scoop_pitch_rad = ps.GetDouble("scoop_pitch_rad");
-  p.lift_height_m = ps.GetDouble("lift_height_m");
-  p.lift_speed_mps = ps.GetDouble("lift_speed_mps");
-  p.verify_timeout_s = ps.GetDouble("verify_timeout_s");
-  p.held_torque_nm = ps.GetDouble("held_torque_nm");
-  p.table_top_z_m = ps.GetDouble("table_top_z_m");
-  p.velocity_scale = ps.GetDouble("velocity_scale");
-  p.acceleration_radps2 = ps.GetDouble("acceleration_radps2");
-  p.recovery_lift_m = ps.GetDouble("recovery_lift_m");
-  p.recovery_release_s = ps.GetDouble("recovery_release_s");
-  p.rest_speed_radps = ps.GetDouble("rest_speed_radps");
-  p.rest_settle_s = ps.GetDouble("rest_settle_s");
-  p.perception_restore_timeout_s = ps.GetDouble("perception_restore_timeout_s");
-  max_tracking_error_rad_ = ps.GetDouble("max_tracking_error_rad");
-  const std::string urdf = ps.GetString("urdf_file");
+  const std::string& urdf = p_.urdf_file;
   try {
     model_ = std::make_unique<arm::RobotModel>(
         arm::RobotModel::FromUrdfFile(urdf.empty() ? arm::RobotModel::DefaultUrdfPath() : urdf));
@@ -192,13 +148,9 @@ void ScoopGraspComponent::OnConfigure() {
   } catch (const std::exception& e) {
     throw ParameterError(std::string("ssg.task.scoop_grasp: ") + e.what());
   }
-  frame_id_ = ps.GetString("frame_id");
   joint_names_.clear();
   for (const auto& j : model_->joints()) joint_names_.push_back(j.name);
-  start_delay_s_ = ps.GetDouble("start_delay_s");
-  capture_period_s_ = ps.GetDouble("capture_period_s");
-  perception_timeout_s_ = ps.GetDouble("perception_timeout_s");
-  DeclarePeriodic("task", ps.GetDouble("rate_hz"), [this] { Run(); });
+  DeclarePeriodic("task", p_.rate_hz, [this] { Run(); });
 }
 
 void ScoopGraspComponent::OnActivate() {
@@ -224,11 +176,10 @@ void ScoopGraspComponent::WatchPerception(double now) {
     gone += std::find(writers.begin(), writers.end(), id) == writers.end() ? 1 : 0;
   }
   for (uint64_t id : writers) {
-    appeared +=
-        std::find(perception_writers_.begin(), perception_writers_.end(), id) ==
-                perception_writers_.end()
-            ? 1
-            : 0;
+    appeared += std::find(perception_writers_.begin(), perception_writers_.end(), id) ==
+                        perception_writers_.end()
+                    ? 1
+                    : 0;
   }
   perception_writers_ = writers;
   const std::string& topic = objects_in_->topic();
@@ -236,11 +187,12 @@ void ScoopGraspComponent::WatchPerception(double now) {
   if (gone > 0) {
     // A killed process's writer goes when its participant's lease expires.
     lost = fmt::format("{} writer(s) of '{}' went away, {} left", gone, topic, writers.size());
-  } else if (needed && perception_timeout_s_ > 0 && !perception_stale_reported_ &&
-             now - std::max(perception_needed_since_s_, last_objects_s_) > perception_timeout_s_) {
+  } else if (needed && p_.perception_timeout_s > 0 && !perception_stale_reported_ &&
+             now - std::max(perception_needed_since_s_, last_objects_s_) >
+                 p_.perception_timeout_s) {
     perception_stale_reported_ = true;
     lost = fmt::format("no detection on '{}' for {:.2f} s ({} writer(s))", topic,
-                       perception_timeout_s_, writers.size());
+                       p_.perception_timeout_s, writers.size());
   }
   if (!lost.empty()) {
     perception_lost_ = true;
@@ -262,24 +214,24 @@ void ScoopGraspComponent::WatchPerception(double now) {
 void ScoopGraspComponent::Run() {
   const double now = Now();
   if (!started_) {
-    if (now < start_delay_s_) return;
+    if (now < p_.start_delay_s) return;
     started_ = true;
     task_->Start(now);
   }
   WatchPerception(now);
   for (const Action& a : task_->Step(now)) Apply(a);
   const Stage stage = task_->stage();
-  if (capture_period_s_ > 0 && (stage == Stage::kDetecting || stage == Stage::kVerifying) &&
+  if (p_.capture_period_s > 0 && (stage == Stage::kDetecting || stage == Stage::kVerifying) &&
       now >= next_capture_s_) {
     ssg_core_Blob b{};
-    dds::Borrow(b.header.frame_id, frame_id_);
+    dds::Borrow(b.header.frame_id, p_.frame_id);
     capture_->Publish(b);
-    next_capture_s_ = now + capture_period_s_;
+    next_capture_s_ = now + p_.capture_period_s;
   }
   if (task_->outcome().finished && !reported_) {
     reported_ = true;
     PublishOutcome();
-    if (parameters().GetBool("exit_when_done")) {
+    if (p_.exit_when_done) {
       RequestShutdown(task_->outcome().success ? 0 : 3,
                       task_->outcome().success ? "grasp succeeded" : task_->outcome().detail);
     }
@@ -290,7 +242,7 @@ void ScoopGraspComponent::PublishStatus(Stage stage, int attempt, const std::str
   const std::string text = fmt::format("{}: {}", ToString(stage), detail);
   Info("attempt {}: {}", attempt, text);
   ssg_msgs_TaskStatus s{};
-  dds::Borrow(s.header.frame_id, frame_id_);
+  dds::Borrow(s.header.frame_id, p_.frame_id);
   s.state = ToMsg(stage);
   s.attempt = static_cast<uint32_t>(attempt);
   dds::Borrow(s.detail, text);
@@ -300,7 +252,7 @@ void ScoopGraspComponent::PublishStatus(Stage stage, int attempt, const std::str
 void ScoopGraspComponent::PublishOutcome() {
   const Outcome& o = task_->outcome();
   ssg_msgs_TaskOutcome m{};
-  dds::Borrow(m.header.frame_id, frame_id_);
+  dds::Borrow(m.header.frame_id, p_.frame_id);
   m.success = o.success;
   const std::string failure = o.success ? "" : ToString(o.failure);
   dds::Borrow(m.failure, failure);
@@ -317,7 +269,7 @@ void ScoopGraspComponent::PublishOutcome() {
 void ScoopGraspComponent::Apply(const Action& a) {
   auto config_msg = [&](const Config& c) {
     ssg_msgs_GraspConfiguration m{};
-    dds::Borrow(m.header.frame_id, frame_id_);
+    dds::Borrow(m.header.frame_id, p_.frame_id);
     m.header.stamp_ns = c.stamp_ns;
     m.object_id = c.object_id;
     m.name = const_cast<char*>(c.name.c_str());
@@ -398,9 +350,9 @@ void ScoopGraspComponent::Apply(const Action& a) {
     case Action::Kind::kCloseGripper:
     case Action::Kind::kOpenGripper: {
       ssg_msgs_GripperCommand m{};
-      dds::Borrow(m.header.frame_id, frame_id_);
-      m.command = a.kind == Action::Kind::kOpenGripper ? ssg_msgs_GRIPPER_OPEN
-                                                        : ssg_msgs_GRIPPER_CLOSE;
+      dds::Borrow(m.header.frame_id, p_.frame_id);
+      m.command =
+          a.kind == Action::Kind::kOpenGripper ? ssg_msgs_GRIPPER_OPEN : ssg_msgs_GRIPPER_CLOSE;
       gripper_command_->Publish(m);
       break;
     }
@@ -420,14 +372,14 @@ void ScoopGraspComponent::Apply(const Action& a) {
 void ScoopGraspComponent::PublishControllerCommand(ssg_msgs_ControllerCommandType command,
                                                    const std::string& reason) {
   ssg_msgs_ControllerCommand c{};
-  dds::Borrow(c.header.frame_id, frame_id_);
+  dds::Borrow(c.header.frame_id, p_.frame_id);
   c.command = command;
   dds::Borrow(c.reason, reason);
   controller_command_->Publish(c);
 }
 
 void ScoopGraspComponent::PublishTrajectory(const std::vector<arm::TrajectoryPoint>& traj) {
-  arm_msgs::JointTrajectoryMsg m(traj, joint_names_, frame_id_, NowNs());
+  arm_msgs::JointTrajectoryMsg m(traj, joint_names_, p_.frame_id, NowNs());
   awaited_stamp_ns_ = m.msg().header.stamp_ns;
   awaiting_ = Awaiting::kTrajectory;
   arm_trajectory_->Publish(m.msg());
@@ -439,12 +391,12 @@ void ScoopGraspComponent::OnObjects(const ssg_msgs_DetectedObjects& msg) {
   if (perception_lost_) {
     perception_lost_ = false;
     task_->OnPerceptionRestored(Now());
-    PublishStatus(task_->stage(), task_->attempt(),
-                  fmt::format("perception_restored: detections on '{}' again", objects_in_->topic()));
+    PublishStatus(
+        task_->stage(), task_->attempt(),
+        fmt::format("perception_restored: detections on '{}' again", objects_in_->topic()));
   }
   std::vector<DetectedBox> boxes;
-  for (uint32_t k = 0; k < msg.objects._length; ++k) {
-    const auto& o = msg.objects._buffer[k];
+  for (const ssg_msgs_OrientedBox& o : msgs::View(msg.objects)) {
     DetectedBox b;
     b.id = o.id;
     const Eigen::Quaterniond quat = msgs::ToEigen(o.pose.orientation);
@@ -475,7 +427,7 @@ void ScoopGraspComponent::OnConfig(const ssg_msgs_GraspConfiguration& m) {
   Config c;
   c.stamp_ns = m.header.stamp_ns;
   c.object_id = m.object_id;
-  c.name = Str(m.name);
+  c.name = msgs::Text(m.name);
   c.theta_left_rad = m.theta_left_rad;
   c.theta_right_rad = m.theta_right_rad;
   c.closure_direction = m.closure_direction;
@@ -504,29 +456,26 @@ void ScoopGraspComponent::ApplyConfig(const Config& c) {
 void ScoopGraspComponent::OnPlannedTrajectory(const ssg_msgs_JointTrajectory& m) {
   if (!task_) return;
   planned_.clear();
-  for (uint32_t k = 0; k < m.points._length; ++k) {
-    const auto& p = m.points._buffer[k];
-    if (p.position_rad._length != arm::kNumJoints) {
-      Warn("planned trajectory point {} has {} positions, not {}: trajectory ignored", k,
-           p.position_rad._length, arm::kNumJoints);
-      planned_.clear();
-      return;
-    }
+  const auto points = msgs::DecodeJointTrajectory(m, joint_names_);
+  if (!points) {
+    Warn("planned trajectory ignored: {}", points.error);
+    return;
+  }
+  for (const msgs::JointTrajectoryPointValues& p : *points) {
     arm::TrajectoryPoint t;
-    t.time_s = p.time_from_start_ns * 1e-9;
-    for (int i = 0; i < arm::kNumJoints; ++i) {
-      t.q[i] = p.position_rad._buffer[i];
-      t.qd[i] = p.velocity_radps._length == arm::kNumJoints ? p.velocity_radps._buffer[i] : 0.0;
-      t.qdd[i] =
-          p.acceleration_radps2._length == arm::kNumJoints ? p.acceleration_radps2._buffer[i] : 0.0;
-    }
+    t.time_s = p.time_s;
+    t.q = p.position_rad;
+    t.qd = p.velocity_radps.size() != 0 ? arm::JointVector(p.velocity_radps)
+                                        : arm::JointVector::Zero();
+    t.qdd = p.acceleration_radps2.size() != 0 ? arm::JointVector(p.acceleration_radps2)
+                                              : arm::JointVector::Zero();
     planned_.push_back(t);
   }
 }
 
 void ScoopGraspComponent::OnPlannerStatus(const ssg_msgs_TaskStatus& m) {
   if (!task_) return;
-  const std::string detail = Str(m.detail);
+  const std::string detail = msgs::Text(m.detail);
   if (m.state == ssg_msgs_TASK_PLANNING) {
     // The planner publishes the trajectory before its status.
     if (planned_.empty()) {
@@ -547,8 +496,8 @@ void ScoopGraspComponent::OnPlannerStatus(const ssg_msgs_TaskStatus& m) {
 
 void ScoopGraspComponent::OnControllerStatus(const ssg_msgs_ControllerStatus& m) {
   if (!task_) return;
-  const std::string reason = Str(m.reason);
-  const std::string detail = Str(m.detail);
+  const std::string reason = msgs::Text(m.reason);
+  const std::string detail = msgs::Text(m.detail);
   if (m.phase == ssg_msgs_CONTROLLER_ABORTED) {
     // After a RESET, statuses the controller sent before it took the RESET still say
     // ABORTED: they are not a second abort (one made the recovery give up at once).
@@ -568,13 +517,13 @@ void ScoopGraspComponent::OnControllerStatus(const ssg_msgs_ControllerStatus& m)
       m.command_stamp_ns == awaited_stamp_ns_) {
     if (awaiting_ == Awaiting::kTrajectory && m.phase == ssg_msgs_CONTROLLER_HOLD) {
       awaiting_ = Awaiting::kNothing;
-      if (m.tracking_error_rad > max_tracking_error_rad_) {
+      if (m.tracking_error_rad > p_.max_tracking_error_rad) {
         // Held, but not where the trajectory ended: something stopped the arm.
         task_->OnController(
             Now(), ControllerEvent::kAborted,
             fmt::format("blocked: the arm ended {:.3f} rad from the trajectory's end (at most "
                         "{:.3f}, max_tracking_error_rad)",
-                        m.tracking_error_rad, max_tracking_error_rad_));
+                        m.tracking_error_rad, p_.max_tracking_error_rad));
       } else {
         task_->OnController(Now(), ControllerEvent::kTrajectoryDone, detail);
       }
@@ -590,7 +539,7 @@ void ScoopGraspComponent::OnControllerStatus(const ssg_msgs_ControllerStatus& m)
       awaiting_ != Awaiting::kNothing) {
     awaiting_ = Awaiting::kNothing;
     task_->OnController(Now(), ControllerEvent::kAborted,
-                        "controller refused the command: " + Str(m.rejection));
+                        "controller refused the command: " + msgs::Text(m.rejection));
   }
   for (const Action& a : task_->Step(Now())) Apply(a);
 }
@@ -601,15 +550,18 @@ void ScoopGraspComponent::OnGripperStatus(const ssg_msgs_GripperMotorStatus& m) 
 }
 
 void ScoopGraspComponent::OnJointStates(const ssg_msgs_JointState& m) {
-  if (!task_ || m.position_rad._length != arm::kNumJoints) return;
-  arm::JointVector q, qd;
-  for (int i = 0; i < arm::kNumJoints; ++i) q[i] = m.position_rad._buffer[i];
-  std::optional<arm::JointVector> velocity;
-  if (m.velocity_radps._length == arm::kNumJoints) {
-    for (int i = 0; i < arm::kNumJoints; ++i) qd[i] = m.velocity_radps._buffer[i];
-    velocity = qd;
+  if (!task_) return;
+  const auto js = msgs::DecodeJointState(m, joint_names_);
+  if (!js) {
+    // The arm's stream runs at 1 kHz: each new kind of fault is reported once.
+    if (js.error != joint_state_error_) Warn("ignoring joint_states: {}", js.error);
+    joint_state_error_ = js.error;
+    return;
   }
-  task_->OnJointState(Now(), q, velocity);
+  joint_state_error_.clear();
+  std::optional<arm::JointVector> velocity;
+  if (js->velocity_radps.size() != 0) velocity = arm::JointVector(js->velocity_radps);
+  task_->OnJointState(Now(), arm::JointVector(js->position_rad), velocity);
 }
 
 }  // namespace ssg::task

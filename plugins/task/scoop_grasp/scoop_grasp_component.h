@@ -22,6 +22,26 @@ class ScoopGraspComponent final : public Component {
   static constexpr const char* kDescription =
       "the scoop grasp procedure: detect, select, plan, scoop, lift, verify, with retries";
 
+  /// Every parameter of the plugin (README.md is generated from it): the procedure's
+  /// (ssg::task::Params) and the plugin's own.
+  struct Params {
+    double rate_hz = 100.0;
+    double capture_period_s = 0.0;
+    double start_delay_s = 0.5;
+    bool use_target_hint = false;
+    double target_x_m = 0.6;
+    double target_y_m = 0.0;
+    ssg::task::Params procedure;
+    double max_tracking_error_rad = 0.05;
+    double perception_timeout_s = 2.0;
+    std::string urdf_file;
+    std::string frame_id = "base";
+    bool exit_when_done = false;
+
+    template <typename Archive>
+    void Describe(Archive* a);
+  };
+
   ScoopGraspComponent();
   void OnConfigure() override;
   void OnActivate() override;
@@ -60,22 +80,20 @@ class ScoopGraspComponent final : public Component {
   Output<ssg_core_Blob>* capture_ = nullptr;
   InputBase* objects_in_ = nullptr;
   std::vector<uint64_t> perception_writers_;
-  double perception_timeout_s_ = 0.0;
   double perception_needed_since_s_ = 0.0;
   double last_objects_s_ = -1.0;
   bool perception_needed_ = false;
   bool perception_stale_reported_ = false;
   bool perception_lost_ = false;
-  double capture_period_s_ = 0.0;
   double next_capture_s_ = 0.0;
 
+  Params p_;
   std::unique_ptr<arm::RobotModel> model_;
   std::unique_ptr<ScoopGraspTask> task_;
   bool started_ = false;
   bool reported_ = false;
-  double start_delay_s_ = 0.0;
-  std::string frame_id_;
   std::vector<std::string> joint_names_;
+  std::string joint_state_error_;  // the last refused joint state's reason
 
   // The target's configuration, as the selector sent it (forwarded to the planner,
   // the controller and the simulator's dovetails).
@@ -99,7 +117,6 @@ class ScoopGraspComponent final : public Component {
   bool controller_aborted_ = false;
   bool reset_sent_ = false;  // RESET sent, the controller not seen out of ABORTED since
   std::vector<arm::TrajectoryPoint> trajectory_after_reset_;  // sent once it is out
-  double max_tracking_error_rad_ = 0.05;
 };
 
 }  // namespace ssg::task

@@ -13,6 +13,7 @@
 #include "ssg/framework/dds.h"
 #include "ssg/framework/error.h"
 #include "ssg/framework/log.h"
+#include "ssg/framework/param_archive.h"
 #include "ssg/framework/parameters.h"
 #include "ssg/framework/qos.h"
 
@@ -207,6 +208,11 @@ class Component {
   };
   const std::vector<Periodic>& periodics() const { return periodics_; }
 
+  /// Fills every struct bound with DeclareParams from the current parameter values,
+  /// then calls OnConfigure. The framework calls it once, after the deployment's values
+  /// are set; a test that sets parameters by hand calls it instead of OnConfigure.
+  void Configure();
+
   // Lifecycle hooks, called by the framework.
   virtual void OnConfigure() {}
   virtual void OnActivate() {}
@@ -245,6 +251,21 @@ class Component {
     Input<T>& in = DeclareInput<T>(name, qos, std::move(callback));
     in.set_optional(true);
     return in;
+  }
+
+  /// Declares one parameter per field of a parameter struct (its Describe(), see
+  /// ssg/param_fields.h), the field's current value as default, names prefixed with
+  /// `prefix` and '_' unless `prefix` is empty. Configure() copies the values set in the
+  /// deployment back into `*params` before OnConfigure; `*params` must outlive the
+  /// component (a member). Call from the constructor.
+  template <typename T>
+  void DeclareParams(const std::string& prefix, T* params) {
+    ParamArchive declare(ParamArchive::Mode::kDeclare, &params_, prefix);
+    params->Describe(&declare);
+    param_loaders_.push_back([this, prefix, params] {
+      ParamArchive load(ParamArchive::Mode::kLoad, &params_, prefix);
+      params->Describe(&load);
+    });
   }
 
   /// Declares a parameter (see ParamSpec). Call from the constructor.
@@ -292,6 +313,7 @@ class Component {
   ParameterSet params_;
   std::vector<std::unique_ptr<PortBase>> ports_;
   std::vector<Periodic> periodics_;
+  std::vector<std::function<void()>> param_loaders_;
   const ComponentHost* host_ = nullptr;
 };
 

@@ -52,6 +52,8 @@ class ParameterSet {
   bool Has(const std::string& name) const { return specs_.count(name) != 0; }
   const ParamSpec& spec(const std::string& name) const;
   const std::map<std::string, ParamSpec>& specs() const { return specs_; }
+  /// The names in the order they were declared (for listings and generated docs).
+  const std::vector<std::string>& names() const { return order_; }
   const ParamValue& value(const std::string& name) const;
 
   bool GetBool(const std::string& name) const { return Get<bool>(name); }
@@ -73,6 +75,7 @@ class ParameterSet {
 
   std::map<std::string, ParamSpec> specs_;
   std::map<std::string, ParamValue> values_;
+  std::vector<std::string> order_;
 };
 
 }  // namespace ssg

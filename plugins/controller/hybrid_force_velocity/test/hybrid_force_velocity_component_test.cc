@@ -176,7 +176,7 @@ TEST(ControllerPluginTest, UnknownSensorLinkFailsConfigureWithAClearMessage) {
   auto c = MakeController();
   c->mutable_parameters().Set("sensor_link", std::string("ati_gamma"));
   try {
-    c->OnConfigure();
+    c->Configure();
     FAIL() << "configured with a sensor link the URDF does not have";
   } catch (const ParameterError& e) {
     EXPECT_NE(std::string(e.what()).find("ati_gamma"), std::string::npos) << e.what();

@@ -149,7 +149,7 @@ TEST(ScoopGraspPluginTest, BadParameterIsRefusedByName) {
   EXPECT_THROW(task->mutable_parameters().Set("max_attempts", int64_t{0}), ParameterError);
   task->mutable_parameters().Set("urdf_file", std::string("/nonexistent.urdf"));
   try {
-    task->OnConfigure();
+    task->Configure();
     FAIL() << "configured with a missing URDF";
   } catch (const ParameterError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent.urdf"), std::string::npos) << e.what();

@@ -19,9 +19,20 @@ namespace ssg::control {
 class DampedLeastSquares {
  public:
   struct Params {
-    double lambda_max = 0.05;           ///< [m] (mixed units as J) damping at a singularity
-    double epsilon = 0.05;              ///< [-] sigma_min below which damping starts
-    double position_margin_rad = 0.02;  ///< [rad] stay this far inside the position limits
+    double lambda_max = 0.05;  // mixed units, as J
+    double epsilon = 0.05;
+    double position_margin_rad = 0.02;
+
+    template <typename Archive>
+    void Describe(Archive* a) {
+      a->Visit("dls_lambda_max", &lambda_max,
+               {"", 0.0, 1.0, "damping of the least squares at a singularity"});
+      a->Visit("dls_epsilon", &epsilon,
+               {"", 1e-4, 1.0, "smallest singular value below which the damping starts"});
+      a->Visit("joint_limit_margin_rad", &position_margin_rad,
+               {"rad", 0.0, 0.5,
+                "a joint stops this far inside its position limits in Cartesian control"});
+    }
   };
 
   struct Limits {

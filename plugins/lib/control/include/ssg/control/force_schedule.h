@@ -16,9 +16,17 @@ namespace ssg::control {
 class ForceSchedule {
  public:
   struct Params {
-    double base = 2.0;          ///< [-] f = base^h
-    double h_unit_m = 0.01;     ///< [m] one unit of h (centimetres, see above)
-    double h_saturation = 2.3;  ///< [h units] f is constant above this height
+    double base = 2.0;  ///< f = base^h (not a parameter: 2 is the thesis's law)
+    double h_unit_m = 0.01;
+    double h_saturation = 2.3;
+
+    template <typename Archive>
+    void Describe(Archive* a) {
+      a->Visit("h_unit_m", &h_unit_m,
+               {"m", 1e-4, 10.0, "one unit of h in f = 2^h (Fig. 3.16): centimetres"});
+      a->Visit("h_saturation", &h_saturation,
+               {"", 0.0, 10.0, "h (in units) above which f is constant (2.3: 4.92 N)"});
+    }
   };
 
   ForceSchedule() : ForceSchedule(Params{}) {}

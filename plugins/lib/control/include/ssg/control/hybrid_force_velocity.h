@@ -59,44 +59,100 @@ class HybridForceVelocityController {
  public:
   struct Params {
     ForceSchedule::Params schedule;
-    double force_gain_mps_per_n = 0.005;  ///< [m/s/N] k_f: normal speed per N of force error
-    double max_normal_speed_mps = 0.03;   ///< [m/s] clamp of the normal speed
-    double slide_force_n = 1.0;           ///< [N] F_n kept against the table while sliding
-    double slide_gain_mps_per_n = 0.02;   ///< [m/s/N] k_s: slide speed per N of normal force
-    double max_slide_speed_mps = 0.03;    ///< [m/s]
-    double max_normal_accel_mps2 = 0.5;   ///< [m/s^2] ramp of the normal velocity
-    double max_slide_accel_mps2 = 0.05;   ///< [m/s^2] ramp of the slide velocity (~0.4 s to 2 cm/s)
-    double max_angular_accel_radps2 = 1.0;  ///< [rad/s^2] ramp of the tilt
-    double force_filter_tau_s = 0.01;       ///< [s] low-pass of the measured force (~10 ms average)
-    double contact_on_n = 0.5;              ///< [N] table contact: above this...
-    double contact_off_n = 0.3;             ///< [N] ...released below this
-    double contact_debounce_s = 0.02;       ///< [s] ...for this long
-    double object_force_n = 0.6;            ///< [N] object contact: rise of -F.a above its baseline
-    double object_debounce_s = 0.03;        ///< [s]
-    double object_blanking_s = 0.5;  ///< [s] no object detection this soon after the slide starts
-    double baseline_tau_s = 0.2;     ///< [s] slow filter tracking the sliding friction
-    double post_contact_slide_s = 2.0;     ///< [s] slide after the object contact (section 3.3.3)
-    /// true: in kPostContactSlide the hand keeps its height (no normal speed: the force
-    /// loop would ratchet it down on the sensor's noise if it could only press) and the
-    /// slide speed is capped at k_s `slide_force_n`: the closing fingers pressing on an
-    /// object's top (1.2-4 N on the lying box, docs/sim.md) read as normal force and
-    /// would lift the hand and droop the plate against the object's face. false: the
-    /// force loop of the slide goes on (the thesis).
-    bool hold_height_after_contact = false;
-    double max_descent_time_s = 20.0;      ///< [s] kFailed/kTableNotFound after this
-    double max_slide_distance_m = 0.3;     ///< [m] kFailed/kObjectNotFound after this much slide
-    /// [m] > 0: also take the object as met once the scoop tip is this far past where
-    /// vision put the object's face (Input::distance_to_go_m < -this), for objects too
-    /// light to push back (a 12 g tube resists with 0.05 N). 0 = force only (the thesis).
+    double force_gain_mps_per_n = 0.005;
+    double max_normal_speed_mps = 0.03;
+    double slide_force_n = 1.0;
+    double slide_gain_mps_per_n = 0.02;
+    double max_slide_speed_mps = 0.03;
+    double max_normal_accel_mps2 = 0.5;
+    double max_slide_accel_mps2 = 0.05;  // ~0.4 s to 2 cm/s
+    double max_angular_accel_radps2 = 1.0;
+    double force_filter_tau_s = 0.01;  // ~10 ms average
+    double contact_on_n = 0.5;
+    double contact_off_n = 0.3;
+    double contact_debounce_s = 0.02;
+    double object_force_n = 0.6;
+    double object_debounce_s = 0.03;
+    /// For objects too light to push back (a 12 g tube resists with 0.05 N): the object
+    /// also counts as met once the scoop tip is this far past where vision put its
+    /// face (Input::distance_to_go_m < -this).
     double vision_contact_overrun_m = 0.0;
-    /// [m] > 0: a force rise counts as the object only once the scoop tip is within this
-    /// of where vision put the object's face (Input::distance_to_go_m < this); before, the
-    /// baseline follows the force against the slide whatever it is (open fingers sliding
-    /// along an object wider than their opening, docs/arm.md). 0 = anywhere (the thesis).
+    /// Before the window (Input::distance_to_go_m < this) the baseline follows the force
+    /// against the slide whatever it is: open fingers sliding along an object wider
+    /// than their opening read as a rise (docs/arm.md).
     double object_force_window_m = 0.0;
-    double tilt_gain = 1.0;                ///< [-] k_alpha of eq. 3.3.9 (1 = the thesis)
-    double min_tilt_distance_m = 0.005;    ///< [m] floor of d in eq. 3.3.9
-    double max_angular_speed_radps = 0.5;  ///< [rad/s]
+    double object_blanking_s = 0.5;
+    double baseline_tau_s = 0.2;
+    double post_contact_slide_s = 2.0;
+    /// In kPostContactSlide the force loop would ratchet the hand down on the sensor's
+    /// noise if it could only press, and the closing fingers pressing on an object's top
+    /// (1.2-4 N on the lying box, docs/sim.md) read as normal force that lifts the hand
+    /// and droops the plate against the object's face: true holds the height instead.
+    bool hold_height_after_contact = false;
+    double max_descent_time_s = 20.0;
+    double max_slide_distance_m = 0.3;
+    double tilt_gain = 1.0;
+    double min_tilt_distance_m = 0.005;
+    double max_angular_speed_radps = 0.5;
+
+    template <typename Archive>
+    void Describe(Archive* a) {
+      a->Visit("schedule", &schedule);
+      a->Visit("force_gain_mps_per_n", &force_gain_mps_per_n,
+               {"m/s/N", 1e-5, 1.0, "k_f: normal speed per N of force error"});
+      a->Visit("max_normal_speed_mps", &max_normal_speed_mps,
+               {"m/s", 1e-4, 0.5, "clamp of the normal speed"});
+      a->Visit("slide_force_n", &slide_force_n,
+               {"N", 0.05, 10.0, "F_n kept against the table while sliding"});
+      a->Visit("slide_gain_mps_per_n", &slide_gain_mps_per_n,
+               {"m/s/N", 1e-5, 1.0, "k_s: slide speed per N of normal force"});
+      a->Visit("max_slide_speed_mps", &max_slide_speed_mps,
+               {"m/s", 1e-4, 0.5, "clamp of the slide speed"});
+      a->Visit("max_normal_accel_mps2", &max_normal_accel_mps2,
+               {"m/s^2", 1e-3, 10.0, "ramp of the normal velocity"});
+      a->Visit("max_slide_accel_mps2", &max_slide_accel_mps2,
+               {"m/s^2", 1e-3, 10.0, "ramp of the slide velocity"});
+      a->Visit("max_angular_accel_radps2", &max_angular_accel_radps2,
+               {"rad/s^2", 1e-3, 50.0, "ramp of the tilt velocity"});
+      a->Visit("force_filter_tau_s", &force_filter_tau_s,
+               {"s", 0.0, 1.0, "low-pass of the measured force"});
+      a->Visit("contact_on_n", &contact_on_n, {"N", 0.01, 10.0, "table contact: F_n above this"});
+      a->Visit("contact_off_n", &contact_off_n,
+               {"N", 0.0, 10.0, "table contact released below this (<= contact_on_n)"});
+      a->Visit("contact_debounce_s", &contact_debounce_s,
+               {"s", 0.0, 1.0, "time above/below the contact thresholds"});
+      a->Visit("object_force_n", &object_force_n,
+               {"N", 0.01, 10.0,
+                "object contact: rise of the force against the slide above its baseline"});
+      a->Visit("object_debounce_s", &object_debounce_s, {"s", 0.0, 1.0, "time the rise must last"});
+      a->Visit("vision_contact_overrun_m", &vision_contact_overrun_m,
+               {"m", 0.0, 0.3,
+                "> 0: the object also counts as met once the scoop tip is this far past the goal's "
+                "object distance; 0 = force only (the thesis)"});
+      a->Visit("object_force_window_m", &object_force_window_m,
+               {"m", 0.0, 0.5,
+                "> 0: a force rise counts as the object only within this of the goal's object "
+                "distance; 0 = anywhere (the thesis)"});
+      a->Visit("object_blanking_s", &object_blanking_s,
+               {"s", 0.0, 10.0, "no object detection this soon after the slide starts"});
+      a->Visit(
+          "baseline_tau_s", &baseline_tau_s,
+          {"s", 0.0, 10.0, "low-pass tracking the sliding friction (object detection baseline)"});
+      a->Visit("post_contact_slide_s", &post_contact_slide_s,
+               {"s", 0.0, 30.0, "slide after the object contact (section 3.3.3: 2 s)"});
+      a->Visit("hold_height_after_contact", &hold_height_after_contact,
+               {"true: after the object contact the hand keeps its height and slides at most at "
+                "k_s slide_force_n; false: the slide's force loop goes on (the thesis)"});
+      a->Visit("max_descent_time_s", &max_descent_time_s,
+               {"s", 0.1, 300.0, "FAILED table_not_found after this long descending"});
+      a->Visit("max_slide_distance_m", &max_slide_distance_m,
+               {"m", 0.001, 2.0, "FAILED object_not_found after sliding this far"});
+      a->Visit("tilt_gain", &tilt_gain, {"", 0.0, 10.0, "k_alpha of eq. 3.3.9 (1 = the thesis)"});
+      a->Visit("min_tilt_distance_m", &min_tilt_distance_m,
+               {"m", 1e-4, 1.0, "floor of d in eq. 3.3.9"});
+      a->Visit("max_angular_speed_radps", &max_angular_speed_radps,
+               {"rad/s", 1e-3, 5.0, "clamp of the tilt speed"});
+    }
   };
 
   enum class Phase { kIdle, kDescend, kSlide, kPostContactSlide, kDone, kFailed };

@@ -23,11 +23,22 @@ const char* ToString(AbortReason reason);
 class SafetyMonitor {
  public:
   struct Params {
-    double force_limit_n = 15.0;     ///< [N] on |f_ext| (the slide holds 1 N, the descent < 5 N)
-    double wrench_timeout_s = 0.05;  ///< [s] 50 periods at 1 kHz
-    double joint_state_timeout_s = 0.05;  ///< [s]
-    Eigen::VectorXd q_min_rad;            ///< empty: no position check
+    double force_limit_n = 15.0;     // the slide holds 1 N, the descent < 5 N
+    double wrench_timeout_s = 0.05;  // 50 periods at 1 kHz
+    double joint_state_timeout_s = 0.05;
+    Eigen::VectorXd q_min_rad;  ///< empty: no position check (from the robot model)
     Eigen::VectorXd q_max_rad;
+
+    template <typename Archive>
+    void Describe(Archive* a) {
+      a->Visit("force_limit_n", &force_limit_n,
+               {"N", 0.1, 500.0, "ABORTED force_limit above this |external force|"});
+      a->Visit("wrench_timeout_s", &wrench_timeout_s,
+               {"s", 1e-3, 10.0, "ABORTED wrench_timeout after this long without a wrench"});
+      a->Visit(
+          "joint_state_timeout_s", &joint_state_timeout_s,
+          {"s", 1e-3, 10.0, "ABORTED joint_state_timeout after this long without a joint state"});
+    }
   };
 
   /// Throws std::invalid_argument on non-positive limits/timeouts or mismatched sizes.

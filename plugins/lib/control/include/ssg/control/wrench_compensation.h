@@ -79,12 +79,24 @@ class WrenchCompensator {
 class BiasEstimator {
  public:
   struct Params {
-    double window_s = 0.5;  ///< [s] averaging window (MuJoCo note: tare after ~0.5 s at rest)
-    double max_linear_speed_mps = 1e-3;     ///< [m/s] stillness: sensor origin speed
-    double max_angular_speed_radps = 1e-2;  ///< [rad/s] stillness: sensor angular speed
-    double max_force_spread_n =
-        1.0;  ///< [N] max - min of any force component over the window (0.1 N noise spans ~0.7 N)
-    double max_torque_spread_nm = 0.05;  ///< [N*m] same for torque
+    double window_s = 0.5;  // MuJoCo facts note: tare after ~0.5 s at rest
+    double max_linear_speed_mps = 1e-3;
+    double max_angular_speed_radps = 1e-2;
+    double max_force_spread_n = 1.0;  // 0.1 N of sensor noise spans ~0.7 N over a window
+    double max_torque_spread_nm = 0.05;
+
+    template <typename Archive>
+    void Describe(Archive* a) {
+      a->Visit("window_s", &window_s, {"s", 0.01, 10.0, "F/T bias averaging window at rest"});
+      a->Visit("max_speed_mps", &max_linear_speed_mps,
+               {"m/s", 1e-6, 1.0, "at rest: sensor origin slower than this"});
+      a->Visit("max_angular_speed_radps", &max_angular_speed_radps,
+               {"rad/s", 1e-5, 10.0, "at rest: sensor turning slower than this"});
+      a->Visit("max_force_spread_n", &max_force_spread_n,
+               {"N", 1e-3, 20.0, "steady: spread of each force component over the window"});
+      a->Visit("max_torque_spread_nm", &max_torque_spread_nm,
+               {"N*m", 1e-4, 5.0, "steady: spread of each torque component over the window"});
+    }
   };
 
   explicit BiasEstimator(const Params& params);

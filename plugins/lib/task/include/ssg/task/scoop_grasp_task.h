@@ -38,20 +38,20 @@ const char* ToString(Stage stage);
 /// Why an attempt failed: the typed reason on the task status.
 enum class Failure {
   kNone,
-  kNoObject,          ///< no object on the table within the detection timeout
-  kNoConfiguration,   ///< the selector gave no configuration for the target
-  kUnreachable,       ///< pre-grasp out of the arm's reach (both sides)
-  kInCollision,       ///< pre-grasp reachable only in collision
-  kNoIk,              ///< within reach, but inverse kinematics found no solution
-  kPlanningFailed,    ///< no collision-free path in the planner's time
-  kTableNotFound,     ///< the descent never touched the table
-  kObjectNotFound,    ///< the slide never touched the object
-  kControllerAbort,   ///< the controller's safety stopped the arm (force, watchdog, limit)
-  kNothingGrasped,    ///< the fingers closed on nothing
-  kObjectLost,        ///< the object is not in the hand after the lift
-  kTimeout,           ///< a stage did not finish in its time
-  kOperatorTimeout,   ///< the operator did not confirm the finger setting
-  kPerceptionLost,    ///< the detections stopped: while detecting, or the arm stopped for it
+  kNoObject,         ///< no object on the table within the detection timeout
+  kNoConfiguration,  ///< the selector gave no configuration for the target
+  kUnreachable,      ///< pre-grasp out of the arm's reach (both sides)
+  kInCollision,      ///< pre-grasp reachable only in collision
+  kNoIk,             ///< within reach, but inverse kinematics found no solution
+  kPlanningFailed,   ///< no collision-free path in the planner's time
+  kTableNotFound,    ///< the descent never touched the table
+  kObjectNotFound,   ///< the slide never touched the object
+  kControllerAbort,  ///< the controller's safety stopped the arm (force, watchdog, limit)
+  kNothingGrasped,   ///< the fingers closed on nothing
+  kObjectLost,       ///< the object is not in the hand after the lift
+  kTimeout,          ///< a stage did not finish in its time
+  kOperatorTimeout,  ///< the operator did not confirm the finger setting
+  kPerceptionLost,   ///< the detections stopped: while detecting, or the arm stopped for it
 };
 /// "none", "no_object", "no_configuration", "unreachable", "in_collision", "no_ik",
 /// "planning_failed", "table_not_found", "object_not_found", "controller_abort",
@@ -70,57 +70,110 @@ struct DetectedBox {
 };
 
 struct Params {
-  int max_attempts = 3;  ///< attempts per object, the first included
+  int max_attempts = 3;
   /// Target choice: the box whose centre is nearest to (target_x_m, target_y_m) in the
-  /// table plane; NaN: the box nearest to the robot base.
+  /// table plane; NaN: the box nearest to the robot base (the plugin's use_target_hint).
   double target_x_m = std::numeric_limits<double>::quiet_NaN();
   double target_y_m = std::numeric_limits<double>::quiet_NaN();
-  /// [s] a detection counts if stamped this long after the arm stopped.
   double detection_settle_s = 0.1;
-  double detection_timeout_s = 5.0;      ///< [s]
-  double configuration_timeout_s = 2.0;  ///< [s]
+  double detection_timeout_s = 5.0;
+  double configuration_timeout_s = 2.0;
   /// On hardware the operator turns the dovetails and confirms; in simulation the
   /// angles are set directly and the task waits `finger_settle_s`.
   bool operator_sets_fingers = false;
-  double finger_settle_s = 0.05;          ///< [s]
-  double operator_timeout_s = 300.0;      ///< [s]
-  double planning_timeout_s = 10.0;       ///< [s]
-  double motion_timeout_margin_s = 5.0;   ///< [s] beyond a trajectory's duration
-  double scoop_timeout_s = 40.0;          ///< [s] descend + slide + post-contact slide
-  double closing_timeout_s = 6.0;         ///< [s] gripper to READY_TO_BE_EXTENDED
-  /// [rad] at the pre-grasp, the scoop edge is turned this much down before the descent,
-  /// so that the scoop, not the wrist, meets the table first (docs/sim.md: the iiwa's
-  /// wrist housing is as wide as the SSG's wrist is high); 0 = level.
+  double finger_settle_s = 0.05;
+  double operator_timeout_s = 300.0;
+  double planning_timeout_s = 10.0;
+  double motion_timeout_margin_s = 5.0;
+  double scoop_timeout_s = 40.0;
+  double closing_timeout_s = 6.0;
+  /// So that the scoop, not the wrist, meets the table first (docs/sim.md: the iiwa's
+  /// wrist housing is as wide as the SSG's wrist is high).
   double scoop_pitch_rad = 0.04;
-  double lift_height_m = 0.10;            ///< [m] straight up after the grasp
-  double lift_speed_mps = 0.10;           ///< [m/s] issue 7: "about 10 cm/s"
-  double verify_timeout_s = 5.0;          ///< [s]
-  /// [N*m] finger motor load that says something is held.
+  double lift_height_m = 0.10;
+  double lift_speed_mps = 0.10;  // issue 7: "about 10 cm/s"
+  double verify_timeout_s = 5.0;
   double held_torque_nm = 1.0;
   /// A box within this distance (table plane) of the target's place with its bottom
   /// within `on_table_tolerance_m` of the table is the object still on the table.
   double left_behind_radius_m = 0.05;
   double on_table_tolerance_m = 0.03;
-  double table_top_z_m = -0.02;  ///< [m] table top in {base}
-  /// Joint limits of the moves the task computes itself (lift, home).
-  /// [m] after a failure with the hand less than 0.2 m above the table, it first goes
-  /// straight up this much, so that the joint move home does not sweep it through the
+  double table_top_z_m = -0.02;
+  /// The recovery lift keeps the joint move home from sweeping the hand through the
   /// table or the objects.
   double recovery_lift_m = 0.15;
-  /// [s] after a failure the recovery opens the hand and waits this long before it
-  /// moves the arm, so that fingers squeezing an object against the table let go first
-  /// (a force-limit abort during the closing otherwise trips again on the lift).
+  /// Fingers squeezing an object against the table let go first: a force-limit abort
+  /// during the closing otherwise trips again on the lift.
   double recovery_release_s = 0.5;
-  double velocity_scale = 0.3;
+  double velocity_scale = 0.3;  ///< joint limits of the moves the task computes (lift, home)
   double acceleration_radps2 = 1.0;
   double sample_period_s = 0.02;
   /// After a stop for lost perception: the arm is at rest when every joint is slower
   /// than `rest_speed_radps` for `rest_settle_s`, and the recovery waits for that, and
   /// for perception to be back or `perception_restore_timeout_s` since the stop.
-  double rest_speed_radps = 0.01;       ///< [rad/s]
-  double rest_settle_s = 0.1;           ///< [s]
-  double perception_restore_timeout_s = 30.0;  ///< [s]
+  double rest_speed_radps = 0.01;
+  double rest_settle_s = 0.1;
+  double perception_restore_timeout_s = 30.0;
   arm::JointVector q_home_rad = arm::HomePosition();
+
+  /// The parameters a deployment sets (the target hint, the home pose and the sample
+  /// period are the plugin's or fixed).
+  template <typename Archive>
+  void Describe(Archive* a) {
+    a->Visit("max_attempts", &max_attempts,
+             {"", 1, 100, "attempts per object, the first included"});
+    a->Visit("detection_settle_s", &detection_settle_s,
+             {"s", 0.0, 10.0, "a detection counts if stamped this long after the arm stopped"});
+    a->Visit("detection_timeout_s", &detection_timeout_s,
+             {"s", 0.1, 600.0, "no object seen this long -> no_object"});
+    a->Visit("configuration_timeout_s", &configuration_timeout_s,
+             {"s", 0.1, 600.0, "no configuration for the target this long -> no_configuration"});
+    a->Visit("operator_sets_fingers", &operator_sets_fingers,
+             {"real hand: wait for a sample on `confirm` after asking for the dovetail angles"});
+    a->Visit("finger_settle_s", &finger_settle_s,
+             {"s", 0.0, 10.0, "simulation: wait after setting the dovetails directly"});
+    a->Visit("operator_timeout_s", &operator_timeout_s,
+             {"s", 1.0, 3600.0, "no confirmation this long -> operator_timeout"});
+    a->Visit("planning_timeout_s", &planning_timeout_s,
+             {"s", 0.1, 600.0, "no answer from the planner this long -> planning_failed"});
+    a->Visit(
+        "motion_timeout_margin_s", &motion_timeout_margin_s,
+        {"s", 0.1, 600.0, "a trajectory not finished this long after its duration -> timeout"});
+    a->Visit("scoop_timeout_s", &scoop_timeout_s,
+             {"s", 1.0, 600.0, "descend + slide + post-contact slide longer than this -> timeout"});
+    a->Visit("closing_timeout_s", &closing_timeout_s,
+             {"s", 0.1, 600.0,
+              "gripper not READY_TO_BE_EXTENDED this long after the slide -> nothing_grasped"});
+    a->Visit("scoop_pitch_rad", &scoop_pitch_rad,
+             {"rad", 0.0, 0.3,
+              "at the pre-grasp, turn the scoop edge this much down before the descent"});
+    a->Visit("lift_height_m", &lift_height_m, {"m", 0.01, 0.5, "straight lift after the grasp"});
+    a->Visit("lift_speed_mps", &lift_speed_mps, {"m/s", 0.01, 0.5, "speed of the lift"});
+    a->Visit("verify_timeout_s", &verify_timeout_s,
+             {"s", 0.1, 600.0, "no detection to verify this long -> timeout"});
+    a->Visit("held_torque_nm", &held_torque_nm,
+             {"N*m", 0.0, 3.1, "finger motor load that says something is held"});
+    a->Visit("table_top_z_m", &table_top_z_m, {"m", -2.0, 2.0, "table top in {base}"});
+    a->Visit("velocity_scale", &velocity_scale,
+             {"", 0.01, 1.0,
+              "share of the joint velocity limits for the task's own moves (lift, home)"});
+    a->Visit("acceleration_radps2", &acceleration_radps2,
+             {"rad/s^2", 0.1, 20.0, "joint acceleration of the task's own moves"});
+    a->Visit("recovery_lift_m", &recovery_lift_m,
+             {"m", 0.0, 0.5,
+              "after a failure near the table, lift this much before the joint move home"});
+    a->Visit("recovery_release_s", &recovery_release_s,
+             {"s", 0.0, 10.0,
+              "after a failure, the hand opens this long before the recovery moves the arm"});
+    a->Visit("rest_speed_radps", &rest_speed_radps,
+             {"rad/s", 1e-4, 1.0,
+              "after a stop for lost perception, the arm is at rest below this joint speed"});
+    a->Visit("rest_settle_s", &rest_settle_s,
+             {"s", 0.0, 10.0, "... for this long; then the recovery may move it"});
+    a->Visit(
+        "perception_restore_timeout_s", &perception_restore_timeout_s,
+        {"s", 0.1, 3600.0, "after a stop for lost perception, recover without it after this long"});
+  }
 };
 
 /// The gripper's state as the task sees it (ssg::gripper::GripperState).
@@ -137,12 +190,12 @@ enum class ControllerEvent {
 /// What the task asks of the rest of the system. The plugin turns each into a message.
 struct Action {
   enum class Kind {
-    kStatus,             ///< publish the task status (stage, attempt, detail)
-    kSetFingers,         ///< theta_left_rad, theta_right_rad
-    kRequestPlan,        ///< send the target's configuration to the planner
-    kFollowPlan,         ///< send the planner's last trajectory to the controller
-    kFollowTrajectory,   ///< send `trajectory` (computed by the task) to the controller
-    kStartGrasp,         ///< send the configuration to the controller: descend, slide
+    kStatus,            ///< publish the task status (stage, attempt, detail)
+    kSetFingers,        ///< theta_left_rad, theta_right_rad
+    kRequestPlan,       ///< send the target's configuration to the planner
+    kFollowPlan,        ///< send the planner's last trajectory to the controller
+    kFollowTrajectory,  ///< send `trajectory` (computed by the task) to the controller
+    kStartGrasp,        ///< send the configuration to the controller: descend, slide
     kCloseGripper,
     kOpenGripper,
     kRequestReturnPlan,  ///< ask the planner for the path to the final pose
