@@ -1,6 +1,6 @@
-# The transport demo (what 'make run' runs until the end-to-end simulation lands):
-# a 100 Hz stream of 64 KiB samples crosses two processes over DDS on loopback, through
-# a relay, and the checker prints what arrived, in what order, and how late.
+# The transport demo: a 100 Hz stream of 64 KiB samples crosses two processes over DDS
+# on loopback, through a relay, and the checker prints what arrived, in what order, and
+# how late (docs/deployments.md).
 name: demo_two_process
 domain: 0
 network:

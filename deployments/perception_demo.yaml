@@ -1,4 +1,4 @@
-# The perception demo ('make run' until the end-to-end grasp simulation lands):
+# The perception demo (`make demo`):
 # a simulated Kinect v2 at the thesis's calibrated pose sees three objects of
 # data/objects/thesis.yaml on the table (data/scenes/three_objects.yaml: box at
 # x 0.75, y -0.20 m; water_bottle at 0.60, 0.15; red_box at 0.85, 0.10); the tabletop

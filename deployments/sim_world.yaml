@@ -17,9 +17,8 @@ processes:
       - name: segmenter
         plugin: ssg.segmenter.tabletop
         parameters:
-          # The self-filter removes the arm and the wrist, not yet the fingers
-          # (docs/perception.md): at q_home they hang 0.37 m above the table, higher than
-          # anything this scene puts on it (red_box, 0.16 m).
+          # Nothing in this scene is higher than 0.16 m (red_box); the fingers at q_home
+          # hang 0.37 m above the table, and the self-filter removes them (docs/perception.md).
           max_height_m: 0.25
       - name: logger
         plugin: ssg.util.object_logger
