@@ -11,9 +11,9 @@
 #include "ssg/framework/executor.h"
 #include "ssg/framework/registry.h"
 #include "ssg/hand/hand_model.h"
+#include "ssg/msgs/eigen.h"
 #include "ssg/perception/object_catalog.h"
 #include "ssg/sim/default_layout.h"
-#include "ssg/msgs/eigen.h"
 
 namespace ssg::sim {
 namespace {
@@ -38,6 +38,90 @@ uint32_t Length(const Seq& s) {
 std::string NumberText(double v) { return std::isnan(v) ? "NaN" : fmt::format("{}", v); }
 
 }  // namespace
+
+std::array<double, 7> MujocoSim::Params::ThesisCameraPoseVector() {
+  const std::vector<double> v = sp::PoseToVector(sp::ThesisCameraPose());
+  std::array<double, 7> out{};
+  std::copy(v.begin(), v.end(), out.begin());
+  return out;
+}
+
+template <typename Archive>
+void MujocoSim::Params::Describe(Archive* a) {
+  a->Visit("objects_file", &objects_file, {"object catalog (YAML, docs/formats.md); required"});
+  a->Visit("scene_file", &scene_file,
+           {"scene: table and placed objects (YAML); empty = every catalog object once, in the "
+            "default separated layout"});
+  a->Visit("fingers", &fingers,
+           FieldInfo::OneOf({"C1", "C2", "C3", "custom"},
+                            "finger configuration at start (thesis section 3.1); custom = "
+                            "finger_angles_rad"));
+  a->Visit("finger_angles_rad", &finger_angles_rad,
+           {"rad", {}, {}, "dovetail angles theta_left, theta_right when fingers is custom"});
+  a->Visit("q_initial_rad", &q_initial_rad,
+           {"rad",
+            {},
+            {},
+            "arm joint positions at start, held until a joint_command; default q_home "
+            "(docs/arm.md)"});
+  a->Visit("seed", &seed,
+           {"", 0, {}, "seeds the sensor noise: the same seed gives the same run in lock-step"});
+  a->Visit("mode", &mode,
+           FieldInfo::OneOf({"lockstep", "realtime"},
+                            "lockstep: step when every sim-clock process acknowledged (process "
+                            "on clock: sim); realtime: one period per wall-clock tick (process "
+                            "on clock: wall)"));
+  a->Visit("control_rate_hz", &control_rate_hz,
+           {"Hz", 1.0, 10000.0,
+            "control period = whole physics steps; joint_states, wrench, servo_status and clock "
+            "once per period"});
+  a->Visit(
+      "camera_rate_hz", &camera_rate_hz,
+      {"Hz", 0.0, 120.0, "depth frames per simulated second; 0 = only on request (input capture)"});
+  a->Visit("camera_caster", &camera_caster,
+           FieldInfo::OneOf({"analytic", "mujoco"},
+                            "depth frames cast against: analytic = a snapshot of every geom as a "
+                            "closed-form shape (~5x faster), mujoco = mj_ray per pixel"));
+  a->Visit("ground_truth_rate_hz", &ground_truth_rate_hz,
+           {"Hz", 0.0, 10000.0, "object_states per simulated second; 0 = none"});
+  a->Visit("noise", &noise,
+           {"time-of-flight noise on the depth frames and ft_noise_n on the wrench"});
+  a->Visit("ft_noise_n", &ft_noise_n,
+           {"N", 0.0, 10.0,
+            "standard deviation of the wrist sensor's force noise (torque: x 0.01 m) when noise "
+            "is on"});
+  a->Visit("width", &camera.width, {"px", 8, 4096, "depth image width"});
+  a->Visit("height", &camera.height, {"px", 8, 4096, "depth image height"});
+  a->Visit("fx", &camera.fx, {"px", 1.0, 10000.0, "focal length along x"});
+  a->Visit("fy", &camera.fy, {"px", 1.0, 10000.0, "focal length along y"});
+  a->Visit("cx", &camera.cx, {"px", -10000.0, 10000.0, "principal point x"});
+  a->Visit("cy", &camera.cy, {"px", -10000.0, 10000.0, "principal point y"});
+  a->Visit("x_base_camera", &x_base_camera,
+           {"m",
+            {},
+            {},
+            "camera pose in the base frame: x, y, z [m], qx, qy, qz, qw; default: thesis "
+            "calibration"});
+  a->Visit("", &hand_physics);
+  a->Visit("render_file", &render_file,
+           {"PNG written on each sample of input 'render' (a view of the hand and what it "
+            "holds); empty = render requests are ignored with a warning"});
+  a->Visit("render_width", &render_width, {"px", 16, 4096, "width of the render_file picture"});
+  a->Visit("render_height", &render_height, {"px", 16, 4096, "height of the render_file picture"});
+  a->Visit("frame_id", &frame_id, {"frame of the cloud"});
+  a->Visit("base_frame_id", &base_frame_id, {"frame of camera_pose and object_states"});
+  a->Visit("ft_frame_id", &ft_frame_id, {"frame of the wrench"});
+  a->Visit("wait_for_clock_readers", &wait_for_clock_readers,
+           {"", 1, 1000,
+            "lockstep: start once this many readers of 'clock' (sim-clock processes, this one "
+            "included) are matched"});
+  a->Visit("start_timeout_s", &start_timeout_s,
+           {"s", 0.0, 3600.0,
+            "lockstep: fail if wait_for_clock_readers are not matched by then (wall time)"});
+  a->Visit("ack_timeout_s", &ack_timeout_s,
+           {"s", 0.1, 3600.0,
+            "lockstep: warn when a step waits this long for acknowledgements (wall time)"});
+}
 
 MujocoSim::MujocoSim() {
   joint_states_out_ = &DeclareOutput<ssg_msgs_JointState>("joint_states", Qos::Reliable(10));
@@ -69,7 +153,7 @@ MujocoSim::MujocoSim() {
   // the trial (ssg grasp --image). Rendering is the evaluation's, not the pipeline's.
   DeclareOptionalInput<ssg_core_Blob>(
       "render", Qos::Reliable(10), [this](const ssg_core_Blob&, const SampleInfo&) {
-        const std::string path = parameters().GetString("render_file");
+        const std::string& path = p_.render_file;
         if (path.empty()) {
           Warn("render request on '{}' ignored: parameter 'render_file' is empty",
                FindPort("render")->topic());
@@ -79,8 +163,8 @@ MujocoSim::MujocoSim() {
         // From in front of the hand, to the robot's right and above, 0.9 m away.
         const Eigen::Vector3d target = world_->X_base_hand().translation();
         const Eigen::Vector3d eye = target + Eigen::Vector3d(0.55, -0.6, 0.35);
-        const int w = static_cast<int>(parameters().GetInt("render_width"));
-        const int h = static_cast<int>(parameters().GetInt("render_height"));
+        const int w = p_.render_width;
+        const int h = p_.render_height;
         try {
           WritePng(path, w, h, world_->RenderRgb(w, h, eye, target));
           Info("rendered the scene at t = {:.3f} s to {}", world_->time_s(), path);
@@ -92,73 +176,7 @@ MujocoSim::MujocoSim() {
       "clock_ack", Qos::Reliable(100),
       [this](const ssg_core_ClockAck& a, const SampleInfo&) { OnClockAck(a); });
 
-  DeclareString("objects_file", "", {}, "object catalog (YAML, docs/formats.md); required");
-  DeclareString("scene_file", "", {},
-                "scene: table and placed objects (YAML); empty = every catalog object once, "
-                "in the default separated layout");
-  DeclareString("fingers", "C1", {"C1", "C2", "C3", "custom"},
-                "finger configuration at start (thesis section 3.1); custom = finger_angles_rad");
-  DeclareDoubleList("finger_angles_rad", {0.0, 0.0}, 2, "rad",
-                    "dovetail angles theta_left, theta_right when fingers is custom");
-  DeclareDoubleList("q_initial_rad", {0.0, 0.0, 0.0, -1.69, 0.0, 1.46, 0.76}, 7, "rad",
-                    "arm joint positions at start, held until a joint_command; "
-                    "default q_home (docs/arm.md)");
-  DeclareInt("seed", 1, 0, std::nullopt, "",
-             "seeds the sensor noise: the same seed gives the same run in lock-step");
-  DeclareString("mode", "lockstep", {"lockstep", "realtime"},
-                "lockstep: step when every sim-clock process acknowledged (process on clock: "
-                "sim); realtime: one period per wall-clock tick (process on clock: wall)");
-  DeclareDouble("control_rate_hz", 1000.0, 1.0, 10000.0, "Hz",
-                "control period = whole physics steps; joint_states, wrench, servo_status and "
-                "clock once per period");
-  DeclareDouble("camera_rate_hz", 5.0, 0.0, 120.0, "Hz",
-                "depth frames per simulated second; 0 = only on request (input capture)");
-  DeclareString("camera_caster", "analytic", {"analytic", "mujoco"},
-                "depth frames cast against: analytic = a snapshot of every geom as a "
-                "closed-form shape (~5x faster), mujoco = mj_ray per pixel");
-  DeclareDouble("ground_truth_rate_hz", 100.0, 0.0, 10000.0, "Hz",
-                "object_states per simulated second; 0 = none");
-  DeclareBool("noise", true,
-              "time-of-flight noise on the depth frames and ft_noise_n on the wrench");
-  DeclareDouble("ft_noise_n", 0.02, 0.0, 10.0, "N",
-                "standard deviation of the wrist sensor's force noise (torque: x 0.01 m) when "
-                "noise is on");
-  const sp::CameraIntrinsics k;
-  DeclareInt("width", k.width, 8, 4096, "px", "depth image width");
-  DeclareInt("height", k.height, 8, 4096, "px", "depth image height");
-  DeclareDouble("fx", k.fx, 1.0, 10000.0, "px", "focal length along x");
-  DeclareDouble("fy", k.fy, 1.0, 10000.0, "px", "focal length along y");
-  DeclareDouble("cx", k.cx, -10000.0, 10000.0, "px", "principal point x");
-  DeclareDouble("cy", k.cy, -10000.0, 10000.0, "px", "principal point y");
-  DeclareDoubleList("x_base_camera", sp::PoseToVector(sp::ThesisCameraPose()), 7, "m",
-                    "camera pose in the base frame: x, y, z [m], qx, qy, qz, qw; "
-                    "default: thesis calibration");
-  DeclareDouble(
-      "scoop_bevel_length_m", 0.0, 0.0, 0.06, "m",
-      "bevel of the scoop's leading edge (docs/sim.md, Getting under boxes); 0 = square edge");
-  DeclareDouble("scoop_tip_thickness_m", 0.0, 0.0, 0.003, "m", "edge at the tip of the bevel");
-  DeclareDouble("scoop_friction", 0.0, 0.0, 2.0, "-",
-                "friction of the bevelled scoop against everything; 0 = the object's");
-  DeclareDouble("finger_tendon_slack_m", 0.0, 0.0, 0.02, "m",
-                "play of the finger tendon at the open hand (both fingers can bend back "
-                "together); 0 = taut");
-  DeclareDouble("finger_friction", 0.0, 0.0, 2.0, "-",
-                "friction of the finger phalanxes against everything; 0 = the object's");
-  DeclareString("render_file", "", {},
-                "PNG written on each sample of input 'render' (a view of the hand and what it "
-                "holds); empty = render requests are ignored with a warning");
-  DeclareInt("render_width", 640, 16, 4096, "px", "width of the render_file picture");
-  DeclareInt("render_height", 480, 16, 4096, "px", "height of the render_file picture");
-  DeclareString("frame_id", "camera_depth_optical_frame", {}, "frame of the cloud");
-  DeclareString("base_frame_id", "base", {}, "frame of camera_pose and object_states");
-  DeclareString("ft_frame_id", "ft_sensor", {}, "frame of the wrench");
-  DeclareInt("wait_for_clock_readers", 1, 1, 1000, "",
-             "lockstep: start once this many readers of 'clock' (sim-clock processes, this "
-             "one included) are matched");
-  DeclareDouble("start_timeout_s", 10.0, 0.0, 3600.0, "s",
-                "lockstep: fail if wait_for_clock_readers are not matched by then (wall time)");
-  DeclareDouble("ack_timeout_s", 5.0, 0.1, 3600.0, "s",
-                "lockstep: warn when a step waits this long for acknowledgements (wall time)");
+  DeclareParams("", &p_);
 }
 
 MujocoSim::~MujocoSim() {
@@ -175,8 +193,7 @@ MujocoSim::~MujocoSim() {
 bool MujocoSim::WallClockProcess() const { return NowNs() > kWallClockFloorNs; }
 
 void MujocoSim::OnConfigure() {
-  const ParameterSet& p = parameters();
-  lockstep_ = p.GetString("mode") == "lockstep";
+  lockstep_ = p_.mode == "lockstep";
   if (lockstep_ && WallClockProcess()) {
     throw Error(fmt::format(
         "{}: mode 'lockstep' needs its process on the simulation clock: set 'clock: sim' on "
@@ -204,7 +221,7 @@ void MujocoSim::OnConfigure() {
   }
 
   ConfigureWorld();
-  const double rate_hz = p.GetDouble("control_rate_hz");
+  const double rate_hz = p_.control_rate_hz;
   const double dt_s = world_->spec().physics.timestep_s;
   const double steps = 1.0 / (rate_hz * dt_s);
   steps_per_period_ = static_cast<int>(std::lround(steps));
@@ -215,7 +232,7 @@ void MujocoSim::OnConfigure() {
         kPlugin, rate_hz, dt_s, 1.0 / dt_s));
   }
   period_ns_ = std::llround(steps_per_period_ * dt_s * 1e9);
-  const double gt_hz = p.GetDouble("ground_truth_rate_hz");
+  const double gt_hz = p_.ground_truth_rate_hz;
   if (gt_hz > rate_hz) {
     throw ParameterError(fmt::format(
         "{}: parameter 'ground_truth_rate_hz': {} Hz is above control_rate_hz ({} Hz); states "
@@ -225,11 +242,6 @@ void MujocoSim::OnConfigure() {
   ground_truth_period_ns_ = gt_hz > 0 ? std::llround(1e9 / gt_hz) : 0;
   ConfigureCamera();
 
-  wait_for_readers_ = static_cast<int>(p.GetInt("wait_for_clock_readers"));
-  start_timeout_s_ = p.GetDouble("start_timeout_s");
-  ack_timeout_s_ = p.GetDouble("ack_timeout_s");
-  base_frame_id_ = p.GetString("base_frame_id");
-  ft_frame_id_ = p.GetString("ft_frame_id");
   joint_names_.clear();
   for (int i = 1; i <= arm::kNumJoints; ++i)
     joint_names_.push_back(fmt::format("iiwa_joint_{}", i));
@@ -240,19 +252,18 @@ void MujocoSim::OnConfigure() {
   tau_.assign(arm::kNumJoints, 0.0);
 
   if (!lockstep_) DeclarePeriodic("step", rate_hz, [this] { Advance(); });
-  const double camera_hz = p.GetDouble("camera_rate_hz");
+  const double camera_hz = p_.camera_rate_hz;
   Info(
       "{} objects, fingers {}, {} mode, {} Hz control ({} physics step(s) of {} ms), camera {} "
       "({} caster)",
-      world_->Objects().size(), p.GetString("fingers"), lockstep_ ? "lock-step" : "real-time",
-      rate_hz, steps_per_period_, dt_s * 1e3,
+      world_->Objects().size(), p_.fingers, lockstep_ ? "lock-step" : "real-time", rate_hz,
+      steps_per_period_, dt_s * 1e3,
       camera_hz > 0 ? fmt::format("{} Hz and on request", camera_hz) : std::string("on request"),
-      p.GetString("camera_caster"));
+      p_.camera_caster);
 }
 
 void MujocoSim::ConfigureWorld() {
-  const ParameterSet& p = parameters();
-  const std::string objects_file = p.GetString("objects_file");
+  const std::string& objects_file = p_.objects_file;
   if (objects_file.empty()) {
     throw ParameterError(
         fmt::format("{}: parameter 'objects_file' is required (an object catalog, e.g. "
@@ -266,7 +277,7 @@ void MujocoSim::ConfigureWorld() {
   } catch (const std::exception& e) {
     throw ParameterError(fmt::format("{}: parameter 'objects_file': {}", kPlugin, e.what()));
   }
-  const std::string scene_file = p.GetString("scene_file");
+  const std::string& scene_file = p_.scene_file;
   try {
     spec.scene = scene_file.empty() ? DefaultLayout(spec.catalog)
                                     : sp::Scene::Load(scene_file, spec.catalog);
@@ -276,9 +287,9 @@ void MujocoSim::ConfigureWorld() {
                                      e.what()));
   }
 
-  const std::string fingers = p.GetString("fingers");
+  const std::string& fingers = p_.fingers;
   if (fingers == "custom") {
-    const std::vector<double>& a = p.GetDoubleList("finger_angles_rad");
+    const std::array<double, 2>& a = p_.finger_angles_rad;
     if (!std::isfinite(a[0]) || !std::isfinite(a[1])) {
       throw ParameterError(fmt::format("{}: parameter 'finger_angles_rad': [{}, {}] is not finite",
                                        kPlugin, NumberText(a[0]), NumberText(a[1])));
@@ -288,19 +299,15 @@ void MujocoSim::ConfigureWorld() {
     spec.fingers = hand::FindConfiguration(fingers)->setting;
   }
 
-  const std::vector<double>& q0 = p.GetDoubleList("q_initial_rad");
+  const std::vector<double> q0(p_.q_initial_rad.begin(), p_.q_initial_rad.end());
   try {
     spec.q_initial_rad = arm::RobotModel::LoadDefault().ToJointVector(q0, "q_initial_rad");
   } catch (const std::exception& e) {
     throw ParameterError(fmt::format("{}: parameter 'q_initial_rad': {}", kPlugin, e.what()));
   }
-  spec.seed = static_cast<uint64_t>(p.GetInt("seed"));
-  spec.ft_noise_n = p.GetBool("noise") ? p.GetDouble("ft_noise_n") : 0.0;
-  spec.hand_physics.scoop_bevel_length_m = p.GetDouble("scoop_bevel_length_m");
-  spec.hand_physics.scoop_tip_thickness_m = p.GetDouble("scoop_tip_thickness_m");
-  spec.hand_physics.scoop_friction = p.GetDouble("scoop_friction");
-  spec.hand_physics.finger_friction = p.GetDouble("finger_friction");
-  spec.hand_physics.finger_tendon_slack_m = p.GetDouble("finger_tendon_slack_m");
+  spec.seed = static_cast<uint64_t>(p_.seed);
+  spec.ft_noise_n = p_.noise ? p_.ft_noise_n : 0.0;
+  spec.hand_physics = p_.hand_physics;
   try {
     world_ = std::make_unique<World>(spec);
   } catch (const std::exception& e) {
@@ -316,33 +323,25 @@ void MujocoSim::ConfigureWorld() {
 }
 
 void MujocoSim::ConfigureCamera() {
-  const ParameterSet& p = parameters();
-  cloud_frame_id_ = p.GetString("frame_id");
   try {
-    X_base_camera_ = sp::PoseFromVector(p.GetDoubleList("x_base_camera"));
+    X_base_camera_ =
+        sp::PoseFromVector(std::vector<double>(p_.x_base_camera.begin(), p_.x_base_camera.end()));
   } catch (const std::exception& e) {
     throw ParameterError(fmt::format("{}: parameter 'x_base_camera': {}", kPlugin, e.what()));
   }
-  const double rate_hz = p.GetDouble("camera_rate_hz");
-  analytic_caster_ = p.GetString("camera_caster") == "analytic";
-  sp::CameraIntrinsics k;
-  k.width = static_cast<uint32_t>(p.GetInt("width"));
-  k.height = static_cast<uint32_t>(p.GetInt("height"));
-  k.fx = p.GetDouble("fx");
-  k.fy = p.GetDouble("fy");
-  k.cx = p.GetDouble("cx");
-  k.cy = p.GetDouble("cy");
+  const double rate_hz = p_.camera_rate_hz;
+  analytic_caster_ = p_.camera_caster == "analytic";
   sp::TofNoiseModel noise;
-  noise.enabled = p.GetBool("noise");
+  noise.enabled = p_.noise;
   // Also without a rate: a capture request may come.
-  camera_ = std::make_unique<sp::DepthCamera>(k, noise, static_cast<uint64_t>(p.GetInt("seed")));
+  camera_ = std::make_unique<sp::DepthCamera>(p_.camera, noise, static_cast<uint64_t>(p_.seed));
   camera_period_ns_ = rate_hz > 0 ? std::llround(1e9 / rate_hz) : 0;
 }
 
 void MujocoSim::OnActivate() {
   ssg_msgs_PoseStamped pose{};
-  dds::Borrow(pose.header.frame_id, base_frame_id_);
-  dds::Borrow(pose.child_frame_id, cloud_frame_id_);
+  dds::Borrow(pose.header.frame_id, p_.base_frame_id);
+  dds::Borrow(pose.child_frame_id, p_.frame_id);
   pose.pose = msgs::ToMsg(X_base_camera_);
   camera_pose_out_->Publish(pose);
 
@@ -369,20 +368,20 @@ void MujocoSim::OnActivate() {
 }
 
 void MujocoSim::WaitForClockReaders() {
-  const int64_t deadline = Clock::MonotonicNowNs() + static_cast<int64_t>(start_timeout_s_ * 1e9);
+  const int64_t deadline = Clock::MonotonicNowNs() + static_cast<int64_t>(p_.start_timeout_s * 1e9);
   bool logged = false;
-  while (clock_out_->matched_readers() < wait_for_readers_) {
+  while (clock_out_->matched_readers() < p_.wait_for_clock_readers) {
     if (Executor::received_signal() != 0) return;  // the executor stops after this hook
     if (Clock::MonotonicNowNs() > deadline) {
       throw Error(fmt::format(
           "{}: only {} of wait_for_clock_readers = {} reader(s) of topic 'clock' matched within "
           "start_timeout_s = {} s: start the other sim-clock processes of the deployment, or "
           "lower wait_for_clock_readers",
-          kPlugin, clock_out_->matched_readers(), wait_for_readers_, start_timeout_s_));
+          kPlugin, clock_out_->matched_readers(), p_.wait_for_clock_readers, p_.start_timeout_s));
     }
     if (!logged) {
       Info("waiting for {} reader(s) of 'clock' (processes on the simulation clock)",
-           wait_for_readers_);
+           p_.wait_for_clock_readers);
       logged = true;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -439,7 +438,7 @@ void MujocoSim::PublishSensors(int64_t stamp_ns) {
   const Eigen::Matrix<double, 6, 1> w = world_->RawWrench();
   ssg_msgs_Wrench wr{};
   wr.header.stamp_ns = stamp_ns;
-  dds::Borrow(wr.header.frame_id, ft_frame_id_);
+  dds::Borrow(wr.header.frame_id, p_.ft_frame_id);
   wr.force_n = {w[0], w[1], w[2]};
   wr.torque_nm = {w[3], w[4], w[5]};
   wrench_out_->Publish(wr);
@@ -481,7 +480,7 @@ void MujocoSim::PublishSensors(int64_t stamp_ns) {
     }
     ssg_msgs_ObjectStates os{};
     os.header.stamp_ns = stamp_ns;
-    dds::Borrow(os.header.frame_id, base_frame_id_);
+    dds::Borrow(os.header.frame_id, p_.base_frame_id);
     dds::Borrow(os.objects, object_msgs_.data(), n);
     objects_out_->Publish(os);
     while (next_ground_truth_ns_ <= t_ns) next_ground_truth_ns_ += ground_truth_period_ns_;
@@ -502,7 +501,7 @@ void MujocoSim::PublishCloud(int64_t stamp_ns) {
   ++frames_;
   ssg_msgs_PointCloud cloud{};
   cloud.header.stamp_ns = stamp_ns;
-  dds::Borrow(cloud.header.frame_id, cloud_frame_id_);
+  dds::Borrow(cloud.header.frame_id, p_.frame_id);
   cloud.width = frame_.width;
   cloud.height = frame_.height;
   dds::Borrow(cloud.xyz_m, frame_.xyz_m);
@@ -582,9 +581,10 @@ void MujocoSim::OnClockReadersChanged(int) {
     barrier_.stalled_warned = false;
     waited_s = (Clock::MonotonicNowNs() - barrier_.since_wall_ns) * 1e-9;
   }
-  Warn("lock-step: {} of {} reader(s) of 'clock' went away while step {} waited {:.1f} s for "
-       "them; going on with the {} left",
-       was - left, was, step_, waited_s, left);
+  Warn(
+      "lock-step: {} of {} reader(s) of 'clock' went away while step {} waited {:.1f} s for "
+      "them; going on with the {} left",
+      was - left, was, step_, waited_s, left);
   if (ready) StepAfterBarrier();
 }
 
@@ -610,7 +610,8 @@ void MujocoSim::RepeatStartClock() {
   {
     std::lock_guard<std::mutex> lock(barrier_.mu);
     for (uint64_t id : clock_out_->matched_reader_ids()) {
-      if (std::find(barrier_.readers.begin(), barrier_.readers.end(), id) == barrier_.readers.end()) {
+      if (std::find(barrier_.readers.begin(), barrier_.readers.end(), id) ==
+          barrier_.readers.end()) {
         barrier_.readers.push_back(id);
       }
     }
@@ -630,7 +631,7 @@ void MujocoSim::Watchdog() {
     {
       std::lock_guard<std::mutex> lock(barrier_.mu);
       const double waited_s = (Clock::MonotonicNowNs() - barrier_.since_wall_ns) * 1e-9;
-      if (barrier_.since_wall_ns == 0 || barrier_.stalled_warned || waited_s < ack_timeout_s_) {
+      if (barrier_.since_wall_ns == 0 || barrier_.stalled_warned || waited_s < p_.ack_timeout_s) {
         continue;
       }
       barrier_.stalled_warned = true;

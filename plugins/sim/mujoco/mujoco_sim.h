@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <array>
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
@@ -57,6 +58,39 @@ class MujocoSim final : public Component {
       "lock-step or real-time clock";
 
   MujocoSim();
+  /// Every parameter of the plugin (README.md is generated from it).
+  struct Params {
+    std::string objects_file;
+    std::string scene_file;
+    std::string fingers = "C1";
+    std::array<double, 2> finger_angles_rad{{0.0, 0.0}};
+    std::array<double, 7> q_initial_rad{{0.0, 0.0, 0.0, -1.69, 0.0, 1.46, 0.76}};
+    int64_t seed = 1;
+    std::string mode = "lockstep";
+    double control_rate_hz = 1000.0;
+    double camera_rate_hz = 5.0;
+    std::string camera_caster = "analytic";
+    double ground_truth_rate_hz = 100.0;
+    bool noise = true;
+    double ft_noise_n = 0.02;
+    perception::CameraIntrinsics camera;
+    std::array<double, 7> x_base_camera = ThesisCameraPoseVector();
+    HandPhysics hand_physics;
+    std::string render_file;
+    int render_width = 640;
+    int render_height = 480;
+    std::string frame_id = "camera_depth_optical_frame";
+    std::string base_frame_id = "base";
+    std::string ft_frame_id = "ft_sensor";
+    int wait_for_clock_readers = 1;
+    double start_timeout_s = 10.0;
+    double ack_timeout_s = 5.0;
+
+    template <typename Archive>
+    void Describe(Archive* a);
+    static std::array<double, 7> ThesisCameraPoseVector();
+  };
+
   ~MujocoSim() override;
   void OnConfigure() override;
   void OnActivate() override;
@@ -67,11 +101,11 @@ class MujocoSim final : public Component {
   // Lock-step barrier state shared with the watchdog thread.
   struct Barrier {
     std::mutex mu;
-    uint64_t step = 0;                 // the step whose acknowledgements are awaited
-    size_t required = 0;               // readers of "clock" when Clock `step` was written
-    std::vector<uint64_t> readers;     // their ids; required = those still matched
-    std::vector<std::string> acked;    // distinct process names that acknowledged it
-    int64_t since_wall_ns = 0;         // when Clock `step` was written
+    uint64_t step = 0;               // the step whose acknowledgements are awaited
+    size_t required = 0;             // readers of "clock" when Clock `step` was written
+    std::vector<uint64_t> readers;   // their ids; required = those still matched
+    std::vector<std::string> acked;  // distinct process names that acknowledged it
+    int64_t since_wall_ns = 0;       // when Clock `step` was written
     bool stalled_warned = false;
     bool any_ack = false;
   };
@@ -126,10 +160,7 @@ class MujocoSim final : public Component {
   int64_t camera_period_ns_ = 0;        // 0: frames on request only
   bool analytic_caster_ = true;         // MujocoSnapshotCaster, else World::caster()
   int64_t ground_truth_period_ns_ = 0;  // 0: no ground truth
-  int wait_for_readers_ = 1;
-  double start_timeout_s_ = 10.0;
-  double ack_timeout_s_ = 5.0;
-  std::string cloud_frame_id_, base_frame_id_, ft_frame_id_;
+  Params p_;
   Eigen::Isometry3d X_base_camera_ = Eigen::Isometry3d::Identity();
 
   // State.
@@ -138,7 +169,7 @@ class MujocoSim final : public Component {
   MujocoSnapshotCaster snapshot_;
   bool capture_requested_ = false;  // a frame at the next step
   uint64_t capture_requests_ = 0;
-  uint64_t step_ = 0;  // the world is at t = step_ * period_ns_
+  uint64_t step_ = 0;              // the world is at t = step_ * period_ns_
   int64_t start_clock_ns_ = 0;     // the latest clock of the start barrier (step 0)
   int64_t repeated_start_ns_ = 0;  // the start clock already repeated
   int64_t next_camera_ns_ = 0;

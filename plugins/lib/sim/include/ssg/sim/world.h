@@ -108,6 +108,26 @@ struct HandPhysics {
   double scoop_hinge_min_rad = -0.35;  ///< [rad]
   double scoop_hinge_max_rad = 0.60;   ///< [rad] wound up by its motor
   double friction = 0.3;  ///< sliding friction of the hand and the table (objects: catalog)
+
+  /// The hand's physics a deployment sets (the rest are fixed estimates, docs/sim.md).
+  template <typename Archive>
+  void Describe(Archive* a) {
+    a->Visit("scoop_bevel_length_m", &scoop_bevel_length_m,
+             {"m", 0.0, 0.06,
+              "bevel of the scoop's leading edge (docs/sim.md, Getting under boxes); 0 = square "
+              "edge"});
+    a->Visit("scoop_tip_thickness_m", &scoop_tip_thickness_m,
+             {"m", 0.0, 0.003, "edge at the tip of the bevel"});
+    a->Visit("scoop_friction", &scoop_friction,
+             {"", 0.0, 2.0, "friction of the bevelled scoop against everything; 0 = the object's"});
+    a->Visit("finger_tendon_slack_m", &finger_tendon_slack_m,
+             {"m", 0.0, 0.02,
+              "play of the finger tendon at the open hand (both fingers can bend back "
+              "together); 0 = taut"});
+    a->Visit(
+        "finger_friction", &finger_friction,
+        {"", 0.0, 2.0, "friction of the finger phalanxes against everything; 0 = the object's"});
+  }
 };
 
 /// The arm's joint servo (KUKA Smart Servo-like): tau = kp (q_d - q) + kd (qd_d - qd) +
