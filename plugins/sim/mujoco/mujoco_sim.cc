@@ -12,6 +12,7 @@
 #include "ssg/framework/registry.h"
 #include "ssg/hand/hand_model.h"
 #include "ssg/msgs/eigen.h"
+#include "ssg/msgs/views.h"
 #include "ssg/perception/object_catalog.h"
 #include "ssg/sim/default_layout.h"
 
@@ -28,12 +29,6 @@ constexpr const char* kAckTopic = "clock_ack";
 constexpr int64_t kWallClockFloorNs = 100'000'000'000'000'000;  // 1973
 // [ns] simulated time of the first clock of the start barrier (step 0).
 constexpr int64_t kStartClockNs = 1;
-
-// A sequence with a length but no buffer is malformed: treat it as empty.
-template <typename Seq>
-uint32_t Length(const Seq& s) {
-  return s._buffer != nullptr ? s._length : 0;
-}
 
 std::string NumberText(double v) { return std::isnan(v) ? "NaN" : fmt::format("{}", v); }
 
@@ -676,61 +671,11 @@ void MujocoSim::Refuse(const std::string& port, Refusals* refusals, const std::s
 
 void MujocoSim::OnJointCommand(const ssg_msgs_JointState& m) {
   if (!world_) return;
-  const uint32_t np = Length(m.position_rad), nn = Length(m.name), nv = Length(m.velocity_radps);
-  if (np != arm::kNumJoints) {
-    return Refuse("joint_command", &refused_joint_,
-                  fmt::format("position_rad has {} value(s), expected 7 (iiwa_joint_1..7)", np));
-  }
-  if (nn != 0 && nn != arm::kNumJoints) {
-    return Refuse("joint_command", &refused_joint_,
-                  fmt::format("name has {} entries, expected 7 or none (joint order)", nn));
-  }
-  if (nv != 0 && nv != arm::kNumJoints) {
-    return Refuse("joint_command", &refused_joint_,
-                  fmt::format("velocity_radps has {} value(s), expected 7 or none (no "
-                              "feed-forward)",
-                              nv));
-  }
-  int index[arm::kNumJoints];
-  for (int i = 0; i < arm::kNumJoints; ++i) index[i] = i;
-  if (nn == arm::kNumJoints) {
-    bool seen[arm::kNumJoints] = {};
-    for (int i = 0; i < arm::kNumJoints; ++i) {
-      const std::string name = m.name._buffer[i] != nullptr ? m.name._buffer[i] : "";
-      const auto it = std::find(joint_names_.begin(), joint_names_.end(), name);
-      if (it == joint_names_.end()) {
-        return Refuse(
-            "joint_command", &refused_joint_,
-            fmt::format("name[{}] '{}' is not a joint of the arm (iiwa_joint_1..7)", i, name));
-      }
-      const int j = static_cast<int>(it - joint_names_.begin());
-      if (seen[j]) {
-        return Refuse("joint_command", &refused_joint_,
-                      fmt::format("name[{}] '{}' is repeated", i, name));
-      }
-      seen[j] = true;
-      index[i] = j;
-    }
-  }
-  arm::JointVector q, qd = arm::JointVector::Zero();
-  for (int i = 0; i < arm::kNumJoints; ++i) {
-    const double p = m.position_rad._buffer[i];
-    if (!std::isfinite(p)) {
-      return Refuse(
-          "joint_command", &refused_joint_,
-          fmt::format("position_rad[{}] ({}) is {}", i, joint_names_[index[i]], NumberText(p)));
-    }
-    q[index[i]] = p;
-    if (nv != 0) {
-      const double v = m.velocity_radps._buffer[i];
-      if (!std::isfinite(v)) {
-        return Refuse(
-            "joint_command", &refused_joint_,
-            fmt::format("velocity_radps[{}] ({}) is {}", i, joint_names_[index[i]], NumberText(v)));
-      }
-      qd[index[i]] = v;
-    }
-  }
+  const auto js = msgs::DecodeJointState(m, joint_names_);
+  if (!js) return Refuse("joint_command", &refused_joint_, js.error);
+  const arm::JointVector q = js->position_rad;
+  const arm::JointVector qd = js->velocity_radps.size() != 0 ? arm::JointVector(js->velocity_radps)
+                                                             : arm::JointVector::Zero();
   try {
     world_->CommandJoints(q, qd);
   } catch (const SimError& e) {

@@ -99,7 +99,7 @@ std::vector<size_t> IndexByName(const Names& names, const char* field,
     size_t j = 0;
     while (j < n && joint_names[j] != name) ++j;
     if (j == n) {
-      *error = fmt::format("{}[{}] '{}' is not a joint of this arm (known: {})", field, i, name,
+      *error = fmt::format("{}[{}] '{}' is not a joint of the arm (known: {})", field, i, name,
                            Joined(joint_names));
       return {};
     }
