@@ -92,7 +92,7 @@ TEST(SsgGripperPluginTest, InconsistentThresholdsFailConfigureWithAClearMessage)
   auto c = Make();
   c->mutable_parameters().Set("contact_torque_nm", 2.5);  // above the flexing limit 2.0
   try {
-    c->OnConfigure();
+    c->Configure();
     FAIL() << "configured with contact above the flexing torque limit";
   } catch (const ParameterError& e) {
     EXPECT_NE(std::string(e.what()).find("contact_torque_nm"), std::string::npos) << e.what();
@@ -105,7 +105,7 @@ TEST(SsgGripperPluginTest, InconsistentThresholdsFailConfigureWithAClearMessage)
 // so the sample is handed to the port as the executor would hand it.
 TEST(SsgGripperPluginTest, UnknownCommandIsIgnoredWithoutCrashing) {
   auto c = Make();
-  c->OnConfigure();
+  c->Configure();
   auto* in = dynamic_cast<InputBase*>(c->FindPort("command"));
   ASSERT_NE(in, nullptr);
   ssg_msgs_GripperCommand m{};
