@@ -111,7 +111,8 @@ int PluginParams(const std::string& id, bool json, bool markdown) {
                           {"default", ToJson(s.default_value)},
                           {"min", s.min ? nlohmann::json(*s.min) : nlohmann::json()},
                           {"max", s.max ? nlohmann::json(*s.max) : nlohmann::json()},
-                          {"description", s.description}};
+                          {"description", s.description},
+                          {"cell", s.cell}};
       if (!s.choices.empty()) p["choices"] = s.choices;
       if (s.list_size) p["size"] = *s.list_size;
       out.push_back(std::move(p));
@@ -127,7 +128,8 @@ int PluginParams(const std::string& id, bool json, bool markdown) {
       const ParamSpec& s = ps.spec(name);
       std::cout << fmt::format("| `{}` | {} | {} | `{}` | {} | {} |\n", name, ParamTypeName(s.type),
                                MarkdownCell(s.unit), MarkdownCell(FormatParamValue(s.default_value)),
-                               MarkdownCell(RangeCell(s)), MarkdownCell(s.description));
+                               MarkdownCell(RangeCell(s)),
+                               MarkdownCell((s.cell ? "cell quantity: " : "") + s.description));
     }
     if (ps.names().empty()) std::cout << "| (none) | | | | | |\n";
   } else {
@@ -135,7 +137,8 @@ int PluginParams(const std::string& id, bool json, bool markdown) {
       const ParamSpec& s = ps.spec(name);
       std::cout << fmt::format("{} [{}]: {} = {}{}; {}\n", name, s.unit.empty() ? "-" : s.unit,
                                ParamTypeName(s.type), FormatParamValue(s.default_value),
-                               RangeCell(s).empty() ? "" : ", " + RangeCell(s), s.description);
+                               RangeCell(s).empty() ? "" : ", " + RangeCell(s),
+                               (s.cell ? "cell quantity: " : "") + s.description);
     }
   }
   for (const auto& p : loader.problems()) std::cerr << "ssg: warning: " << p.message << "\n";

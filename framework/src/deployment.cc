@@ -5,7 +5,9 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
+#include <optional>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -13,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "ssg/framework/plugin_loader.h"
+#include "ssg/framework/registry.h"
 
 namespace ssg {
 
@@ -304,6 +307,63 @@ class Parser {
     return p;
   }
 
+  // `cell:` is a map of cell quantities, or the path of a file holding one.
+  void Cell(const YAML::Node& n, std::map<std::string, RawParam>* out) {
+    if (n.IsScalar()) {
+      CellFile(n, out);
+      return;
+    }
+    CellValues(n, "cell (quantity: value, or the path of a cell file)", out);
+  }
+
+  void CellValues(const YAML::Node& n, const std::string& what, std::map<std::string, RawParam>* out) {
+    if (!Map(n, what, {})) return;
+    static const std::regex kParamName("[a-z][a-z0-9_]*");
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      const std::string key = it->first.as<std::string>("");
+      if (!std::regex_match(key, kParamName)) {
+        Problem(it->first, fmt::format("cell quantity '{}' is not a parameter name (lower case letters, "
+                                       "digits and '_', starting with a letter)", key));
+        continue;
+      }
+      RawParam r = Raw(it->second);
+      r.where = At(it->first);
+      (*out)[key] = r;
+    }
+  }
+
+  void CellFile(const YAML::Node& n, std::map<std::string, RawParam>* out) {
+    const std::string path = n.Scalar();
+    if (path.empty()) {
+      Problem(n, "cell: an empty path; name a cell file or give the quantities inline");
+      return;
+    }
+    // Relative to the working directory, as the plugins' files in a deployment are.
+    std::ifstream in(path);
+    if (!in) {
+      Problem(n, fmt::format("cannot read cell file '{}' (a path relative to the working directory, as the "
+                             "plugins' files are): {}",
+                             path, std::strerror(errno)));
+      return;
+    }
+    std::stringstream text;
+    text << in.rdbuf();
+    YAML::Node root;
+    try {
+      root = YAML::Load(text.str());
+    } catch (const YAML::ParserException& e) {
+      Problem(n, fmt::format("cell file {}:{}: YAML syntax error: {}", path, e.mark.line + 1, e.msg));
+      return;
+    }
+    if (!root || root.IsNull()) {
+      Problem(n, fmt::format("cell file '{}' is empty", path));
+      return;
+    }
+    Parser sub(path);
+    sub.CellValues(root, "a cell file (quantity: value)", out);
+    for (const std::string& e : sub.errors()) errors_.push_back(e);
+  }
+
   Deployment Top(const YAML::Node& root) {
     Deployment d;
     d.file = file_;
@@ -311,7 +371,8 @@ class Parser {
       errors_.push_back(file_ + ": the file is empty; a deployment needs at least 'processes'");
       return d;
     }
-    if (!Map(root, "the deployment", {"name", "domain", "network", "hosts", "processes"})) return d;
+    if (!Map(root, "the deployment", {"name", "domain", "network", "hosts", "processes", "cell"})) return d;
+    if (const auto& cell = root["cell"]) Cell(cell, &d.cell);
     if (root["name"]) d.name = String(root["name"], "name");
     if (root["domain"]) {
       if (auto v = Integer(root["domain"], "domain", 0, 230)) d.domain = static_cast<uint32_t>(*v);
@@ -445,9 +506,37 @@ ParamValue ConvertParam(const RawParam& raw, const ParamSpec& spec) {
 
 namespace {
 
-// Applies parameters, remaps and QoS of `spec` to `c`; every problem goes to `issues`.
-void Configure(const ComponentSpec& spec, Component& c, std::vector<ValidationIssue>& issues) {
+// The cell's value of `key`, typed as `spec` wants it; nullopt (and an issue) if it is
+// not acceptable.
+std::optional<ParamValue> CellValue(const Deployment& d, const std::string& key, const ParamSpec& spec,
+                                    const ComponentSpec& comp, std::vector<ValidationIssue>* issues) {
+  const RawParam& raw = d.cell.at(key);
+  std::string why;
+  try {
+    ParamValue v = ConvertParam(raw, spec);
+    why = spec.Check(v);
+    if (why.empty()) return v;
+  } catch (const ParameterError& e) {
+    why = e.what();
+  }
+  issues->push_back({raw.where, fmt::format("cell quantity '{}' (for component '{}', {}): {}", key, comp.name,
+                                            comp.plugin, why)});
+  return std::nullopt;
+}
+
+// Applies the cell, then the parameters, remaps and QoS of `spec` to `c`; every problem
+// goes to `issues`.
+void Configure(const Deployment& d, const ComponentSpec& spec, Component& c, std::vector<ValidationIssue>& issues) {
   ParameterSet& params = c.mutable_parameters();
+  // The cell first: the component's own values are then checked against it.
+  std::map<std::string, ParamValue> from_cell;
+  for (const auto& [key, raw] : d.cell) {
+    if (!params.Has(key) || !params.spec(key).cell) continue;
+    if (auto v = CellValue(d, key, params.spec(key), spec, &issues)) {
+      params.Set(key, *v);
+      from_cell[key] = params.value(key);
+    }
+  }
   for (const auto& [key, raw] : spec.parameters) {
     if (!params.Has(key)) {
       std::string known;
@@ -471,6 +560,13 @@ void Configure(const ComponentSpec& spec, Component& c, std::vector<ValidationIs
     const ParamSpec& ps = params.spec(key);
     try {
       params.Set(key, ConvertParam(raw, ps));
+      const auto cell = from_cell.find(key);
+      if (cell != from_cell.end() && cell->second != params.value(key)) {
+        issues.push_back({raw.where, fmt::format("component '{}' ({}): parameter '{}' = {} is a quantity of the "
+                                                 "cell, which sets it to {} ({}): set it once, in the cell",
+                                                 spec.name, spec.plugin, key, FormatParamValue(params.value(key)),
+                                                 FormatParamValue(cell->second), d.cell.at(key).where.ToString())});
+      }
     } catch (const ParameterError& e) {
       std::string msg = e.what();
       std::string prefix = fmt::format("parameter '{}': ", key);
@@ -506,7 +602,6 @@ void Configure(const ComponentSpec& spec, Component& c, std::vector<ValidationIs
 
 std::unique_ptr<Component> Instantiate(const Deployment& d, const ComponentSpec& spec,
                                        PluginLoader& loader) {
-  (void)d;
   const PluginDescriptor* desc = nullptr;
   try {
     desc = &loader.Find(spec.plugin);
@@ -521,7 +616,7 @@ std::unique_ptr<Component> Instantiate(const Deployment& d, const ComponentSpec&
                                       spec.where.ToString(), spec.name, spec.plugin, e.what()));
   }
   std::vector<ValidationIssue> issues;
-  Configure(spec, *c, issues);
+  Configure(d, spec, *c, issues);
   if (!issues.empty()) {
     std::vector<std::string> lines;
     for (const auto& i : issues) lines.push_back(i.ToString());
@@ -529,6 +624,75 @@ std::unique_ptr<Component> Instantiate(const Deployment& d, const ComponentSpec&
   }
   return c;
 }
+
+namespace {
+
+// One component's value of a cell quantity, and where it came from.
+struct CellUse {
+  std::string component;
+  ParamValue value;
+  SourceLocation where;
+  const char* source;  // "its parameters", "the cell", "its default"
+};
+
+// Every cell quantity has one value across the deployment, and every quantity the cell
+// sets is one that some component declares as such.
+// The names of the cell parameters of every plugin `loader` knows (constructors only
+// declare; a plugin whose constructor throws is left out: Validate reports it if used).
+std::set<std::string> CellParameterNames(PluginLoader& loader) {
+  std::set<std::string> names;
+  for (const PluginDescriptor* desc : loader.registry().All()) {
+    std::unique_ptr<Component> c;
+    try {
+      c = desc->factory();
+    } catch (const std::exception&) {
+      continue;
+    }
+    for (const auto& [name, spec] : c->parameters().specs()) {
+      if (spec.cell) names.insert(name);
+    }
+  }
+  return names;
+}
+
+void CheckCell(const Deployment& d, const std::map<std::string, std::vector<CellUse>>& uses, PluginLoader& loader,
+               std::vector<ValidationIssue>* issues) {
+  for (const auto& [name, list] : uses) {
+    // With the cell setting it, Configure already refused a component that differs.
+    if (d.cell.count(name) != 0) continue;
+    bool agree = true;
+    for (const CellUse& u : list) agree = agree && u.value == list.front().value;
+    if (agree) continue;
+    std::string who;
+    for (const CellUse& u : list) {
+      who += fmt::format("{}{} {} ({}, {})", who.empty() ? "" : ", ", u.component, FormatParamValue(u.value),
+                         u.source, u.where.ToString());
+    }
+    issues->push_back({list.front().where, fmt::format("'{}' is a quantity of the cell and the components disagree on "
+                                                       "it: {}; set it once, in the deployment's cell "
+                                                       "(docs/deployments.md)",
+                                                       name, who)});
+  }
+  // A cell file serves several deployments: a quantity only some other plugin declares
+  // is fine here; one that no plugin found declares is a typo.
+  std::set<std::string> declared;
+  bool listed = false;
+  for (const auto& [key, raw] : d.cell) {
+    if (uses.count(key) != 0) continue;
+    if (!listed) {
+      declared = CellParameterNames(loader);
+      listed = true;
+    }
+    if (declared.count(key) != 0) continue;
+    std::string known;
+    for (const std::string& name : declared) known += (known.empty() ? "" : ", ") + name;
+    issues->push_back({raw.where, fmt::format("cell quantity '{}' is not a cell parameter of any plugin found; "
+                                              "theirs: {}",
+                                              key, known.empty() ? "(none)" : known)});
+  }
+}
+
+}  // namespace
 
 std::vector<ValidationIssue> Validate(const Deployment& d, PluginLoader& loader) {
   std::vector<ValidationIssue> issues;
@@ -561,6 +725,7 @@ std::vector<ValidationIssue> Validate(const Deployment& d, PluginLoader& loader)
   };
   std::map<std::string, std::vector<Endpoint>> writers, readers;
   std::set<std::string> proc_names, comp_names;
+  std::map<std::string, std::vector<CellUse>> cell_uses;
 
   for (const auto& p : d.processes) {
     if (!proc_names.insert(p.name).second) issues.push_back({p.where, fmt::format("process name '{}' is used twice", p.name)});
@@ -591,7 +756,14 @@ std::vector<ValidationIssue> Validate(const Deployment& d, PluginLoader& loader)
         issues.push_back({cs.where, fmt::format("component '{}' ({}) failed in its constructor: {}", cs.name, cs.plugin, e.what())});
         continue;
       }
-      Configure(cs, *c, issues);
+      Configure(d, cs, *c, issues);
+      for (const std::string& name : c->parameters().names()) {
+        if (!c->parameters().spec(name).cell) continue;
+        const auto here = cs.parameters.find(name);
+        const bool set_here = here != cs.parameters.end();
+        cell_uses[name].push_back({cs.name, c->parameters().value(name), set_here ? here->second.where : cs.where,
+                                   set_here ? "its parameters" : d.cell.count(name) ? "the cell" : "its default"});
+      }
       for (const auto& port : c->ports()) {
         Endpoint ep{cs.name, port->name(), port->type_name(), port->qos(), cs.where, port->optional()};
         if (auto it = cs.remap_where.find(port->name()); it != cs.remap_where.end()) ep.where = it->second;
@@ -602,6 +774,7 @@ std::vector<ValidationIssue> Validate(const Deployment& d, PluginLoader& loader)
     }
   }
   // With hosts, interfaces are another machine's: 'ssg run --host' checks them there.
+  CheckCell(d, cell_uses, loader, &issues);
 
   // Topic types must agree among all endpoints of a topic.
   std::set<std::string> topics;

@@ -5,6 +5,7 @@ set(test_plugins ${CMAKE_BINARY_DIR}/test_plugins)
 ssg_add_plugin(test_faulty SOURCES plugins/faulty.cc NO_INSTALL OUTPUT_DIRECTORY ${test_plugins}/faulty)
 ssg_add_plugin(test_duplicate_a SOURCES plugins/duplicate_a.cc NO_INSTALL OUTPUT_DIRECTORY ${test_plugins}/dup_a)
 ssg_add_plugin(test_duplicate_b SOURCES plugins/duplicate_b.cc NO_INSTALL OUTPUT_DIRECTORY ${test_plugins}/dup_b)
+ssg_add_plugin(test_cell_user SOURCES plugins/cell_user.cc NO_INSTALL OUTPUT_DIRECTORY ${test_plugins}/cell_user)
 ssg_add_plugin(test_abi_mismatch SOURCES plugins/abi_mismatch.cc NO_INSTALL OUTPUT_DIRECTORY ${test_plugins}/abi)
 add_library(ssg_test_no_entry SHARED plugins/no_entry.cc)
 set_target_properties(ssg_test_no_entry PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${test_plugins}/no_entry)
@@ -18,11 +19,12 @@ function(ssg_framework_test name)
     SSG_DUP_A_PLUGIN="$<TARGET_FILE:ssg_plugin_test_duplicate_a>"
     SSG_DUP_B_PLUGIN="$<TARGET_FILE:ssg_plugin_test_duplicate_b>"
     SSG_ABI_PLUGIN="$<TARGET_FILE:ssg_plugin_test_abi_mismatch>"
+    SSG_CELL_USER_PLUGIN="$<TARGET_FILE:ssg_plugin_test_cell_user>"
     SSG_NO_ENTRY_LIB="$<TARGET_FILE:ssg_test_no_entry>"
     SSG_SOURCE_PLUGIN="$<TARGET_FILE:ssg_plugin_sequence_source>"
     SSG_CHECKER_PLUGIN="$<TARGET_FILE:ssg_plugin_sequence_checker>"
     SSG_RELAY_PLUGIN="$<TARGET_FILE:ssg_plugin_relay>")
-  add_dependencies(${name} ssg_plugin_test_faulty ssg_plugin_test_duplicate_a
+  add_dependencies(${name} ssg_plugin_test_faulty ssg_plugin_test_cell_user ssg_plugin_test_duplicate_a
     ssg_plugin_test_duplicate_b ssg_plugin_test_abi_mismatch ssg_test_no_entry
     ssg_plugin_sequence_source ssg_plugin_sequence_checker ssg_plugin_relay)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)

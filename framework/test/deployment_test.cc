@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include "ssg/framework/plugin_loader.h"
 
 namespace ssg {
@@ -23,6 +26,7 @@ PluginLoader& Loader() {
     l->Load(SSG_CHECKER_PLUGIN);
     l->Load(SSG_RELAY_PLUGIN);
     l->Load(SSG_FAULTY_PLUGIN);
+    l->Load(SSG_CELL_USER_PLUGIN);
     return l;
   }();
   return *loader;
@@ -291,6 +295,120 @@ TEST(DeploymentTest, InstantiateAppliesParametersRemapAndQos) {
   EXPECT_EQ(c->FindPort("out")->qos().depth, 3);
   EXPECT_DOUBLE_EQ(c->FindPort("out")->qos().deadline_s, 0.5);
   EXPECT_EQ(c->FindPort("out")->qos().reliability, Qos::Reliability::kReliable);
+}
+
+// Two components sharing the cell's table; `cell` and the second one's parameters are
+// spliced in.
+std::string CellDeployment(const std::string& cell, const std::string& second_params) {
+  return "name: cell\n" + cell +
+         "processes:\n"
+         "  - name: p\n"
+         "    components:\n"
+         "      - {name: a, plugin: ssg.test.cell_user}\n"
+         "      - {name: b, plugin: ssg.test.cell_user" +
+         (second_params.empty() ? "" : ", parameters: " + second_params) + "}\n";
+}
+
+TEST(DeploymentCellTest, TheCellSetsEveryComponentThatDeclaresTheQuantity) {
+  const std::string yaml =
+      CellDeployment("cell: {table_height_m: -0.05, table_normal: [0, 0, 1]}\n", "{gain: 2}");
+  EXPECT_TRUE(Issues(yaml).empty()) << Dump(Issues(yaml));
+  const Deployment d = Deployment::Parse(yaml, "t.yaml");
+  for (const ComponentSpec& spec : d.processes[0].components) {
+    auto c = Instantiate(d, spec, Loader());
+    EXPECT_DOUBLE_EQ(c->parameters().GetDouble("table_height_m"), -0.05) << spec.name;
+  }
+}
+
+TEST(DeploymentCellTest, AComponentThatDisagreesWithTheCellIsRefused) {
+  const auto issues =
+      Issues(CellDeployment("cell: {table_height_m: -0.05}\n", "{table_height_m: -0.03}"));
+  ASSERT_EQ(issues.size(), 1u) << Dump(issues);
+  EXPECT_NE(issues[0].find("t.yaml:7"), std::string::npos) << issues[0];
+  EXPECT_NE(issues[0].find("parameter 'table_height_m' = -0.03 is a quantity of the cell, which sets "
+                           "it to -0.05 (t.yaml:2)"),
+            std::string::npos)
+      << issues[0];
+  // The same value twice is one quantity, not two.
+  EXPECT_TRUE(Issues(CellDeployment("cell: {table_height_m: -0.05}\n", "{table_height_m: -0.05}"))
+                  .empty());
+}
+
+TEST(DeploymentCellTest, ComponentsThatDisagreeWithoutACellAreRefused) {
+  const auto issues = Issues(CellDeployment("", "{table_height_m: -0.03}"));
+  ASSERT_EQ(issues.size(), 1u) << Dump(issues);
+  EXPECT_NE(issues[0].find("'table_height_m' is a quantity of the cell and the components disagree "
+                           "on it: a -0.02 (its default, t.yaml:5), b -0.03 (its parameters, "
+                           "t.yaml:6)"),
+            std::string::npos)
+      << issues[0];
+}
+
+TEST(DeploymentCellTest, UnknownAndBadCellQuantitiesAreNamed) {
+  auto issues = Issues(CellDeployment("cell: {table_heigth_m: -0.05}\n", ""));
+  ASSERT_EQ(issues.size(), 1u) << Dump(issues);
+  EXPECT_NE(issues[0].find("cell quantity 'table_heigth_m' is not a cell parameter of any "
+                           "plugin found; theirs: table_height_m, table_normal"),
+            std::string::npos)
+      << issues[0];
+  issues = Issues(CellDeployment("cell: {table_height_m: 5}\n", ""));
+  ASSERT_FALSE(issues.empty());
+  EXPECT_NE(issues[0].find("cell quantity 'table_height_m' (for component 'a', ssg.test.cell_user): "
+                           "value 5 is out of range: allowed in [-2, 2] m"),
+            std::string::npos)
+      << issues[0];
+  // A quantity of its own is not the cell's.
+  issues = Issues(CellDeployment("cell: {gain: 3}\n", ""));
+  ASSERT_EQ(issues.size(), 1u) << Dump(issues);
+  EXPECT_NE(issues[0].find("cell quantity 'gain' is not a cell parameter"), std::string::npos);
+}
+
+TEST(DeploymentCellTest, ACellFileIsRead) {
+  const std::string dir = ::testing::TempDir() + "ssg_cell_test";
+  std::filesystem::create_directories(dir + "/cells");
+  {
+    std::ofstream cell(dir + "/cells/lab.yaml");
+    cell << "# the lab's table\ntable_height_m: -0.07\n";
+  }
+  const std::string path = dir + "/deploy.yaml";
+  {
+    std::ofstream out(path);
+    out << CellDeployment("cell: " + dir + "/cells/lab.yaml\n", "");
+  }
+  const Deployment d = Deployment::Load(path);
+  EXPECT_TRUE(Validate(d, Loader()).empty());
+  auto c = Instantiate(d, d.processes[0].components[1], Loader());
+  EXPECT_DOUBLE_EQ(c->parameters().GetDouble("table_height_m"), -0.07);
+  // A missing file and a bad quantity in a file name the file.
+  {
+    std::ofstream out(path);
+    out << CellDeployment("cell: " + dir + "/cells/none.yaml\n", "");
+  }
+  try {
+    Deployment::Load(path);
+    FAIL() << "a missing cell file was accepted";
+  } catch (const DeploymentError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot read cell file '" + dir + "/cells/none.yaml'"),
+              std::string::npos)
+        << e.what();
+  }
+  {
+    std::ofstream cell(dir + "/cells/lab.yaml");
+    cell << "table_height_m: -0.07\nTable: 1\n";
+  }
+  {
+    std::ofstream out(path);
+    out << CellDeployment("cell: " + dir + "/cells/lab.yaml\n", "");
+  }
+  try {
+    Deployment::Load(path);
+    FAIL() << "a bad cell key was accepted";
+  } catch (const DeploymentError& e) {
+    EXPECT_NE(std::string(e.what()).find(dir + "/cells/lab.yaml:2: cell quantity 'Table' is not a "
+                                         "parameter name"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(QosTest, RequestedVersusOfferedRules) {

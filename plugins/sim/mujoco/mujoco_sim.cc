@@ -85,18 +85,16 @@ void MujocoSim::Params::Describe(Archive* a) {
            {"N", 0.0, 10.0,
             "standard deviation of the wrist sensor's force noise (torque: x 0.01 m) when noise "
             "is on"});
-  a->Visit("width", &camera.width, {"px", 8, 4096, "depth image width"});
-  a->Visit("height", &camera.height, {"px", 8, 4096, "depth image height"});
-  a->Visit("fx", &camera.fx, {"px", 1.0, 10000.0, "focal length along x"});
-  a->Visit("fy", &camera.fy, {"px", 1.0, 10000.0, "focal length along y"});
-  a->Visit("cx", &camera.cx, {"px", -10000.0, 10000.0, "principal point x"});
-  a->Visit("cy", &camera.cy, {"px", -10000.0, 10000.0, "principal point y"});
+  a->Visit("width", &camera.width, CellQuantity({"px", 8, 4096, "depth image width"}));
+  a->Visit("height", &camera.height, CellQuantity({"px", 8, 4096, "depth image height"}));
+  a->Visit("fx", &camera.fx, CellQuantity({"px", 1.0, 10000.0, "focal length along x"}));
+  a->Visit("fy", &camera.fy, CellQuantity({"px", 1.0, 10000.0, "focal length along y"}));
+  a->Visit("cx", &camera.cx, CellQuantity({"px", -10000.0, 10000.0, "principal point x"}));
+  a->Visit("cy", &camera.cy, CellQuantity({"px", -10000.0, 10000.0, "principal point y"}));
   a->Visit("x_base_camera", &x_base_camera,
-           {"m",
-            {},
-            {},
-            "camera pose in the base frame: x, y, z [m], qx, qy, qz, qw; default: thesis "
-            "calibration"});
+           CellQuantity({"m", {}, {},
+                         "camera pose in the base frame: x, y, z [m], qx, qy, qz, qw; default: "
+                         "thesis calibration"}));
   a->Visit("", &hand_physics);
   a->Visit("render_file", &render_file,
            {"PNG written on each sample of input 'render' (a view of the hand and what it "

@@ -87,7 +87,8 @@ void ScoopGraspComponent::Params::Describe(Archive* a) {
            {"s", 0.0, 600.0,
             "while detecting or verifying, no detection this long -> perception_lost reported (a "
             "detecting attempt fails); 0 = only a writer going away counts"});
-  a->Visit("urdf_file", &urdf_file, {"robot model; empty = the installed iiwa7_ssg.urdf"});
+  a->Visit("urdf_file", &urdf_file,
+           CellQuantity({"robot model; empty = the installed iiwa7_ssg.urdf"}));
   a->Visit("frame_id", &frame_id, {"frame of the published headers"});
   a->Visit("exit_when_done", &exit_when_done,
            {"ask the process to stop when the procedure ends (exit code 0 success, 3 failure)"});

@@ -79,6 +79,7 @@ class ParamArchive {
     s.unit = info.unit;
     s.description = info.description;
     s.choices = info.choices;
+    s.cell = info.cell;
     if constexpr (std::is_same_v<T, bool>) {
       s.type = ParamType::kBool;
       s.default_value = value;

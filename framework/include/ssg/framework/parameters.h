@@ -29,6 +29,9 @@ struct ParamSpec {
   std::optional<size_t> list_size;    ///< required length of a list; empty = any
   std::string unit;                   ///< SI unit, e.g. "N", "m/s", "Hz"; "" if none
   std::string description;
+  /// A quantity of the cell shared by the plugins that declare it under this name (the
+  /// deployment's `cell` sets it; components must not disagree on it).
+  bool cell = false;
 
   /// What values are allowed, for error messages: "a double in [0.1, 1000] Hz".
   std::string AllowedText() const;

@@ -51,6 +51,16 @@ struct FieldInfo {
   std::optional<double> max;
   const char* description = "";
   std::vector<std::string> choices;
+  /// A quantity of the cell (the table, the camera, the robot model) that several
+  /// plugins share under this name: a deployment sets it once, in its `cell`, and
+  /// `ssg validate` refuses two components that disagree on it (docs/deployments.md).
+  bool cell = false;
 };
+
+/// Marks `info` as a cell quantity (see FieldInfo::cell).
+inline FieldInfo CellQuantity(FieldInfo info) {
+  info.cell = true;
+  return info;
+}
 
 }  // namespace ssg

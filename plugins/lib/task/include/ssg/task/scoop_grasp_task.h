@@ -10,6 +10,7 @@
 #include "ssg/arm/robot_model.h"
 #include "ssg/arm/scene.h"
 #include "ssg/arm/time_parameterization.h"
+#include "ssg/param_fields.h"
 
 namespace ssg::task {
 
@@ -153,7 +154,8 @@ struct Params {
              {"s", 0.1, 600.0, "no detection to verify this long -> timeout"});
     a->Visit("held_torque_nm", &held_torque_nm,
              {"N*m", 0.0, 3.1, "finger motor load that says something is held"});
-    a->Visit("table_top_z_m", &table_top_z_m, {"m", -2.0, 2.0, "table top in {base}"});
+    a->Visit("table_height_m", &table_top_z_m,
+             CellQuantity({"m", -2.0, 2.0, "table top in {base}"}));
     a->Visit("velocity_scale", &velocity_scale,
              {"", 0.01, 1.0,
               "share of the joint velocity limits for the task's own moves (lift, home)"});
