@@ -27,6 +27,11 @@ void Component::Configure() {
 }
 
 void OutputBase::WriteRaw(const void* sample) {
+  if (capture_) {
+    capture_(sample);
+    ++published_;
+    return;
+  }
   if (entity_ <= 0) {
     throw DdsError("output '" + name_ + "' published before the component was activated");
   }

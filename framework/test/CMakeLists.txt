@@ -31,6 +31,7 @@ function(ssg_framework_test name)
 endfunction()
 
 ssg_framework_test(parameters_test)
+ssg_framework_test(component_harness_test)
 find_package(Eigen3 REQUIRED NO_MODULE)  # the archive reads fixed Eigen vectors
 ssg_framework_test(param_archive_test Eigen3::Eigen)
 ssg_framework_test(plugin_loader_test)

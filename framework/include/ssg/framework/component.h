@@ -151,12 +151,20 @@ class OutputBase : public PortBase {
   /// `timeout_s` passed; returns whether all were acknowledged.
   bool WaitForAcks(double timeout_s) const;
 
+  /// In-process test harnesses only (ssg/test_support/component_harness.h): every
+  /// sample published goes to `capture`, on the publishing thread, instead of DDS.
+  void set_capture(std::function<void(const void* sample)> capture) {
+    capture_ = std::move(capture);
+  }
+
  protected:
   using PortBase::PortBase;
-  /// Serialises and sends; throws DdsError when the port is not active.
+  /// Serialises and sends (or hands to the capture); throws DdsError when the port is
+  /// neither active nor captured.
   void WriteRaw(const void* sample);
   uint64_t published_ = 0;
   std::function<void(int)> on_matched_changed_;
+  std::function<void(const void*)> capture_;
 };
 
 template <typename T>
