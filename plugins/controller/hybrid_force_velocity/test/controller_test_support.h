@@ -1,9 +1,9 @@
 #pragma once
 
-// What the controller plugin's tests drive it with: a lock-step simulation clock, a
-// fake arm with a spring table and a movable object, senders and sinks. Everything
-// runs in one ssg::Executor on the test's private DDS domain (TestDomain()), through
-// the framework's loopback-only configuration.
+// What the controller plugin's tests drive it with: a lock-step simulation clock, the
+// fake arm of ssg::control's tests (fake_arm_plant.h) as a component, senders and
+// sinks. Everything runs in one ssg::Executor on the test's private DDS domain
+// (TestDomain()), through the framework's loopback-only configuration.
 
 #include <dds/dds.h>
 #include <gtest/gtest.h>
@@ -13,22 +13,21 @@
 #include <cmath>
 #include <functional>
 #include <limits>
-#include <random>
 #include <string>
 #include <thread>
 #include <vector>
 
-#include "sensor_tool.h"
-#include "ssg/arm/gripper_geometry.h"
-#include "ssg/arm/inverse_kinematics.h"
+#include "fake_arm_plant.h"
 #include "ssg/arm/robot_model.h"
+#include "ssg/control/sensor_tool.h"
 #include "ssg/framework/executor.h"
 #include "ssg/msgs/types.h"
+#include "ssg/msgs/views.h"
 #include "ssg/test_support/plugin_test.h"
 
 namespace ssg::controller::rig {
 
-inline constexpr double kInf = std::numeric_limits<double>::infinity();
+using control::fake_arm::kInf;
 
 inline double Seconds(int64_t ns) { return ns * 1e-9; }
 
@@ -98,70 +97,25 @@ class LockStepClock {
   std::thread thread_;
 };
 
-/// The shipped arm model (the plugin loads the same file through DefaultUrdfPath()).
-inline const arm::RobotModel& Model() {
-  static const arm::RobotModel* m =
-      new arm::RobotModel(arm::RobotModel::FromUrdfFile(SSG_CONTROLLER_TEST_URDF));
-  return *m;
-}
+using control::fake_arm::FlatHandJoints;
+using control::fake_arm::Model;
 
-/// The scoop plate's underside corners in {H}, as the plugin computes them.
-inline std::vector<Eigen::Vector3d> ScoopCorners() {
-  std::vector<Eigen::Vector3d> out;
-  for (const arm::Shape& s : arm::GripperShapes()) {
-    if (s.name != "gripper_scoop") continue;
-    const Eigen::Vector3d h = s.size_m / 2;
-    for (double sx : {-1.0, 1.0})
-      for (double sy : {-1.0, 1.0})
-        out.push_back(s.X_body_shape * Eigen::Vector3d(sx * h.x(), sy * h.y(), -h.z()));
-  }
-  return out;
-}
-
-/// Joint positions with the hand flat ({H} z up), sliding direction {H} y = +x of the
-/// base, its origin (the scoop hinge) at `p_base_hand`.
-inline arm::JointVector FlatHandJoints(const Eigen::Vector3d& p_base_hand) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear().col(0) = Eigen::Vector3d(0, -1, 0);
-  X.linear().col(1) = Eigen::Vector3d(1, 0, 0);
-  X.linear().col(2) = Eigen::Vector3d(0, 0, 1);
-  X.translation() = p_base_hand;
-  const arm::InverseKinematics ik(Model(), Model().X_7_hand());
-  const arm::IkResult r =
-      ik.Solve(X, {(arm::JointVector() << 0, 0, 0, -1.69, 0, 1.46, 0.76).finished()});
-  EXPECT_TRUE(r.success) << "no IK for the test's start pose";
-  return r.q;
-}
-
-/// A position-controlled arm (the command's position is reached in one period) with a
-/// wrist F/T sensor, a spring table under the scoop and, optionally, an object ahead of
-/// it that slides once pushed harder than its friction. It publishes `joint_states`
-/// and `wrench` every period and records what it commanded and felt.
+/// The fake arm of ssg::control's tests (fake_arm_plant.h: an ideal position servo, a
+/// wrist F/T sensor, a spring table, a movable object) as a component: it publishes
+/// `joint_states` and `wrench` every period and records what it commanded and felt.
 class FakeArm final : public Component {
  public:
-  struct Options {
-    arm::JointVector q0 = arm::JointVector::Zero();
+  struct Options : control::fake_arm::FakeArmPlant::Options {
     double rate_hz = 1000.0;
-    double table_height_m = -0.02;
-    double table_stiffness_npm = 5000.0;  ///< [N/m]
-    double friction = 0.4;                ///< Coulomb, regularised below 1 mm/s
-    double object_x_m = kInf;             ///< the object's near face (x of the base frame)
-    double object_stiffness_npm = 2000.0;
-    double object_friction_n = 1.0;  ///< [N] push at which the object starts to slide
-    Eigen::Matrix<double, 6, 1> sensor_bias = Eigen::Matrix<double, 6, 1>::Zero();
-    double noise_n = 0.0;          ///< [N] white noise on the force (torque: x 0.01 m)
     double wrench_until_s = kInf;  ///< stop publishing the wrench at this time
     enum class Inject { kNone, kNanJoint, kNanWrench, kSixJoints } inject = Inject::kNone;
     double inject_at_s = kInf;  ///< one bad sample at this time
+    /// joint_states names joint publish_order[i] i-th (a driver that does not keep the
+    /// URDF's order); empty: the URDF's order.
+    std::vector<int> publish_order;
   };
 
-  struct Record {
-    double t_s;
-    arm::JointVector q;
-    Eigen::Vector3d p_hand;   ///< {H} origin in the base frame
-    Eigen::Vector3d f_table;  ///< true force of the table on the scoop, base frame
-    double f_object_n;        ///< true push of the object against the scoop
-  };
+  using Record = control::fake_arm::FakeArmPlant::Record;
   struct Command {
     double t_s;  ///< controller's stamp
     arm::JointVector q, qd;
@@ -169,23 +123,22 @@ class FakeArm final : public Component {
 
   explicit FakeArm(const Options& o)
       : o_(o),
-        tool_(ReadSensorToolFile(SSG_CONTROLLER_TEST_URDF, "iiwa_link_ee", "ft_sensor")),
-        corners_(ScoopCorners()),
-        rng_(7) {
-    q_ = q_prev_ = q_target_ = o.q0;
+        plant_(
+            o,
+            control::ReadSensorToolFile(SSG_CONTROL_TEST_URDF, "iiwa_link_ee", "ft_sensor").tool) {
     for (const auto& j : Model().joints()) names_.push_back(j.name);
-    for (auto& n : names_) name_ptrs_.push_back(n.data());
+    for (int i = 0; i < arm::kNumJoints; ++i)
+      order_.push_back(o.publish_order.empty() ? i : o.publish_order[i]);
+    for (int i : order_) name_ptrs_.push_back(names_[i].data());
     joints_ = &DeclareOutput<ssg_msgs_JointState>("joint_states", Qos::Sensor());
     wrench_ = &DeclareOutput<ssg_msgs_Wrench>("wrench", Qos::Sensor());
     DeclareInput<ssg_msgs_JointState>(
         "joint_command", Qos::Sensor(), [this](const ssg_msgs_JointState& m, const SampleInfo&) {
-          Command c{Seconds(m.header.stamp_ns - start_ns_), {}, {}};
-          if (m.position_rad._length != 7 || m.velocity_radps._length != 7) return;
-          for (int i = 0; i < 7; ++i) {
-            c.q[i] = m.position_rad._buffer[i];
-            c.qd[i] = m.velocity_radps._buffer[i];
-          }
-          q_target_ = c.q;
+          const auto js = msgs::DecodeJointState(m, names_);
+          if (!js || js->velocity_radps.size() == 0) return;
+          Command c{Seconds(m.header.stamp_ns - start_ns_), arm::JointVector(js->position_rad),
+                    arm::JointVector(js->velocity_radps)};
+          plant_.SetTarget(c.q);
           commands.push_back(c);
         });
     DeclarePeriodic("step", o.rate_hz, [this] { Step(); });
@@ -193,9 +146,10 @@ class FakeArm final : public Component {
 
   void OnActivate() override { start_ns_ = NowNs(); }
 
-  std::vector<Record> records;
+  const std::vector<Record>& records() const { return plant_.records; }
   std::vector<Command> commands;
-  double first_table_contact_s = -1, first_object_contact_s = -1;
+  double first_table_contact_s() const { return plant_.first_table_contact_s; }
+  double first_object_contact_s() const { return plant_.first_object_contact_s; }
   int64_t last_wrench_ns = -1;  ///< framework clock of the last wrench published
   int64_t start_ns() const { return start_ns_; }
 
@@ -203,79 +157,25 @@ class FakeArm final : public Component {
   void Step() {
     // Times relative to activation: 0 on the simulation clock, any on the wall clock.
     const double t = Seconds(NowNs() - start_ns_);
-    const double dt = 1.0 / o_.rate_hz;
-    q_prev_ = q_;
-    q_ = q_target_;
-    const arm::JointVector qd = (q_ - q_prev_) / dt;
-    arm::BodyPoses X;
-    Model().CalcBodyPoses(q_, &X);
-    const Eigen::Isometry3d X_B_S = X[7] * Model().X_7_flange();
-    const Eigen::Isometry3d X_B_H = X[7] * Model().X_7_hand();
-    // Contact forces on the tool and their torque about the sensor origin, base frame.
-    Eigen::Vector3d f_table = Eigen::Vector3d::Zero(), tau = Eigen::Vector3d::Zero();
-    const Eigen::Vector3d p_S = X_B_S.translation();
-    int front = -1;
-    for (size_t i = 0; i < corners_.size(); ++i) {
-      const Eigen::Vector3d p = X_B_H * corners_[i];
-      const Eigen::Vector3d v =
-          have_prev_ ? Eigen::Vector3d((p - prev_corner_[i]) / dt) : Eigen::Vector3d::Zero();
-      prev_corner_[i] = p;
-      const double pen = o_.table_height_m - p.z();
-      if (pen > 0) {
-        const double fn = o_.table_stiffness_npm * pen;
-        const Eigen::Vector3d vt(v.x(), v.y(), 0);
-        const Eigen::Vector3d fi =
-            Eigen::Vector3d(0, 0, fn) - o_.friction * fn * vt / std::max(vt.norm(), 1e-3);
-        f_table += fi;
-        tau += (p - p_S).cross(fi);
-        if (first_table_contact_s < 0) first_table_contact_s = t;
-      }
-      if (front < 0 || p.x() > prev_corner_[front].x()) front = static_cast<int>(i);
-    }
-    have_prev_ = true;
-    // The object: a spring on the scoop's front edge that slides away (its face follows
-    // the scoop) once pushed harder than its friction, so the push saturates there.
-    double f_object = 0;
-    const Eigen::Vector3d& p_front = prev_corner_[front];
-    const double push = p_front.x() - object_x_;
-    if (push > 0 && p_front.z() < o_.table_height_m + 0.05) {
-      f_object = std::min(o_.object_stiffness_npm * push, o_.object_friction_n);
-      object_x_ = std::max(object_x_, p_front.x() - o_.object_friction_n / o_.object_stiffness_npm);
-      tau += (p_front - p_S).cross(Eigen::Vector3d(-f_object, 0, 0));
-      if (first_object_contact_s < 0) first_object_contact_s = t;
-    }
-    const Eigen::Vector3d f = f_table + Eigen::Vector3d(-f_object, 0, 0);
-    // The reading: what the tool exerts on the sensor (quasi-static: weight + contacts).
-    const Eigen::Vector3d g(0, 0, -9.81);
-    const Eigen::Matrix3d R = X_B_S.linear();
-    const Eigen::Vector3d p_com = X_B_S * tool_.tool.p_S_com_m;
-    const Eigen::Vector3d weight = tool_.tool.mass_kg * g;
-    const Eigen::Vector3d f_S = R.transpose() * (weight + f);
-    const Eigen::Vector3d tau_S =
-        R.transpose() * ((p_com - X_B_S.translation()).cross(weight) + tau);
-    Eigen::Matrix<double, 6, 1> w;
-    w << f_S, tau_S;
-    w += o_.sensor_bias;
-    if (o_.noise_n > 0) {
-      std::normal_distribution<double> n(0.0, o_.noise_n);
-      for (int i = 0; i < 3; ++i) w[i] += n(rng_);
-      for (int i = 3; i < 6; ++i) w[i] += 0.01 * n(rng_);
-    }
-    records.push_back({t, q_, X_B_H.translation(), f_table, f_object});
-
+    const control::fake_arm::FakeArmPlant::Reading r = plant_.Step(t, 1.0 / o_.rate_hz);
     const bool inject = !injected_ && t >= o_.inject_at_s;
     if (inject) injected_ = true;
-    ssg_msgs_JointState js{};
-    dds::Borrow(js.header.frame_id, empty_);
-    arm::JointVector q_out = q_;
+    arm::JointVector q_out = r.q;
     if (inject && o_.inject == Options::Inject::kNanJoint) q_out[3] = std::nan("");
     const size_t n = inject && o_.inject == Options::Inject::kSixJoints ? 6 : 7;
+    std::vector<double> q(n), qd(n);
+    for (size_t i = 0; i < n; ++i) {
+      q[i] = q_out[order_[i]];
+      qd[i] = r.qd[order_[i]];
+    }
+    ssg_msgs_JointState js{};
+    dds::Borrow(js.header.frame_id, empty_);
     dds::Borrow(js.name, name_ptrs_.data(), n);
-    dds::Borrow(js.position_rad, q_out.data(), n);
-    arm::JointVector qd_out = qd;
-    dds::Borrow(js.velocity_radps, qd_out.data(), n);
+    dds::Borrow(js.position_rad, q);
+    dds::Borrow(js.velocity_radps, qd);
     joints_->Publish(js);
     if (t < o_.wrench_until_s) {
+      const control::Wrench6& w = r.wrench_S;
       ssg_msgs_Wrench m{};
       dds::Borrow(m.header.frame_id, sensor_frame_);
       m.force_n = {w[0], w[1], w[2]};
@@ -287,14 +187,9 @@ class FakeArm final : public Component {
   }
 
   Options o_;
-  SensorTool tool_;
-  std::vector<Eigen::Vector3d> corners_;
-  Eigen::Vector3d prev_corner_[4];
-  bool have_prev_ = false;
-  double object_x_ = o_.object_x_m;
-  std::mt19937 rng_;
-  arm::JointVector q_, q_prev_, q_target_;
+  control::fake_arm::FakeArmPlant plant_;
   std::vector<std::string> names_;
+  std::vector<int> order_;
   std::vector<char*> name_ptrs_;
   Output<ssg_msgs_JointState>* joints_;
   Output<ssg_msgs_Wrench>* wrench_;

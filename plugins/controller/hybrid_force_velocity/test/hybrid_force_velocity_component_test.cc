@@ -232,7 +232,7 @@ TEST(ControllerPluginTest, WatchdogHoldsTheArmWhenTheWrenchStops) {
     ++held;
   }
   EXPECT_GE(held, 400);
-  EXPECT_LT((arm.records.back().q - first_held->q).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((arm.records().back().q - first_held->q).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_TRUE(sink.gripper.empty());
   EXPECT_EQ(sink.statuses.back().phase, ssg_msgs_CONTROLLER_ABORTED);
   EXPECT_EQ(sink.statuses.back().reason, "wrench_timeout");
@@ -316,8 +316,8 @@ TEST(ControllerPluginTest, DescendsToTheTableAndSlidesAtOneNewton) {
   // The bias window (0.5 s at rest) before the descent.
   EXPECT_NEAR(descend->t_s - bias->t_s, 0.5, 0.01);
   // The table is detected within 50 ms of the first touch (20 ms debounce + filter).
-  ASSERT_GT(arm.first_table_contact_s, 0);
-  const double detect = slide->t_s - arm.first_table_contact_s;
+  ASSERT_GT(arm.first_table_contact_s(), 0);
+  const double detect = slide->t_s - arm.first_table_contact_s();
   EXPECT_GT(detect, 0.015);
   EXPECT_LT(detect, 0.05);
 
@@ -325,7 +325,7 @@ TEST(ControllerPluginTest, DescendsToTheTableAndSlidesAtOneNewton) {
   // descent arrives softly and the slide holds 1 N.
   double peak_descent = 0;
   std::vector<double> fn;
-  for (const auto& r : arm.records) {
+  for (const auto& r : arm.records()) {
     if (r.t_s < slide->t_s) peak_descent = std::max(peak_descent, r.f_table.z());
     if (r.t_s > slide->t_s + 0.5 && r.t_s < post->t_s) fn.push_back(r.f_table.z());
   }
@@ -345,26 +345,26 @@ TEST(ControllerPluginTest, DescendsToTheTableAndSlidesAtOneNewton) {
       std::sqrt(std::accumulate(fn.begin(), fn.end(), 0.0,
                                 [&](double a, double x) { return a + (x - mean) * (x - mean); }) /
                 fn.size()),
-      *lo, *hi, (post->t_s - arm.first_object_contact_s) * 1e3, done->alpha_rad,
+      *lo, *hi, (post->t_s - arm.first_object_contact_s()) * 1e3, done->alpha_rad,
       static_cast<long long>(h.sim_steps()));
 
   // The slide goes along the approach axis (+x), level with the table.
   const FakeArm::Record* at_slide = nullptr;
-  for (const auto& r : arm.records)
+  for (const auto& r : arm.records())
     if (!at_slide && r.t_s >= slide->t_s) at_slide = &r;
-  const FakeArm::Record& last = arm.records.back();
+  const FakeArm::Record& last = arm.records().back();
   const Eigen::Vector3d moved = last.p_hand - at_slide->p_hand;
   EXPECT_GT(moved.x(), 0.06);  // 3 cm to the object + 2 s pushing it
   EXPECT_LT(std::abs(moved.y()), 1e-3);
-  for (const auto& r : arm.records) {
+  for (const auto& r : arm.records()) {
     if (r.t_s < slide->t_s) continue;
     EXPECT_NEAR(r.p_hand.y(), p_hand0.y(), 1e-3) << r.t_s;
   }
 
   // The object: detected within 100 ms of the touch; CLOSE sent once, then.
-  ASSERT_GT(arm.first_object_contact_s, 0);
-  EXPECT_GT(post->t_s, arm.first_object_contact_s);
-  EXPECT_LT(post->t_s - arm.first_object_contact_s, 0.1);
+  ASSERT_GT(arm.first_object_contact_s(), 0);
+  EXPECT_GT(post->t_s, arm.first_object_contact_s());
+  EXPECT_LT(post->t_s - arm.first_object_contact_s(), 0.1);
   ASSERT_EQ(sink.gripper.size(), 1u);
   EXPECT_EQ(sink.gripper[0].second, ssg_msgs_GRIPPER_CLOSE);
   EXPECT_NEAR(sink.gripper[0].first, post->t_s, 0.002);
@@ -414,7 +414,7 @@ TEST(ControllerPluginTest, ReportsTableNotFoundAndStops) {
   EXPECT_NEAR(failed->t_s - descend->t_s, 1.0, 0.003);
   // It went down at the saturated force's speed (k_f * 4.92 N = 2.46 cm/s, after the
   // 0.5 m/s^2 ramp) and stopped.
-  const double dz = arm.records.back().p_hand.z() - p_hand0.z();
+  const double dz = arm.records().back().p_hand.z() - p_hand0.z();
   EXPECT_NEAR(dz, -0.0246, 0.002);
   const auto& c1 = arm.commands.back();
   EXPECT_EQ(c1.qd, arm::JointVector::Zero());
@@ -465,7 +465,7 @@ TEST(ControllerPluginTest, FollowsAJointTrajectory) {
   }
   EXPECT_GT(compared, static_cast<size_t>(duration * 900));
   EXPECT_LT(worst, 2e-4);
-  EXPECT_LT((arm.records.back().q - q1).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((arm.records().back().q - q1).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LT(sink.statuses.back().tracking_error_rad, 1e-12);
 }
 
@@ -510,11 +510,11 @@ TEST_P(ControllerBadInputTest, AbortsWithAClearReason) {
 INSTANTIATE_TEST_SUITE_P(
     Samples, ControllerBadInputTest,
     ::testing::Values(BadInput{FakeArm::Options::Inject::kNanJoint, "bad_joint_state",
-                               "position_rad is not finite"},
+                               "joint_states: position_rad[3] (iiwa_joint_4) is NaN"},
                       BadInput{FakeArm::Options::Inject::kNanWrench, "bad_wrench",
                                "wrench is not finite"},
                       BadInput{FakeArm::Options::Inject::kSixJoints, "bad_joint_state",
-                               "joint_states has 6 positions; the arm has 7 joints"}),
+                               "joint_states: name has 6 entries, expected 7 or none"}),
     [](const ::testing::TestParamInfo<BadInput>& i) {
       switch (i.param.inject) {
         case FakeArm::Options::Inject::kNanJoint:
@@ -557,7 +557,8 @@ TEST(ControllerPluginTest, RefusesAMalformedTrajectoryAndResetsAfterAnAbort) {
   const StatusSink::Status* refused = sink.FirstRejection();
   ASSERT_NE(refused, nullptr);
   EXPECT_EQ(refused->rejection,
-            "bad_trajectory: point 0 has 6 positions and 6 velocities; the arm has 7 joints");
+            "bad_trajectory: points[0].position_rad has 6 value(s), expected 7 (iiwa_joint_1, "
+            "iiwa_joint_2, iiwa_joint_3, iiwa_joint_4, iiwa_joint_5, iiwa_joint_6, iiwa_joint_7)");
   EXPECT_EQ(refused->phase, ssg_msgs_CONTROLLER_IDLE);
   EXPECT_EQ(sink.First(ssg_msgs_CONTROLLER_TRAJECTORY), nullptr);
   const auto* aborted = sink.First(ssg_msgs_CONTROLLER_ABORTED);
@@ -624,9 +625,9 @@ double SlideToContactByDistance(std::optional<double> goal_distance_m) {
     return 0;
   }
   const FakeArm::Record* at = nullptr;
-  for (const auto& r : arm.records)
+  for (const auto& r : arm.records())
     if (!at && r.t_s >= post->t_s) at = &r;
-  if (at == nullptr) at = &arm.records.back();
+  if (at == nullptr) at = &arm.records().back();
   return at->p_hand.x() - p_hand0.x();
 }
 

@@ -6,7 +6,7 @@
 
 #include "ssg/control/wrench_compensation.h"
 
-namespace ssg::controller {
+namespace ssg::control {
 
 /// The wrist F/T sensor's frame and what hangs below it, read from the arm's URDF.
 struct SensorTool {
@@ -32,4 +32,4 @@ SensorTool ReadSensorTool(const std::string& urdf_xml, const std::string& source
 SensorTool ReadSensorToolFile(const std::string& path, const std::string& flange_link,
                               const std::string& sensor_link);
 
-}  // namespace ssg::controller
+}  // namespace ssg::control

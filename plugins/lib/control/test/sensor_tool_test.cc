@@ -1,11 +1,11 @@
-#include "sensor_tool.h"
+#include "ssg/control/sensor_tool.h"
 
 #include <gtest/gtest.h>
 
 #include <stdexcept>
 #include <string>
 
-namespace ssg::controller {
+namespace ssg::control {
 namespace {
 
 // Tests the tool below the shipped URDF's F/T sensor against the URDF's numbers summed
@@ -13,7 +13,7 @@ namespace {
 // gripper (0.6 kg; its {H} frame is R_x(pi/2) at (-32, 52.5, 100) mm from the adapter,
 // its CoM (32, -42.5, 52.5) mm in {H}, which is (0, 0, 57.5) mm from the adapter).
 TEST(SensorToolTest, ShippedUrdfToolIsAdapterPlusGripper) {
-  const SensorTool t = ReadSensorToolFile(SSG_CONTROLLER_TEST_URDF, "iiwa_link_ee", "ft_sensor");
+  const SensorTool t = ReadSensorToolFile(SSG_CONTROL_TEST_URDF, "iiwa_link_ee", "ft_sensor");
   EXPECT_TRUE(t.X_flange_sensor.isApprox(Eigen::Isometry3d::Identity()));
   ASSERT_EQ(t.links, (std::vector<std::string>{"ssg_adapter", "ssg_hand"}));
   EXPECT_NEAR(t.tool.mass_kg, 0.72, 1e-12);
@@ -35,7 +35,7 @@ TEST(SensorToolTest, ShippedUrdfToolIsAdapterPlusGripper) {
 
 TEST(SensorToolTest, MissingSensorLinkIsAClearError) {
   try {
-    ReadSensorToolFile(SSG_CONTROLLER_TEST_URDF, "iiwa_link_ee", "ati_gamma");
+    ReadSensorToolFile(SSG_CONTROL_TEST_URDF, "iiwa_link_ee", "ati_gamma");
     FAIL() << "found a link that is not there";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("no link 'ati_gamma' rigidly attached below"),
@@ -47,4 +47,4 @@ TEST(SensorToolTest, MissingSensorLinkIsAClearError) {
 }
 
 }  // namespace
-}  // namespace ssg::controller
+}  // namespace ssg::control

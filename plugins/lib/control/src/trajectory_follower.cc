@@ -1,4 +1,4 @@
-#include "trajectory_follower.h"
+#include "ssg/control/trajectory_follower.h"
 
 #include <fmt/format.h>
 
@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace ssg::controller {
+namespace ssg::control {
 namespace {
 
 [[noreturn]] void Refuse(const std::string& what) { throw std::invalid_argument(what); }
@@ -113,4 +113,4 @@ TrajectoryFollower::Sample TrajectoryFollower::At(double t_s) const {
   return s;
 }
 
-}  // namespace ssg::controller
+}  // namespace ssg::control

@@ -1,4 +1,4 @@
-#include "trajectory_follower.h"
+#include "ssg/control/trajectory_follower.h"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace ssg::controller {
+namespace ssg::control {
 namespace {
 
 using arm::JointVector;
@@ -120,4 +120,4 @@ TEST(TrajectoryFollowerTest, RefusesWhatItCannotFollow) {
 }
 
 }  // namespace
-}  // namespace ssg::controller
+}  // namespace ssg::control

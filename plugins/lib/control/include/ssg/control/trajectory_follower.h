@@ -5,7 +5,7 @@
 
 #include "ssg/arm/robot_model.h"
 
-namespace ssg::controller {
+namespace ssg::control {
 
 /// A joint trajectory sampled at any time, for a position-controlled arm at 1 kHz.
 ///
@@ -61,4 +61,4 @@ class TrajectoryFollower {
   double blend_s_ = 0;
 };
 
-}  // namespace ssg::controller
+}  // namespace ssg::control

@@ -1,4 +1,4 @@
-#include "sensor_tool.h"
+#include "ssg/control/sensor_tool.h"
 
 #include <urdf_parser/urdf_parser.h>
 
@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace ssg::controller {
+namespace ssg::control {
 namespace {
 
 Eigen::Isometry3d ToIsometry(const urdf::Pose& p) {
@@ -118,4 +118,4 @@ SensorTool ReadSensorToolFile(const std::string& path, const std::string& flange
   return ReadSensorTool(ss.str(), path, flange_link, sensor_link);
 }
 
-}  // namespace ssg::controller
+}  // namespace ssg::control
