@@ -51,7 +51,7 @@ if(SSG_BUILD_TESTS)
   add_library(ssg::control_fake_arm ALIAS ssg_control_fake_arm)
   target_include_directories(ssg_control_fake_arm INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/test)
   target_link_libraries(ssg_control_fake_arm INTERFACE ssg::control_arm)
-  foreach(t trajectory_follower sensor_tool)
+  foreach(t arm_controller trajectory_follower sensor_tool)
     add_executable(control_${t}_test test/${t}_test.cc)
     target_link_libraries(control_${t}_test PRIVATE ssg::control_arm ssg::control_fake_arm
       fmt::fmt GTest::gtest_main)

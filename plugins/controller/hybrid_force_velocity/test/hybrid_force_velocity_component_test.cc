@@ -469,6 +469,35 @@ TEST(ControllerPluginTest, FollowsAJointTrajectory) {
   EXPECT_LT(sink.statuses.back().tracking_error_rad, 1e-12);
 }
 
+// Tests that joint states are read by their names, whatever order a driver sends them
+// in: the fake arm names its joints shuffled; the controller holds the arm where it is
+// (not at a permutation of it), takes a trajectory that starts there (the start check
+// would refuse it otherwise), follows it to its end, and commands in the URDF's order.
+TEST(ControllerPluginTest, ReadsJointStatesByNameInAnyOrder) {
+  Harness h(/*sim_clock=*/true, /*run_for_s=*/3.0);
+  FakeArm::Options o;
+  o.q0 = rig::FlatHandJoints(Eigen::Vector3d(0.55, 0.0, 0.003));  // seven different angles
+  o.publish_order = {3, 6, 0, 5, 1, 4, 2};
+  FakeArm& arm = h.AddArm(o);
+  arm::JointVector q1 = o.q0;
+  q1[0] += 0.2;
+  q1[5] -= 0.1;
+  const auto traj = Plan(o.q0, q1);
+  h.Send<ssg_msgs_JointTrajectory>(
+      "trajectory", 0.1, [&](auto& out, int64_t now) { PublishTrajectory(out, now, traj, 0.0); });
+  StatusSink& sink = h.AddSink(
+      [](const StatusSink::Status& s) { return s.phase == ssg_msgs_CONTROLLER_HOLD; }, 0.1);
+  ASSERT_EQ(h.Run(), 0);
+
+  EXPECT_EQ(sink.FirstRejection(), nullptr) << sink.FirstRejection()->rejection;
+  EXPECT_EQ(sink.First(ssg_msgs_CONTROLLER_ABORTED), nullptr);
+  ASSERT_NE(sink.First(ssg_msgs_CONTROLLER_HOLD), nullptr) << sink.statuses.back().detail;
+  ASSERT_FALSE(arm.commands.empty());
+  EXPECT_EQ(arm.commands.front().q, o.q0);  // IDLE holds the measured position, by name
+  EXPECT_LT((arm.records().back().q - q1).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT(sink.statuses.back().tracking_error_rad, 1e-12);
+}
+
 // --- (4) Bad inputs ----------------------------------------------------------------------
 
 struct BadInput {
