@@ -4,8 +4,9 @@
 # quantities as a cell parameter takes its value from here, and `ssg validate` refuses a
 # component that sets it otherwise (docs/deployments.md, "The cell").
 
-# The table: its top 2 cm below the robot base (section 3.3.1).
+# The table: its top 2 cm below the robot base (section 3.3.1), level.
 table_height_m: -0.02
+table_normal: [0, 0, 1]
 
 # The robot model (arm, F/T sensor, hand): empty = the installed iiwa7_ssg.urdf.
 urdf_file: ""

@@ -55,7 +55,8 @@ void HybridForceVelocityComponent::Params::Describe(Archive* a) {
   a->Visit("rate_hz", &rate_hz, {"Hz", 10.0, 4000.0, "control rate (the arm's servo rate)"});
   a->Visit("status_rate_hz", &status_rate_hz,
            {"Hz", 0.1, 1000.0, "rate of controller_status (phase changes are published at once)"});
-  a->Visit("urdf_file", &urdf_file, {"robot model; empty = the installed iiwa7_ssg.urdf"});
+  a->Visit("urdf_file", &urdf_file,
+           CellQuantity({"robot model; empty = the installed iiwa7_ssg.urdf"}));
   a->Visit("sensor_link", &sensor_link,
            {"URDF link whose frame is the F/T sensor frame S (rigidly below the flange)"});
   a->Visit("base_frame_id", &base_frame_id,

@@ -15,6 +15,7 @@
 #include "ssg/control/trajectory_follower.h"
 #include "ssg/control/types.h"
 #include "ssg/control/wrench_compensation.h"
+#include "ssg/param_fields.h"
 
 namespace ssg::control {
 
@@ -97,10 +98,12 @@ class ArmController {
       a->Visit("acceleration_filter_tau_s", &acceleration_filter_tau_s,
                {"s", 0.0, 1.0, "low-pass of q̈ (differentiated q̇) for the inertial compensation"});
       a->Visit("table_height_m", &table_height_m,
-               {"m", -2.0, 2.0,
-                "table plane: the point (0, 0, table_height_m) of the base frame lies on it"});
+               CellQuantity({"m", -2.0, 2.0,
+                             "table plane: the point (0, 0, table_height_m) of the base frame "
+                             "lies on it"}));
       a->Visit("table_normal", &table_normal,
-               {"", -1.0, 1.0, "table normal in the base frame, pointing up (normalised)"});
+               CellQuantity(
+                   {"", -1.0, 1.0, "table normal in the base frame, pointing up (normalised)"}));
       a->Visit("object_distance_m", &object_distance_m,
                {"m", 0.0, 1.0,
                 "x-y distance from the scoop tip to the object at the descent start when the "
