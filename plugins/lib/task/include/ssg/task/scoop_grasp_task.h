@@ -298,6 +298,8 @@ class ScoopGraspTask {
   std::vector<Action> Step(double now_s);
 
   Stage stage() const { return stage_; }
+  /// The last joint positions received (in the model's joint order), if any.
+  const std::optional<arm::JointVector>& measured_q() const { return q_; }
   int attempt() const { return attempt_; }
   const Outcome& outcome() const { return outcome_; }
   /// The target of the current attempt (valid from kSelecting on).
