@@ -8,27 +8,36 @@ class Counter final : public ssg::Component {
   static constexpr ssg::PluginKind kKind = ssg::PluginKind::kUtility;
   static constexpr const char* kDescription = "counts samples and reports their rate";
 
+  // Each parameter once: the field, its default, and in Describe its unit, range and
+  // meaning. The framework declares them and fills the struct before OnConfigure.
+  struct Params {
+    double report_period_s = 1.0;
+    int64_t stop_after = 0;
+    template <typename Archive>
+    void Describe(Archive* a) {
+      a->Visit("report_period_s", &report_period_s, {"s", 0.1, 60.0, "how often to print the rate"});
+      a->Visit("stop_after", &stop_after, {"", 0, {}, "stop the process after this many samples"});
+    }
+  };
+
   Counter() {
     DeclareInput<ssg_core_Blob>("in", ssg::Qos::Reliable(),
                                 [this](const ssg_core_Blob&, const ssg::SampleInfo&) { ++count_; });
-    DeclareDouble("report_period_s", 1.0, 0.1, 60.0, "s", "how often to print the rate");
-    DeclareInt("stop_after", 0, 0, std::nullopt, "", "stop the process after this many samples");
+    DeclareParams("", &p_);
   }
 
   void OnConfigure() override {
-    const double period = parameters().GetDouble("report_period_s");
-    stop_after_ = parameters().GetInt("stop_after");
-    DeclarePeriodic("report", 1.0 / period, [this, period] {
-      Info("{} samples, {:.1f} Hz", count_, (count_ - last_) / period);
+    DeclarePeriodic("report", 1.0 / p_.report_period_s, [this] {
+      Info("{} samples, {:.1f} Hz", count_, (count_ - last_) / p_.report_period_s);
       last_ = count_;
-      if (stop_after_ > 0 && count_ >= stop_after_) RequestShutdown(0, "counted enough");
+      if (p_.stop_after > 0 && count_ >= p_.stop_after) RequestShutdown(0, "counted enough");
     });
   }
 
  private:
+  Params p_;
   int64_t count_ = 0;
   int64_t last_ = 0;
-  int64_t stop_after_ = 0;
 };
 
 }  // namespace lab
