@@ -273,7 +273,7 @@ void ScoopGraspComponent::Apply(const Action& a) {
     dds::Borrow(m.header.frame_id, p_.frame_id);
     m.header.stamp_ns = c.stamp_ns;
     m.object_id = c.object_id;
-    m.name = const_cast<char*>(c.name.c_str());
+    dds::Borrow(m.name, c.name);
     m.theta_left_rad = c.theta_left_rad;
     m.theta_right_rad = c.theta_right_rad;
     m.closure_direction = c.closure_direction;
