@@ -30,7 +30,7 @@ target_include_directories(ssg_arm SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_compile_features(ssg_arm PUBLIC cxx_std_17)
 target_compile_options(ssg_arm PRIVATE -Wall -Wextra)
 target_compile_definitions(ssg_arm PRIVATE SSG_ARM_SOURCE_URDF="${SSG_ARM_URDF_SOURCE}")
-target_link_libraries(ssg_arm PUBLIC Eigen3::Eigen
+target_link_libraries(ssg_arm PUBLIC Eigen3::Eigen ssg::param_fields
   PRIVATE urdfdom::urdfdom_model fcl ${OMPL_LIBRARIES})
 # Linked into the planner plugin's .so.
 set_target_properties(ssg_arm PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -8,13 +8,13 @@
 #include "ssg/framework/error.h"
 #include "ssg/framework/registry.h"
 #include "ssg/msgs/eigen.h"
+#include "ssg/msgs/views.h"
 
 namespace ssg::planner {
 
 namespace {
+
 constexpr size_t kDetectionHistory = 64;
-}  // namespace
-namespace {
 
 arm::ObjectBox ToBox(const ssg_msgs_OrientedBox& b) {
   arm::ObjectBox box;
@@ -29,6 +29,34 @@ arm::ObjectBox ToBox(const ssg_msgs_OrientedBox& b) {
 }
 
 }  // namespace
+
+template <typename Archive>
+void OmplPlanner::Params::Describe(Archive* a) {
+  a->Visit("", &planner);
+  a->Visit("velocity_scale", &velocity_scale,
+           {"", 0.01, 1.0,
+            "share of the joint velocity limits (98-180 deg/s, appendix A.2) the trajectory uses"});
+  a->Visit("carry_velocity_scale", &carry_velocity_scale,
+           {"", 0.01, 1.0, "the same share for the carry of the grasped object to q_final"});
+  a->Visit("carry_hand_speed_mps", &carry_hand_speed_mps,
+           {"m/s", 0.0, 2.0,
+            "largest speed of the hand on the carry (thesis ch. 4: about 10 cm/s); 0 = joint "
+            "limits only"});
+  a->Visit("acceleration_radps2", &acceleration_radps2,
+           {"rad/s^2", 0.01, 20.0, "joint acceleration limit"});
+  a->Visit("sample_period_s", &sample_period_s, {"s", 1e-3, 1.0, "time between trajectory points"});
+  a->Visit("", &scene);
+  a->Visit("pre_grasp_standoff_m", &pre_grasp_standoff_m,
+           {"m", 0.05, 0.5,
+            "palm to the target's near face at the pre-grasp (thesis eqs. 3.3.1/3.3.3: 0.1)"});
+  a->Visit("clear_fingers_standoff_m", &clear_fingers_standoff_m,
+           {"m", 0.0, 0.5,
+            "when the open fingers collide with the target at every pre-grasp, the standoff "
+            "tried next (their tips clear of it); 0 = none"});
+  a->Visit("seed", &seed, {"", 0, 1 << 30, "OMPL random seed (process-wide, set once)"});
+  a->Visit("urdf_file", &urdf_file, {"robot model; empty = the installed iiwa7_ssg.urdf"});
+  a->Visit("frame_id", &frame_id, {"frame of the trajectory and status headers"});
+}
 
 OmplPlanner::OmplPlanner() {
   trajectory_ = &DeclareOutput<ssg_msgs_JointTrajectory>("trajectory", Qos::Reliable(4));
@@ -46,85 +74,41 @@ OmplPlanner::OmplPlanner() {
       "task_status", Qos::Reliable(16),
       [this](const ssg_msgs_TaskStatus& m, const SampleInfo&) { OnTaskStatus(m); });
 
-  DeclareString("planner", "RRTConnect", arm::PlannerNames(), "OMPL planner (thesis: RRTConnect)");
-  DeclareDouble("range_rad", 0.0, 0.0, 10.0, "rad",
-                "longest tree edge in joint space; 0 = OMPL's default (20% of the extent)");
-  DeclareDouble("timeout_s", 1.0, 1e-3, 60.0, "s", "planning time limit per request");
-  DeclareDouble("resolution_rad", 0.01, 1e-4, 0.2, "rad",
-                "longest joint-space step between collision checks along a motion");
-  DeclareString(
-      "simplify", "shortcut", {"none", "shortcut", "ompl_default"},
-      "path simplification: vertex reduction + shortcuts, OMPL's full simplifyMax, or none");
-  DeclareBool("try_direct", true, "return the straight joint-space motion when it is free");
-  DeclareDouble(
-      "velocity_scale", 0.5, 0.01, 1.0, "",
-      "share of the joint velocity limits (98-180 deg/s, appendix A.2) the trajectory uses");
-  DeclareDouble("carry_velocity_scale", 0.5, 0.01, 1.0, "",
-                "the same share for the carry of the grasped object to q_final");
-  DeclareDouble("carry_hand_speed_mps", 0.10, 0.0, 2.0, "m/s",
-                "largest speed of the hand on the carry (thesis ch. 4: about 10 cm/s); 0 = "
-                "joint limits only");
-  DeclareDouble("acceleration_radps2", 2.0, 0.01, 20.0, "rad/s^2", "joint acceleration limit");
-  DeclareDouble("sample_period_s", 0.02, 1e-3, 1.0, "s", "time between trajectory points");
-  DeclareDouble("table_height_m", -0.02, -1.0, 1.0, "m", "table top in the base frame");
-  DeclareDouble("target_margin_m", 0.005, 0.0, 0.05, "m", "growth of the target's box");
-  DeclareDouble("obstacle_margin_m", 0.02, 0.0, 0.2, "m", "growth of the other objects' boxes");
-  DeclareDouble("pre_grasp_standoff_m", arm::kThesisPreGraspStandoffM, 0.05, 0.5, "m",
-                "palm to the target's near face at the pre-grasp (thesis eqs. 3.3.1/3.3.3: "
-                "0.1)");
-  DeclareDouble("clear_fingers_standoff_m", 0.0, 0.0, 0.5, "m",
-                "when the open fingers collide with the target at every pre-grasp, the "
-                "standoff tried next (their tips clear of it); 0 = none");
-  DeclareInt("seed", 1, 0, 1 << 30, "", "OMPL random seed (process-wide, set once)");
-  DeclareString("urdf_file", "", {}, "robot model; empty = the installed iiwa7_ssg.urdf");
-  DeclareString("frame_id", "base", {}, "frame of the trajectory header");
+  DeclareParams("", &p_);
 }
 
 OmplPlanner::~OmplPlanner() = default;
 
 void OmplPlanner::OnConfigure() {
-  const auto& p = parameters();
-  const std::string urdf = p.GetString("urdf_file");
-  model_ = std::make_unique<arm::RobotModel>(urdf.empty() ? arm::RobotModel::LoadDefault()
-                                                          : arm::RobotModel::FromUrdfFile(urdf));
+  model_ = std::make_unique<arm::RobotModel>(p_.urdf_file.empty()
+                                                 ? arm::RobotModel::LoadDefault()
+                                                 : arm::RobotModel::FromUrdfFile(p_.urdf_file));
   world_ = std::make_unique<arm::CollisionWorld>(*model_);
-  arm::MotionPlanner::SeedRandomness(static_cast<uint32_t>(p.GetInt("seed")));
+  arm::MotionPlanner::SeedRandomness(static_cast<uint32_t>(p_.seed));
   planner_ = std::make_unique<arm::MotionPlanner>(world_.get());
-  planner_options_.planner = p.GetString("planner");
-  planner_options_.range_rad = p.GetDouble("range_rad");
-  planner_options_.timeout_s = p.GetDouble("timeout_s");
-  planner_options_.resolution_rad = p.GetDouble("resolution_rad");
-  planner_options_.simplify = p.GetString("simplify");
-  planner_options_.try_direct = p.GetBool("try_direct");
-  velocity_limits_ = model_->velocity_limits() * p.GetDouble("velocity_scale");
-  carry_velocity_limits_ = model_->velocity_limits() * p.GetDouble("carry_velocity_scale");
-  carry_hand_speed_mps_ = p.GetDouble("carry_hand_speed_mps");
-  acceleration_limits_ = arm::JointVector::Constant(p.GetDouble("acceleration_radps2"));
-  sample_period_s_ = p.GetDouble("sample_period_s");
-  scene_.table_height_m = p.GetDouble("table_height_m");
-  scene_.target_margin_m = p.GetDouble("target_margin_m");
-  scene_.obstacle_margin_m = p.GetDouble("obstacle_margin_m");
-  pre_grasp_standoff_m_ = p.GetDouble("pre_grasp_standoff_m");
-  clear_fingers_standoff_m_ = p.GetDouble("clear_fingers_standoff_m");
-  if (clear_fingers_standoff_m_ > 0 && clear_fingers_standoff_m_ <= pre_grasp_standoff_m_) {
+  velocity_limits_ = model_->velocity_limits() * p_.velocity_scale;
+  carry_velocity_limits_ = model_->velocity_limits() * p_.carry_velocity_scale;
+  acceleration_limits_ = arm::JointVector::Constant(p_.acceleration_radps2);
+  if (p_.clear_fingers_standoff_m > 0 && p_.clear_fingers_standoff_m <= p_.pre_grasp_standoff_m) {
     throw ParameterError(fmt::format(
         "ssg.planner.ompl: parameter 'clear_fingers_standoff_m' = {} m must be 0 (none) or "
         "larger than 'pre_grasp_standoff_m' = {} m: it is the standoff tried after that one",
-        clear_fingers_standoff_m_, pre_grasp_standoff_m_));
+        p_.clear_fingers_standoff_m, p_.pre_grasp_standoff_m));
   }
-  frame_id_ = p.GetString("frame_id");
   joint_names_.clear();
   for (const auto& j : model_->joints()) joint_names_.push_back(j.name);
   current_ = arm::HomePosition();
+  have_current_ = false;
+  joint_state_error_.clear();
 }
 
 void OmplPlanner::OnObjects(const ssg_msgs_DetectedObjects& msg) {
   std::vector<arm::ObjectBox> boxes;
   std::vector<uint32_t> ids;
   try {
-    for (uint32_t i = 0; i < msg.objects._length; ++i) {
-      boxes.push_back(ToBox(msg.objects._buffer[i]));
-      ids.push_back(msg.objects._buffer[i].id);
+    for (const ssg_msgs_OrientedBox& b : msgs::View(msg.objects)) {
+      boxes.push_back(ToBox(b));
+      ids.push_back(b.id);
     }
   } catch (const arm::ArmError& e) {
     Warn("ignoring a detection: {}", e.what());
@@ -136,19 +120,26 @@ void OmplPlanner::OnObjects(const ssg_msgs_DetectedObjects& msg) {
 }
 
 void OmplPlanner::OnJointState(const ssg_msgs_JointState& msg) {
-  if (msg.position_rad._length != arm::kNumJoints) return;
-  arm::JointVector q;
-  for (int i = 0; i < arm::kNumJoints; ++i) q[i] = msg.position_rad._buffer[i];
-  if (!q.allFinite()) return;
-  current_ = q;
+  if (joint_names_.empty()) return;
+  const auto js = msgs::DecodeJointState(msg, joint_names_);
+  if (!js) {
+    // The arm's stream runs at 1 kHz: each new kind of fault is reported once.
+    if (js.error != joint_state_error_) {
+      Warn("ignoring joint_states (the carry plans from the last valid one): {}", js.error);
+    }
+    joint_state_error_ = js.error;
+    return;
+  }
+  joint_state_error_.clear();
+  current_ = js->position_rad;
   have_current_ = true;
 }
 
 void OmplPlanner::OnConfiguration(const ssg_msgs_GraspConfiguration& msg) {
-  const std::string config = msg.name ? msg.name : "";
+  const std::string config = msgs::Text(msg.name);
   if (detections_.empty()) {
-    Fail("bad_request", "configuration for object " + std::to_string(msg.object_id) +
-                            " before any detection");
+    Fail("bad_request",
+         "configuration for object " + std::to_string(msg.object_id) + " before any detection");
     return;
   }
   // The detection the configuration was selected from; the last one if it is gone.
@@ -168,10 +159,9 @@ void OmplPlanner::OnConfiguration(const ssg_msgs_GraspConfiguration& msg) {
   try {
     // The open fingers of this configuration are part of the hand on the way there.
     world_->SetFingerShapes(arm::OpenFingerShapes(msg.theta_left_rad, msg.theta_right_rad));
-    const arm::GraspPlan plan =
-        arm::PlanToPreGrasp(config, objects_, target, arm::HomePosition(), scene_, planner_options_,
-                            {}, world_.get(), planner_.get(), pre_grasp_standoff_m_,
-                            clear_fingers_standoff_m_);
+    const arm::GraspPlan plan = arm::PlanToPreGrasp(
+        config, objects_, target, arm::HomePosition(), p_.scene, p_.planner, {}, world_.get(),
+        planner_.get(), p_.pre_grasp_standoff_m, p_.clear_fingers_standoff_m);
     last_target_ = target;
     last_config_ = config;
     Report(plan, "home -> pre-grasp (" + config + ")", velocity_limits_);
@@ -190,12 +180,12 @@ void OmplPlanner::OnTaskStatus(const ssg_msgs_TaskStatus& msg) {
     // Closed around the object: the carried box stands for both.
     world_->SetFingerShapes({});
     const arm::GraspPlan plan =
-        arm::PlanCarryToFinal(last_config_, objects_, last_target_, current_, scene_,
-                              planner_options_, world_.get(), planner_.get());
+        arm::PlanCarryToFinal(last_config_, objects_, last_target_, current_, p_.scene, p_.planner,
+                              world_.get(), planner_.get());
     Report(plan,
            std::string("current -> final") +
                (have_current_ ? "" : " (no joint state received: from q_home)"),
-           carry_velocity_limits_, carry_hand_speed_mps_);
+           carry_velocity_limits_, p_.carry_hand_speed_mps);
   } catch (const arm::ArmError& e) {
     Fail("bad_request", e.what());
   }
@@ -207,11 +197,10 @@ void OmplPlanner::Report(const arm::GraspPlan& plan, const std::string& what,
     Fail(plan.failure, what + ": " + plan.detail);
     return;
   }
-  const arm::HandSpeedLimit hand_speed{hand_speed_mps > 0 ? model_.get() : nullptr,
-                                      hand_speed_mps};
+  const arm::HandSpeedLimit hand_speed{hand_speed_mps > 0 ? model_.get() : nullptr, hand_speed_mps};
   const auto timed = arm::TimeParameterize(plan.plan.path, velocity_limits, acceleration_limits_,
-                                           sample_period_s_, hand_speed);
-  arm_msgs::JointTrajectoryMsg m(timed, joint_names_, frame_id_);
+                                           p_.sample_period_s, hand_speed);
+  arm_msgs::JointTrajectoryMsg m(timed, joint_names_, p_.frame_id);
   trajectory_->Publish(m.msg());
   const std::string detail = fmt::format(
       "{}: {} waypoints, {:.3f} rad, {:.2f} s, hand at most {:.2f} m/s, planned in {:.2f} ms ({} "
@@ -222,7 +211,7 @@ void OmplPlanner::Report(const arm::GraspPlan& plan, const std::string& what,
       plan.pre_grasp.success
           ? fmt::format(", {} side{}, standoff {:.3f} m{}", arm::ToString(plan.pre_grasp.side),
                         plan.pre_grasp.turned ? " of the turned box" : "", plan.standoff_m,
-                        plan.standoff_m != pre_grasp_standoff_m_
+                        plan.standoff_m != p_.pre_grasp_standoff_m
                             ? " (the open fingers collide with the target nearer)"
                             : "")
           : "");
@@ -230,7 +219,7 @@ void OmplPlanner::Report(const arm::GraspPlan& plan, const std::string& what,
   ssg_msgs_TaskStatus s{};
   s.state = ssg_msgs_TASK_PLANNING;
   s.attempt = 1;
-  dds::Borrow(s.header.frame_id, frame_id_);
+  dds::Borrow(s.header.frame_id, p_.frame_id);
   dds::Borrow(s.detail, detail);
   status_->Publish(s);
 }
@@ -241,11 +230,10 @@ void OmplPlanner::Fail(const std::string& failure, const std::string& detail) {
   ssg_msgs_TaskStatus s{};
   s.state = ssg_msgs_TASK_FAILED;
   s.attempt = 1;
-  dds::Borrow(s.header.frame_id, frame_id_);
+  dds::Borrow(s.header.frame_id, p_.frame_id);
   dds::Borrow(s.detail, text);
   status_->Publish(s);
 }
-
 
 }  // namespace ssg::planner
 

@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "ssg/arm/grasp_planning.h"
+#include "ssg/arm/motion_planner.h"
+#include "ssg/arm/scene.h"
 #include "ssg/arm/time_parameterization.h"
 #include "ssg/framework/component.h"
 #include "ssg/msgs/types.h"
@@ -21,7 +23,8 @@ namespace ssg::planner {
 /// - `configuration` (ssg::msgs::GraspConfiguration): plans q_home -> pre-grasp of
 ///   object `object_id` with configuration `name` (C1: along the object's x; C2, C3:
 ///   along y), trying the opposite side when the first has no IK solution or collides.
-/// - `joint_states` (ssg::msgs::JointState): the arm's current position (7 values).
+/// - `joint_states` (ssg::msgs::JointState): the arm's current position, by name in any
+///   order (or unnamed in the model's order); a malformed one is refused and logged.
 /// - `task_status` (ssg::msgs::TaskStatus): on TASK_RETURNING, plans current -> q_final
 ///   carrying the last target on the scoop.
 /// Outputs:
@@ -36,6 +39,25 @@ class OmplPlanner final : public Component {
   static constexpr PluginKind kKind = PluginKind::kPlanner;
   static constexpr const char* kDescription =
       "OMPL RRTConnect + FCL joint-space planner to the pre-grasp of section 3.3.2";
+
+  /// Every parameter of the component (README.md is generated from it).
+  struct Params {
+    arm::PlannerOptions planner;
+    double velocity_scale = 0.5;
+    double carry_velocity_scale = 0.5;
+    double carry_hand_speed_mps = 0.10;
+    double acceleration_radps2 = 2.0;
+    double sample_period_s = 0.02;
+    arm::SceneOptions scene;
+    double pre_grasp_standoff_m = arm::kThesisPreGraspStandoffM;
+    double clear_fingers_standoff_m = 0.0;  // 0: no second standoff
+    int seed = 1;
+    std::string urdf_file;
+    std::string frame_id = "base";
+
+    template <typename Archive>
+    void Describe(Archive* a);
+  };
 
   OmplPlanner();
   ~OmplPlanner() override;
@@ -57,15 +79,10 @@ class OmplPlanner final : public Component {
   std::unique_ptr<arm::RobotModel> model_;
   std::unique_ptr<arm::CollisionWorld> world_;
   std::unique_ptr<arm::MotionPlanner> planner_;
-  arm::PlannerOptions planner_options_;
-  arm::SceneOptions scene_;
-  double pre_grasp_standoff_m_ = arm::kThesisPreGraspStandoffM;
-  double clear_fingers_standoff_m_ = 0.0;  // 0: no second standoff
+  Params p_;
   arm::JointVector acceleration_limits_;
   arm::JointVector velocity_limits_;        // to the pre-grasp
   arm::JointVector carry_velocity_limits_;  // holding the object, to q_final
-  double carry_hand_speed_mps_ = 0;
-  double sample_period_s_ = 0.02;
   // The recent detections by stamp: a configuration is planned with the detection it
   // was selected from (its header stamp), not whichever came last, since box axes can
   // differ between frames (a near-square box's x and y).
@@ -76,9 +93,9 @@ class OmplPlanner final : public Component {
   };
   std::deque<Detection> detections_;
   std::vector<arm::ObjectBox> objects_;  // of the last planned pre-grasp (or detection)
-  std::string frame_id_;
   arm::JointVector current_;
   bool have_current_ = false;
+  std::string joint_state_error_;  // the last refusal, reported once
   int last_target_ = -1;
   std::string last_config_;
   std::vector<std::string> joint_names_;

@@ -1,6 +1,10 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <optional>
+#include <string>
+#include <vector>
+
 #include "ssg/arm/pre_grasp.h"
 #include "ssg/arm/scene.h"
 #include "ssg/framework/executor.h"
@@ -18,18 +22,46 @@ std::unique_ptr<Component> MakePlanner() {
   return test_support::MakePlugin(SSG_OMPL_PLUGIN, "ssg.planner.ompl");
 }
 
+// The arm's joint state a Requester sends.
+struct JointStateSample {
+  std::vector<double> position_rad;
+  std::vector<std::string> names;  ///< empty: in the model's joint order
+};
+
 // Publishes one detection with the object, then the configuration for it, once the
-// planner listens.
+// planner listens. With a joint state, it also publishes that at every tick and, once
+// the pre-grasp is planned, asks for the carry to q_final (TASK_RETURNING), which
+// starts at the arm's joint state.
 class Requester final : public Component {
  public:
-  Requester(const arm::ObjectBox& box, std::string config) : box_(box), config_(std::move(config)) {
+  Requester(const arm::ObjectBox& box, std::string config,
+            std::optional<JointStateSample> joint_state = std::nullopt)
+      : box_(box), config_(std::move(config)), joint_state_(std::move(joint_state)) {
     objects_ = &DeclareOutput<ssg_msgs_DetectedObjects>("objects", Qos::Reliable(4));
     configuration_ = &DeclareOutput<ssg_msgs_GraspConfiguration>("configuration", Qos::Reliable(4));
+    if (joint_state_) {
+      for (const std::string& n : joint_state_->names)
+        names_.push_back(const_cast<char*>(n.c_str()));
+      joints_ = &DeclareOutput<ssg_msgs_JointState>("joint_states", Qos::Sensor());
+      task_status_ = &DeclareOutput<ssg_msgs_TaskStatus>("task_status", Qos::Reliable(16));
+      DeclareInput<ssg_msgs_TaskStatus>(
+          "status", Qos::Reliable(16),
+          [this](const ssg_msgs_TaskStatus&, const SampleInfo&) { ++statuses_; });
+    }
     DeclarePeriodic("tick", 20.0, [this] { Tick(); });
   }
 
  private:
   void Tick() {
+    if (joint_state_) {
+      PublishJointState();
+      if (statuses_ == 1 && !returning_sent_) {
+        ssg_msgs_TaskStatus t{};
+        t.state = ssg_msgs_TASK_RETURNING;
+        task_status_->Publish(t);
+        returning_sent_ = true;
+      }
+    }
     if (sent_ || objects_->matched_readers() == 0 || configuration_->matched_readers() == 0) return;
     ssg_msgs_OrientedBox b{};
     b.id = 7;
@@ -52,25 +84,40 @@ class Requester final : public Component {
     configuration_->Publish(c);
     sent_ = true;
   }
+  void PublishJointState() {
+    ssg_msgs_JointState js{};
+    dds::Borrow(js.position_rad, joint_state_->position_rad);
+    dds::Borrow(js.name, names_);
+    joints_->Publish(js);
+  }
   arm::ObjectBox box_;
   std::string config_;
+  std::optional<JointStateSample> joint_state_;
+  std::vector<char*> names_;
   std::string frame_ = "base";
   Output<ssg_msgs_DetectedObjects>* objects_;
   Output<ssg_msgs_GraspConfiguration>* configuration_;
+  Output<ssg_msgs_JointState>* joints_ = nullptr;
+  Output<ssg_msgs_TaskStatus>* task_status_ = nullptr;
+  int statuses_ = 0;
   bool sent_ = false;
+  bool returning_sent_ = false;
 };
 
 struct Received {
   std::vector<std::vector<double>> positions, velocities;
   std::vector<int64_t> times_ns;
   std::vector<std::string> joint_names;
+  std::vector<std::vector<double>> first_positions;  ///< of each trajectory
   int state = -1;
   std::string detail;
+  std::vector<std::string> details;  ///< of each status
 };
 
+// Collects the planner's trajectories and stops the run after `statuses` statuses.
 class Collector final : public Component {
  public:
-  explicit Collector(Received* r) {
+  Collector(Received* r, int statuses) {
     DeclareInput<ssg_msgs_JointTrajectory>(
         "trajectory", Qos::Reliable(4), [r](const ssg_msgs_JointTrajectory& m, const SampleInfo&) {
           for (uint32_t i = 0; i < m.joint_names._length; ++i)
@@ -82,26 +129,38 @@ class Collector final : public Component {
             r->velocities.emplace_back(p.velocity_radps._buffer,
                                        p.velocity_radps._buffer + p.velocity_radps._length);
             r->times_ns.push_back(p.time_from_start_ns);
+            if (k == 0) r->first_positions.push_back(r->positions.back());
           }
         });
-    DeclareInput<ssg_msgs_TaskStatus>("status", Qos::Reliable(16),
-                                      [this, r](const ssg_msgs_TaskStatus& m, const SampleInfo&) {
-                                        r->state = m.state;
-                                        r->detail = m.detail;
-                                        RequestShutdown(0, "status received");
-                                      });
+    DeclareInput<ssg_msgs_TaskStatus>(
+        "status", Qos::Reliable(16),
+        [this, r, statuses](const ssg_msgs_TaskStatus& m, const SampleInfo&) {
+          r->state = m.state;
+          r->detail = m.detail;
+          r->details.push_back(m.detail);
+          if (static_cast<int>(r->details.size()) >= statuses)
+            RequestShutdown(0, "statuses received");
+        });
   }
 };
 
-int RunPlanner(const arm::ObjectBox& box, const std::string& config, Received* r) {
+// Runs requester -> planner -> collector until the pre-grasp's status (and, with a
+// joint state, the carry's) arrived.
+int RunPlanner(const arm::ObjectBox& box, const std::string& config, Received* r,
+               std::optional<JointStateSample> joint_state = std::nullopt) {
   Executor::Options o;
   o.domain_id = TestDomain();
   o.run_for_s = 20;
   Executor ex(o);
-  auto req = std::make_unique<Requester>(box, config);
+  const bool carry = joint_state.has_value();
+  auto req = std::make_unique<Requester>(box, config, std::move(joint_state));
   req->FindPort("objects")->set_topic(UniqueTopic("objects"));
   req->FindPort("configuration")->set_topic(UniqueTopic("configuration"));
-  auto col = std::make_unique<Collector>(r);
+  if (carry) {
+    for (const char* port : {"joint_states", "task_status", "status"})
+      req->FindPort(port)->set_topic(UniqueTopic(port));
+  }
+  auto col = std::make_unique<Collector>(r, carry ? 2 : 1);
   col->FindPort("trajectory")->set_topic(UniqueTopic("trajectory"));
   col->FindPort("status")->set_topic(UniqueTopic("status"));
   auto planner = MakePlanner();
@@ -148,6 +207,51 @@ TEST(OmplPlannerPluginTest, ReportsUnreachableObject) {
   EXPECT_EQ(r.state, ssg_msgs_TASK_FAILED);
   EXPECT_EQ(r.detail.rfind("unreachable", 0), 0u) << r.detail;
   EXPECT_TRUE(r.positions.empty());
+}
+
+// A posture near q_home with a different offset on every joint, so that any mix-up of
+// the joints shows.
+arm::JointVector DistinctPosture() {
+  return arm::HomePosition() +
+         (arm::JointVector() << 0.10, -0.05, 0.15, 0.08, -0.12, 0.06, 0.20).finished();
+}
+
+// Tests that a named joint state is honoured by name: its positions come in a shuffled
+// order, and the carry to q_final starts at the posture they name.
+TEST(OmplPlannerPluginTest, CarryStartsAtTheNamedJointStateInAnyOrder) {
+  const arm::RobotModel model = arm::RobotModel::LoadDefault();
+  const arm::JointVector q = DistinctPosture();
+  JointStateSample js;
+  for (int i : {3, 0, 6, 1, 5, 2, 4}) {
+    js.position_rad.push_back(q[i]);
+    js.names.push_back(model.joints()[i].name);
+  }
+  const arm::ObjectBox box = arm::ObjectOnTable(0.75, 0.1, 0.2, 0.05, 0.12, 0.05);
+  Received r;
+  ASSERT_EQ(RunPlanner(box, "C1", &r, js), 0);
+  ASSERT_EQ(r.details.size(), 2u);
+  ASSERT_EQ(r.state, ssg_msgs_TASK_PLANNING) << r.detail;
+  ASSERT_EQ(r.first_positions.size(), 2u);
+  EXPECT_EQ(r.detail.find("no joint state"), std::string::npos) << r.detail;
+  const arm::JointVector start = Eigen::Map<const arm::JointVector>(r.first_positions[1].data());
+  EXPECT_LT((start - q).norm(), 1e-12) << "carry starts at " << start.transpose();
+}
+
+// Tests that a joint state with 6 positions for the 7 joints is refused: the carry
+// plans from q_home and says so.
+TEST(OmplPlannerPluginTest, JointStateWithAWrongCountIsRefused) {
+  const arm::JointVector q = DistinctPosture();
+  JointStateSample js;
+  js.position_rad.assign(q.data(), q.data() + arm::kNumJoints - 1);
+  const arm::ObjectBox box = arm::ObjectOnTable(0.75, 0.1, 0.2, 0.05, 0.12, 0.05);
+  Received r;
+  ASSERT_EQ(RunPlanner(box, "C1", &r, js), 0);
+  ASSERT_EQ(r.details.size(), 2u);
+  ASSERT_EQ(r.state, ssg_msgs_TASK_PLANNING) << r.detail;
+  EXPECT_NE(r.detail.find("no joint state received: from q_home"), std::string::npos) << r.detail;
+  ASSERT_EQ(r.first_positions.size(), 2u);
+  const arm::JointVector start = Eigen::Map<const arm::JointVector>(r.first_positions[1].data());
+  EXPECT_LT((start - arm::HomePosition()).norm(), 1e-12) << "carry starts at " << start.transpose();
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include "ssg/arm/collision_world.h"
 #include "ssg/arm/robot_model.h"
+#include "ssg/param_fields.h"
 
 namespace ssg::arm {
 
@@ -25,6 +26,24 @@ struct PlannerOptions {
   /// "none"; "shortcut": vertex reduction + shortcutting (fast); "ompl_default":
   /// SimpleSetup::simplifySolution() (OMPL's full simplifyMax, what a default setup runs).
   std::string simplify = "shortcut";
+
+  template <typename Archive>
+  void Describe(Archive* a) {
+    a->Visit("planner", &planner,
+             FieldInfo::OneOf(PlannerNames(), "OMPL planner (thesis: RRTConnect)"));
+    a->Visit("range_rad", &range_rad,
+             {"rad", 0.0, 10.0,
+              "longest tree edge in joint space; 0 = OMPL's default (20% of the extent)"});
+    a->Visit("timeout_s", &timeout_s, {"s", 1e-3, 60.0, "planning time limit per request"});
+    a->Visit(
+        "resolution_rad", &resolution_rad,
+        {"rad", 1e-4, 0.2, "longest joint-space step between collision checks along a motion"});
+    a->Visit("simplify", &simplify,
+             FieldInfo::OneOf({"none", "shortcut", "ompl_default"},
+                              "path simplification: vertex reduction + shortcuts, OMPL's full "
+                              "simplifyMax, or none"));
+    a->Visit("try_direct", &try_direct, {"return the straight joint-space motion when it is free"});
+  }
 };
 
 struct PlanResult {

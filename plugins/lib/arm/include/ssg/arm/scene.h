@@ -6,6 +6,7 @@
 
 #include "ssg/arm/collision_world.h"
 #include "ssg/arm/pre_grasp.h"
+#include "ssg/param_fields.h"
 
 namespace ssg::arm {
 
@@ -30,6 +31,16 @@ struct SceneOptions {
   double target_margin_m = 0.005;
   /// [m] the other objects grow by this much (multi-object scenes, section 5.2).
   double obstacle_margin_m = 0.02;
+
+  /// The fields a deployment sets: the table's extent and the camera stand are the
+  /// cell's.
+  template <typename Archive>
+  void Describe(Archive* a) {
+    a->Visit("table_height_m", &table_height_m, {"m", -1.0, 1.0, "table top in the base frame"});
+    a->Visit("target_margin_m", &target_margin_m, {"m", 0.0, 0.05, "growth of the target's box"});
+    a->Visit("obstacle_margin_m", &obstacle_margin_m,
+             {"m", 0.0, 0.2, "growth of the other objects' boxes"});
+  }
 };
 
 /// The table, the camera stand and the objects as environment boxes; `target` indexes
