@@ -13,7 +13,7 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 target_include_directories(ssg_perception PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(ssg_perception PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
+target_link_libraries(ssg_perception PUBLIC Eigen3::Eigen ssg::param_fields PRIVATE yaml-cpp)
 target_compile_features(ssg_perception PUBLIC cxx_std_17)
 target_compile_options(ssg_perception PRIVATE -Wall -Wextra)
 # Linked into plugin .so files.

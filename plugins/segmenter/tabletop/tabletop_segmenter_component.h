@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <array>
 #include <memory>
 #include <set>
 #include <string>
@@ -20,7 +21,8 @@ namespace ssg::segmenter {
 /// Input `cloud` (ssg::msgs::PointCloud): organized cloud in the camera frame.
 /// Input `camera_pose` (ssg::msgs::PoseStamped, latched): X_base_camera; until one
 /// arrives the `x_base_camera` parameter is used.
-/// Input `joint_states` (ssg::msgs::JointState, optional): the arm's 7 joint positions.
+/// Input `joint_states` (ssg::msgs::JointState, optional): the arm's 7 joint positions,
+/// by name in any order (or unnamed in the model's order); a malformed one is ignored.
 /// While the last valid one is within `joint_state_timeout_s` of a cloud's stamp, the
 /// self-filter removes the arm's links and the gripper at that joint state (ssg::arm's
 /// kinematics and collision geometry); otherwise it falls back to the static
@@ -34,6 +36,22 @@ class TabletopSegmenterComponent final : public Component {
   static constexpr PluginKind kKind = PluginKind::kSegmenter;
   static constexpr const char* kDescription =
       "tabletop segmentation: RANSAC table, organized clustering, oriented boxes (thesis 3.3.1)";
+
+  /// Every parameter of the component (README.md is generated from it).
+  struct Params {
+    // X_base_camera in monogram notation; parameter names are lower case.
+    std::array<double, 7> x_base_camera = perception::PoseToArray(perception::ThesisCameraPose());
+    std::string base_frame_id = "base";
+    perception::TabletopSegmenterParams segmenter;
+    double self_filter_padding_m = 0.01;
+    std::vector<double> self_filter_capsules;  // 7 numbers each
+    std::vector<double> self_filter_boxes;     // 10 numbers each
+    double joint_state_timeout_s = 0.2;
+    std::string urdf_file;
+
+    template <typename Archive>
+    void Describe(Archive* a);
+  };
 
   TabletopSegmenterComponent();
   void OnConfigure() override;
@@ -50,9 +68,11 @@ class TabletopSegmenterComponent final : public Component {
   enum class ShapeSource { kUnset, kJointState, kStaticMissing, kStaticStale };
 
   Output<ssg_msgs_DetectedObjects>* out_;
+  Params p_;
   std::unique_ptr<perception::TabletopSegmenter> segmenter_;
   std::unique_ptr<arm::RobotModel> arm_model_;
   perception::RobotShapes static_shapes_;
+  std::vector<std::string> joint_names_;  // the model's, the order of q_
   arm::JointVector q_ = arm::JointVector::Zero();
   int64_t q_stamp_ns_ = 0;
   bool have_q_ = false;
@@ -60,7 +80,6 @@ class TabletopSegmenterComponent final : public Component {
   ShapeSource shape_source_ = ShapeSource::kUnset;
   std::set<std::string> joint_state_problems_;  // already logged
   Eigen::Isometry3d X_base_camera_ = Eigen::Isometry3d::Identity();
-  std::string base_frame_id_;
   std::string last_status_;
   std::vector<ssg_msgs_OrientedBox> boxes_;
   uint64_t frames_ = 0, skipped_ = 0;

@@ -1,6 +1,8 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -25,6 +27,24 @@ class SimDepthCamera final : public Component {
   static constexpr const char* kDescription =
       "simulated Kinect v2 depth camera: ray-cast scene, ToF noise, organized cloud at 30 Hz";
 
+  /// Every parameter of the component (README.md is generated from it).
+  struct Params {
+    std::string objects_file;
+    std::string scene_file;
+    double rate_hz = 30.0;
+    int64_t count = 0;
+    perception::CameraIntrinsics camera;
+    perception::TofNoiseModel noise;
+    int64_t seed = 1;
+    // X_base_camera in monogram notation; parameter names are lower case.
+    std::array<double, 7> x_base_camera = perception::PoseToArray(perception::ThesisCameraPose());
+    std::string frame_id = "camera_depth_optical_frame";
+    std::string base_frame_id = "base";
+
+    template <typename Archive>
+    void Describe(Archive* a);
+  };
+
   SimDepthCamera();
   void OnConfigure() override;
   void OnActivate() override;
@@ -38,8 +58,8 @@ class SimDepthCamera final : public Component {
   perception::AnalyticRayCaster caster_;
   Eigen::Isometry3d X_base_camera_ = Eigen::Isometry3d::Identity();
   perception::OrganizedCloud frame_;  // kept alive while DDS serialises it
-  std::string frame_id_, base_frame_id_;
-  int64_t count_ = 0, sent_ = 0;
+  Params p_;
+  int64_t sent_ = 0;
 };
 
 }  // namespace ssg::sensor

@@ -135,9 +135,18 @@ Eigen::Isometry3d PoseFromVector(const std::vector<double>& v) {
 }
 
 std::vector<double> PoseToVector(const Eigen::Isometry3d& pose) {
-  Eigen::Quaterniond q(pose.linear());
+  const std::array<double, 7> a = PoseToArray(pose);
+  return {a.begin(), a.end()};
+}
+
+std::array<double, 7> PoseToArray(const Eigen::Isometry3d& pose) {
+  const Eigen::Quaterniond q(pose.linear());
   const Eigen::Vector3d t = pose.translation();
   return {t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()};
+}
+
+Eigen::Isometry3d PoseFromArray(const std::array<double, 7>& a) {
+  return PoseFromXyzQuat(a[0], a[1], a[2], a[3], a[4], a[5], a[6]);
 }
 
 Eigen::Isometry3d ThesisCameraPose() {

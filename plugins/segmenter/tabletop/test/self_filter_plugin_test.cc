@@ -320,6 +320,32 @@ TEST(TabletopSelfFilterTest, NamedJointStateInAnyOrderIsMatchedByName) {
   EXPECT_EQ(boxes.size(), 2u);
 }
 
+// Tests that the self-filter takes each named position for its joint when the names
+// come shuffled: at the posture they name, the arm is removed.
+TEST(TabletopSelfFilterTest, ShuffledNamedJointStateIsTheSelfFilterPose) {
+  JointStateSample j;
+  const arm::JointVector q = GripperNearTableQ();
+  for (int i : {3, 0, 6, 1, 5, 2, 4}) {
+    j.q.push_back(q[i]);
+    j.names.push_back(Model().joints()[i].name);
+  }
+  const std::vector<Box> boxes = Segment([j](int64_t) { return j; });
+  ExpectRealObjectsFound(boxes);
+  EXPECT_EQ(boxes.size(), 2u);
+}
+
+// Tests that a joint state with one value more than the arm's 7 joints (a driver that
+// also reports a gripper joint) is refused, even though its first 7 are the right
+// posture: the static shapes (none) are used and the gripper stays an object.
+TEST(TabletopSelfFilterTest, JointStateWithAWrongCountIsRefused) {
+  std::vector<double> q = ToStd(GripperNearTableQ());
+  q.push_back(0.0);
+  const std::vector<Box> boxes = Segment([q](int64_t) { return JointStateSample{q, {}, 0}; });
+  ExpectRealObjectsFound(boxes);
+  const Eigen::Vector3d g = GripperCentre();
+  EXPECT_EQ(CountNear(boxes, g.x(), g.y(), 0.03), 1);
+}
+
 // Tests the fallback: a joint state stamped 1 s before the cloud (timeout 0.2 s) is
 // stale, so the static shapes (none) are used and the gripper is an object again.
 TEST(TabletopSelfFilterTest, StaleJointStateFallsBackToTheStaticShapes) {

@@ -1,9 +1,11 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <array>
 #include <cstdint>
 #include <vector>
 
+#include "ssg/param_fields.h"
 #include "ssg/perception/ray_caster.h"
 
 namespace ssg::perception {
@@ -33,6 +35,20 @@ struct CameraIntrinsics {
   double cy = 205.4;  ///< [px]
   double min_range_m = 0.5;
   double max_range_m = 4.5;
+
+  /// The names every camera plugin declares (the simulated Kinect, the simulator's
+  /// camera); min_range_m < max_range_m is the plugin's check.
+  template <typename Archive>
+  void Describe(Archive* a) {
+    a->Visit("width", &width, {"px", 8, 4096, "image width"});
+    a->Visit("height", &height, {"px", 8, 4096, "image height"});
+    a->Visit("fx", &fx, {"px", 1.0, 10000.0, "focal length along x"});
+    a->Visit("fy", &fy, {"px", 1.0, 10000.0, "focal length along y"});
+    a->Visit("cx", &cx, {"px", -10000.0, 10000.0, "principal point x"});
+    a->Visit("cy", &cy, {"px", -10000.0, 10000.0, "principal point y"});
+    a->Visit("min_range_m", &min_range_m, {"m", 0.0, 100.0, "nearest valid depth"});
+    a->Visit("max_range_m", &max_range_m, {"m", 0.01, 100.0, "farthest valid depth"});
+  }
 };
 
 /// Time-of-flight noise of a Kinect v2 (docs/perception.md). Axial noise follows the
@@ -49,6 +65,16 @@ struct TofNoiseModel {
   double grazing_max_rad = 1.45;          ///< [rad] no return beyond 83 deg incidence
   double flying_pixel_jump_m = 0.03;      ///< [m] depth step that makes an edge
   double flying_pixel_probability = 0.4;  ///< of an edge pixel mixing both depths
+
+  /// The fields a deployment sets; the other coefficients are the model's
+  /// (docs/perception.md).
+  template <typename Archive>
+  void Describe(Archive* a) {
+    a->Visit("noise", &enabled, {"apply the time-of-flight noise model"});
+    a->Visit("sigma0_m", &sigma0_m, {"m", 0.0, 0.1, "axial noise at 0.5 m, facing"});
+    a->Visit("flying_pixel_probability", &flying_pixel_probability,
+             {"", 0.0, 1.0, "chance that a depth-edge pixel mixes both depths"});
+  }
 };
 
 /// A simulated depth camera: one ray per pixel against a RayCaster, then the ToF
@@ -80,6 +106,10 @@ Eigen::Isometry3d PoseFromXyzQuat(double x, double y, double z, double qx, doubl
 Eigen::Isometry3d PoseFromVector(const std::vector<double>& xyz_quat);
 /// [x, y, z, qx, qy, qz, qw] of a rigid transform.
 std::vector<double> PoseToVector(const Eigen::Isometry3d& pose);
+/// The same as a fixed-size array: the value of a pose parameter (x_base_camera).
+std::array<double, 7> PoseToArray(const Eigen::Isometry3d& pose);
+/// The transform of such an array (the quaternion normalised; see PoseFromXyzQuat).
+Eigen::Isometry3d PoseFromArray(const std::array<double, 7>& xyz_quat);
 
 /// X_base_camera of the thesis calibration (section 3.3.1). The thesis gives two
 /// transforms, "camera -> marker" (0.9428, -0.1776, 0.7059 m; q = 0.6952, 0.4838,

@@ -43,6 +43,28 @@ struct TabletopSegmenterParams {
   /// would be wrong: they are dropped (and counted) unless this is set.
   bool keep_border_clusters = false;
   uint64_t seed = 1;  ///< RANSAC sampling
+
+  /// The fields a deployment sets (the others are tuned in docs/perception.md);
+  /// min_height_m < max_height_m is the plugin's check.
+  template <typename Archive>
+  void Describe(Archive* a) {
+    a->Visit("plane_threshold_m", &plane_threshold_m, {"m", 0.001, 0.1, "RANSAC inlier distance"});
+    a->Visit("plane_iterations", &plane_iterations, {"", 10, 10000, "RANSAC hypotheses"});
+    a->Visit("max_plane_tilt_rad", &max_plane_tilt_rad,
+             {"rad", 0.0, 3.2, "largest tilt of the table normal from base z"});
+    a->Visit("min_height_m", &min_height_m, {"m", 0.0, 0.2, "lower points belong to the table"});
+    a->Visit("max_height_m", &max_height_m, {"m", 0.01, 5.0, "higher points are ignored"});
+    a->Visit("cluster_tolerance_m", &cluster_tolerance_m,
+             {"m", 0.001, 0.2, "neighbours closer than this join one cluster"});
+    a->Visit("min_cluster_points", &min_cluster_points,
+             {"", 1, 1000000, "smaller clusters are noise"});
+    a->Visit("outlier_stddev_mul", &outlier_stddev_mul,
+             {"", 0.1, 100.0, "per-cluster outlier cut: mean + k * stddev of neighbour distance"});
+    a->Visit("square_threshold_m", &square_threshold_m,
+             {"m", 0.0, 0.2, "in-plane sides closer than this use fixed axes (thesis 3.3.1)"});
+    a->Visit("keep_border_clusters", &keep_border_clusters,
+             {"also box clusters cut by the image border"});
+  }
 };
 
 /// The table found in a frame.
