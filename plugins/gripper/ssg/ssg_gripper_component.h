@@ -29,6 +29,19 @@ class SsgGripperComponent final : public Component {
   static constexpr const char* kDescription =
       "Soft ScoopGripper hand control: the Fig. 3.20 state machine over a motor backend";
 
+  /// Every parameter of the component (README.md is generated from it).
+  struct Params {
+    std::string backend = "ideal";
+    double control_rate_hz = 100.0;
+    double status_rate_hz = 50.0;
+    GripperStateMachine::Params hand;
+    double ideal_obstacle_rad = -1.0;  // < 0: none
+    double ideal_obstacle_stiffness_nm_per_rad = 2.0;
+
+    template <typename Archive>
+    void Describe(Archive* a);
+  };
+
   SsgGripperComponent();
   void OnConfigure() override;
 
@@ -42,6 +55,7 @@ class SsgGripperComponent final : public Component {
   Output<ssg_msgs_GripperMotorStatus>* status_ = nullptr;
   Output<ssg_msgs_ServoCommand>* servo_command_ = nullptr;
   TopicServoBackend* topic_backend_ = nullptr;  // backend_ when backend = topics
+  Params p_;
   bool warned_bad_status_ = false;
   std::unique_ptr<MotorBackend> backend_;
   std::unique_ptr<GripperStateMachine> fsm_;

@@ -10,6 +10,7 @@ target_include_directories(ssg_gripper PUBLIC
 target_compile_features(ssg_gripper PUBLIC cxx_std_17)
 target_compile_options(ssg_gripper PRIVATE -Wall -Wextra)
 set_target_properties(ssg_gripper PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(ssg_gripper PUBLIC ssg::param_fields)
 
 if(SSG_BUILD_TESTS)
   foreach(t ideal_servo_backend gripper_state_machine)

@@ -203,6 +203,7 @@ class BusServos final : public Component {
       out_->Publish(s);
     });
   }
+
  private:
   int* commands_;  // outlives the component (the executor destroys it)
   IdealServoBackend servos_;

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "ssg/gripper/motor_backend.h"
+#include "ssg/param_fields.h"
 
 namespace ssg::gripper {
 
@@ -42,8 +43,8 @@ class GripperStateMachine {
     double contact_debounce_s = 0.03;      ///< [s]
     double flexing_torque_limit_nm = 2.0;  ///< [N*m] finger torque limit while flexing (> contact)
     double max_torque_nm = 2.6;  ///< [N*m] finger torque limit at the end of Contact (MX-28: 3.1)
-    double torque_ramp_nm_per_s = 2.0;     ///< [N*m/s] increase of the limit in Contact
-    double scoop_torque_limit_nm = 2.5;    ///< [N*m]
+    double torque_ramp_nm_per_s = 2.0;   ///< [N*m/s] increase of the limit in Contact
+    double scoop_torque_limit_nm = 2.5;  ///< [N*m]
     /// [N*m] the scoop's limit instead when the fingers close from above (SetFingerSetting:
     /// both dovetails within 60 deg of C1): they press the object onto the plate, so the
     /// scoop can clamp it hard; from the sides (C2, C3) a strong scoop levers a tall
@@ -52,6 +53,34 @@ class GripperStateMachine {
     double open_torque_limit_nm = 2.0;     ///< [N*m] while rewinding
     double position_tolerance_rad = 0.05;  ///< [rad] "position reached"
     double torque_tolerance_nm = 0.05;     ///< [N*m] "maximum torque reached"
+
+    /// The fields a deployment sets (the tolerances are the state machine's); their
+    /// order is checked by the constructor.
+    template <typename Archive>
+    void Describe(Archive* a) {
+      a->Visit("finger_closed_rad", &finger_closed_rad,
+               {"rad", 0.1, 6.0, "finger motor closing position"});
+      a->Visit("scoop_wound_rad", &scoop_wound_rad,
+               {"rad", 0.1, 6.0, "scoop motor wound position"});
+      a->Visit("contact_torque_nm", &contact_torque_nm,
+               {"N*m", 0.05, 3.1, "finger load that means contact (Flexing -> Contact)"});
+      a->Visit("contact_debounce_s", &contact_debounce_s,
+               {"s", 0.0, 1.0, "time the load must stay above the threshold"});
+      a->Visit("flexing_torque_limit_nm", &flexing_torque_limit_nm,
+               {"N*m", 0.1, 3.1, "finger torque limit while flexing"});
+      a->Visit("max_torque_nm", &max_torque_nm,
+               {"N*m", 0.1, 3.1, "finger torque limit reached at the end of Contact"});
+      a->Visit("torque_ramp_nm_per_s", &torque_ramp_nm_per_s,
+               {"N*m/s", 0.01, 100.0, "increase of the finger torque limit in Contact"});
+      a->Visit("scoop_torque_limit_nm", &scoop_torque_limit_nm,
+               {"N*m", 0.1, 3.1, "scoop torque limit while winding"});
+      a->Visit("scoop_clamp_torque_nm", &scoop_clamp_torque_nm,
+               {"N*m", -1.0, 3.1,
+                "the scoop's limit instead when the fingers close from above (finger_setting "
+                "within 60 deg of C1); < 0 = scoop_torque_limit_nm always"});
+      a->Visit("open_torque_limit_nm", &open_torque_limit_nm,
+               {"N*m", 0.1, 3.1, "torque limit of both motors while rewinding"});
+    }
   };
 
   /// Throws std::invalid_argument if the thresholds are not ordered
