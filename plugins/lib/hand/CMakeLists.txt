@@ -16,7 +16,7 @@ target_include_directories(ssg_hand PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_compile_features(ssg_hand PUBLIC cxx_std_17)
 target_compile_options(ssg_hand PRIVATE -Wall -Wextra)
-target_link_libraries(ssg_hand PUBLIC Eigen3::Eigen PRIVATE Ceres::ceres)
+target_link_libraries(ssg_hand PUBLIC Eigen3::Eigen ssg::param_fields PRIVATE Ceres::ceres)
 
 # Domain commands: `ssg cs`, `ssg gii`, `ssg select` exec these from build/bin.
 foreach(tool cs gii select)

@@ -20,10 +20,21 @@ class ClosureSignatureSelectorPlugin final : public SelectorComponent {
  public:
   static constexpr const char* kDescription =
       "configuration selector searching finger settings online by closure signature and Q_DC";
+  /// Every parameter of the component (README.md is generated from it).
+  struct Params {
+    hand::SettingGrid grid;
+    double finger_yield_m = 0.025;
+
+    template <typename Archive>
+    void Describe(Archive* a);
+  };
+
   ClosureSignatureSelectorPlugin();
 
  private:
   std::unique_ptr<hand::ConfigSelector> MakeSelector() const override;
+
+  Params p_;
 };
 
 }  // namespace ssg::selector

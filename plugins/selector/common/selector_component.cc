@@ -4,11 +4,9 @@
 #include <cmath>
 
 #include "ssg/msgs/eigen.h"
+#include "ssg/msgs/views.h"
 
 namespace ssg::selector {
-namespace {
-
-}  // namespace
 
 SelectorComponent::SelectorComponent() {
   DeclareInput<ssg_msgs_DetectedObjects>(
@@ -26,13 +24,13 @@ void SelectorComponent::OnConfigure() {
 }
 
 void SelectorComponent::OnObjects(const ssg_msgs_DetectedObjects& msg) {
-  if (msg.objects._length == 0) {
+  const auto objects = msgs::View(msg.objects);
+  if (objects.empty()) {
     Warn("detection seq {} has no objects: nothing to select", msg.header.seq);
     return;
   }
-  const std::string frame = msg.header.frame_id != nullptr ? msg.header.frame_id : "";
-  for (uint32_t k = 0; k < msg.objects._length; ++k) {
-    const ssg_msgs_OrientedBox& obj = msg.objects._buffer[k];
+  const std::string frame = msgs::Text(msg.header.frame_id);
+  for (const ssg_msgs_OrientedBox& obj : objects) {
     const Eigen::Quaterniond quat = msgs::ToEigen(obj.pose.orientation);
     const Eigen::Vector3d centre = msgs::ToEigen(obj.pose.position_m);
     if (!centre.allFinite() || !quat.coeffs().allFinite() || quat.norm() < 1e-6) {

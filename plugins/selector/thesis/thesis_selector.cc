@@ -28,30 +28,31 @@ class ForcedSelector final : public hand::ConfigSelector {
 
 }  // namespace
 
-ThesisSelectorPlugin::ThesisSelectorPlugin() {
-  DeclareString("thresholds", "parameters", {"parameters", "derived"},
-                "'parameters': h_thold_m and l_thold_m below; 'derived': from the hand model's "
-                "C2/C3 closure signatures (section 3.2)");
-  DeclareDouble("h_thold_m", 0.097, 0.01, 0.5, "m",
-                "objects lower than this are grasped with C1 (thesis: 9.7 cm)");
-  DeclareDouble("l_thold_m", 0.116, 0.01, 0.5, "m",
-                "tall objects longer than this are grasped with C3, else C2 (thesis: 11.6 cm)");
-  DeclareString("force_config", "none", {"none", "C1", "C2", "C3"},
-                "'none': the rule above; C1/C2/C3: every object gets that configuration (the "
-                "configuration swap of section 5.1, Table 5.1)");
+template <typename Archive>
+void ThesisSelectorPlugin::Params::Describe(Archive* a) {
+  a->Visit("thresholds", &thresholds,
+           FieldInfo::OneOf({"parameters", "derived"},
+                            "'parameters': h_thold_m and l_thold_m below; 'derived': from the "
+                            "hand model's C2/C3 closure signatures (section 3.2)"));
+  a->Visit("", &rule);
+  a->Visit("force_config", &force_config,
+           FieldInfo::OneOf({"none", "C1", "C2", "C3"},
+                            "'none': the rule above; C1/C2/C3: every object gets that "
+                            "configuration (the configuration swap of section 5.1, Table 5.1)"));
 }
+
+ThesisSelectorPlugin::ThesisSelectorPlugin() { DeclareParams("", &p_); }
 
 std::unique_ptr<hand::ConfigSelector> ThesisSelectorPlugin::MakeSelector() const {
   const hand::HandModel model;
-  const std::string forced = parameters().GetString("force_config");
-  if (forced != "none") {
-    Info("force_config {}: every object gets {}, whatever its size", forced, forced);
-    return std::make_unique<ForcedSelector>(model, forced);
+  if (p_.force_config != "none") {
+    Info("force_config {}: every object gets {}, whatever its size", p_.force_config,
+         p_.force_config);
+    return std::make_unique<ForcedSelector>(model, p_.force_config);
   }
-  hand::Thresholds t{parameters().GetDouble("h_thold_m"), parameters().GetDouble("l_thold_m")};
-  if (parameters().GetString("thresholds") == "derived") t = hand::DeriveThresholds(model);
+  const hand::Thresholds t = p_.thresholds == "derived" ? hand::DeriveThresholds(model) : p_.rule;
   Info("thresholds: h_thold {:.4f} m, l_thold {:.4f} m ({})", t.h_thold_m, t.l_thold_m,
-       parameters().GetString("thresholds"));
+       p_.thresholds);
   return std::make_unique<hand::ThesisSelector>(model, t);
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 
 #include "../common/selector_component.h"
 
@@ -17,10 +18,22 @@ class ThesisSelectorPlugin final : public SelectorComponent {
  public:
   static constexpr const char* kDescription =
       "configuration selector of the thesis (Fig. 3.9): C1/C2/C3 from the box height and length";
+  /// Every parameter of the component (README.md is generated from it).
+  struct Params {
+    std::string thresholds = "parameters";
+    hand::Thresholds rule;
+    std::string force_config = "none";
+
+    template <typename Archive>
+    void Describe(Archive* a);
+  };
+
   ThesisSelectorPlugin();
 
  private:
   std::unique_ptr<hand::ConfigSelector> MakeSelector() const override;
+
+  Params p_;
 };
 
 }  // namespace ssg::selector

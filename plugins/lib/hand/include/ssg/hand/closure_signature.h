@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "ssg/hand/hand_model.h"
+#include "ssg/param_fields.h"
 
 namespace ssg::hand {
 
@@ -102,6 +103,15 @@ ClosureSignature ComputeClosureSignature(const HandModel& model, const FingerSet
 struct Thresholds {
   double h_thold_m = 0.097;  ///< [m] thesis value
   double l_thold_m = 0.116;  ///< [m] thesis value
+
+  template <typename Archive>
+  void Describe(Archive* a) {
+    a->Visit("h_thold_m", &h_thold_m,
+             {"m", 0.01, 0.5, "objects lower than this are grasped with C1 (thesis: 9.7 cm)"});
+    a->Visit("l_thold_m", &l_thold_m,
+             {"m", 0.01, 0.5,
+              "tall objects longer than this are grasped with C3, else C2 (thesis: 11.6 cm)"});
+  }
 };
 
 /// h_thold = z of o_h2 and o_h3 (their mean: the thesis says they coincide), l_thold =

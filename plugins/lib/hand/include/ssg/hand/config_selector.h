@@ -81,6 +81,21 @@ struct SettingGrid {
   double right_max_rad = 0.0;
   /// Throws HandError for a non-finite range or a step count outside [1, 181].
   void Validate() const;
+
+  template <typename Archive>
+  void Describe(Archive* a) {
+    a->Visit("grid_left_steps", &left_steps,
+             {"", 1, 181, "values of theta_L in the grid (1 = the minimum only)"});
+    a->Visit("grid_right_steps", &right_steps, {"", 1, 181, "values of theta_R in the grid"});
+    a->Visit("theta_left_min_rad", &left_min_rad,
+             {"rad", -2 * M_PI, 2 * M_PI, "lowest theta_L of the grid"});
+    a->Visit("theta_left_max_rad", &left_max_rad,
+             {"rad", -2 * M_PI, 2 * M_PI, "highest theta_L of the grid"});
+    a->Visit("theta_right_min_rad", &right_min_rad,
+             {"rad", -2 * M_PI, 2 * M_PI, "lowest theta_R of the grid"});
+    a->Visit("theta_right_max_rad", &right_max_rad,
+             {"rad", -2 * M_PI, 2 * M_PI, "highest theta_R of the grid"});
+  }
 };
 
 /// Section 5.2's future work: the CS of C1-C3 and of a grid of settings (computed once
