@@ -1,3 +1,5 @@
+# ssg/msgs/views.h (the typed views of message sequences) needs Eigen.
+find_package(Eigen3 REQUIRED NO_MODULE)
 add_subdirectory(sequence_source)
 add_subdirectory(sequence_checker)
 add_subdirectory(relay)

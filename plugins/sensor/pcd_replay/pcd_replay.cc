@@ -8,22 +8,28 @@
 
 namespace ssg::sensor {
 
+template <typename Archive>
+void PcdReplay::Params::Describe(Archive* a) {
+  a->Visit("path", &path, {"a .pcd file or a folder of .pcd files (replayed in name order)"});
+  a->Visit("rate_hz", &rate_hz, {"Hz", 0.01, 1000.0, "frame rate"});
+  a->Visit("loop", &loop, {"start again after the last file; false: publish each file once"});
+  a->Visit("exit_when_done", &exit_when_done,
+           {"without loop: stop the process (exit 0) after the last file"});
+  a->Visit("frame_id", &frame_id, {"frame of the clouds"});
+  a->Visit("wait_for_readers", &wait_for_readers,
+           {"", 0, 1000,
+            "hold the replay until this many readers are matched (a volatile topic drops what "
+            "is published before)"});
+}
+
 PcdReplay::PcdReplay() {
   out_ = &DeclareOutput<ssg_msgs_PointCloud>("cloud", Qos::Reliable(2));
-  DeclareString("path", "", {}, "a .pcd file or a folder of .pcd files (replayed in name order)");
-  DeclareDouble("rate_hz", 30.0, 0.01, 1000.0, "Hz", "frame rate");
-  DeclareBool("loop", true, "start again after the last file; false: publish each file once");
-  DeclareBool("exit_when_done", false,
-              "without loop: stop the process (exit 0) after the last file");
-  DeclareString("frame_id", "camera_depth_optical_frame", {}, "frame of the clouds");
-  DeclareInt("wait_for_readers", 0, 0, 1000, "",
-             "hold the replay until this many readers are matched (a volatile topic drops "
-             "what is published before)");
+  DeclareParams("", &p_);
 }
 
 void PcdReplay::OnConfigure() {
   namespace fs = std::filesystem;
-  const std::string path = parameters().GetString("path");
+  const std::string& path = p_.path;
   if (path.empty())
     throw ParameterError("ssg.sensor.pcd_replay: set 'path' to a .pcd file or folder");
   std::error_code ec;
@@ -42,39 +48,35 @@ void PcdReplay::OnConfigure() {
   }
   frames_.clear();
   for (const auto& f : files_) frames_.push_back(perception::ReadPcd(f));
-  frame_id_ = parameters().GetString("frame_id");
-  loop_ = parameters().GetBool("loop");
-  exit_when_done_ = parameters().GetBool("exit_when_done");
-  wait_for_readers_ = static_cast<int>(parameters().GetInt("wait_for_readers"));
   next_ = 0;
   done_ = false;
   shutdown_requested_ = false;
-  Info("replaying {} file(s) from '{}' at {} Hz{}", files_.size(), path,
-       parameters().GetDouble("rate_hz"), loop_ ? ", looping" : "");
-  DeclarePeriodic("replay", parameters().GetDouble("rate_hz"), [this] { Tick(); });
+  Info("replaying {} file(s) from '{}' at {} Hz{}", files_.size(), path, p_.rate_hz,
+       p_.loop ? ", looping" : "");
+  DeclarePeriodic("replay", p_.rate_hz, [this] { Tick(); });
 }
 
 void PcdReplay::Tick() {
   if (done_) {
     // One period after the last frame, so that readers had the time to take it.
-    if (exit_when_done_ && !shutdown_requested_) {
+    if (p_.exit_when_done && !shutdown_requested_) {
       shutdown_requested_ = true;
       out_->WaitForAcks(5.0);
       RequestShutdown(0, "replayed every file");
     }
     return;
   }
-  if (out_->matched_readers() < wait_for_readers_) return;
+  if (out_->matched_readers() < p_.wait_for_readers) return;
   perception::OrganizedCloud& f = frames_[next_];
   ssg_msgs_PointCloud msg{};
-  dds::Borrow(msg.header.frame_id, frame_id_);
+  dds::Borrow(msg.header.frame_id, p_.frame_id);
   msg.width = f.width;
   msg.height = f.height;
   dds::Borrow(msg.xyz_m, f.xyz_m);
   out_->Publish(msg);
   if (++next_ < frames_.size()) return;
   next_ = 0;
-  if (loop_) return;
+  if (p_.loop) return;
   done_ = true;
   Info("published all {} file(s) once", frames_.size());
 }

@@ -23,6 +23,19 @@ class PcdReplay final : public Component {
   static constexpr const char* kDescription =
       "replays .pcd files (ASCII/binary) or a folder of them at a given rate, looping or once";
 
+  /// Every parameter of the component (README.md is generated from it).
+  struct Params {
+    std::string path;
+    double rate_hz = 30.0;
+    bool loop = true;
+    bool exit_when_done = false;
+    std::string frame_id = "camera_depth_optical_frame";
+    int wait_for_readers = 0;
+
+    template <typename Archive>
+    void Describe(Archive* a);
+  };
+
   PcdReplay();
   void OnConfigure() override;
 
@@ -32,10 +45,9 @@ class PcdReplay final : public Component {
   Output<ssg_msgs_PointCloud>* out_;
   std::vector<std::string> files_;
   std::vector<perception::OrganizedCloud> frames_;
-  std::string frame_id_;
-  bool loop_ = true, exit_when_done_ = false, done_ = false, shutdown_requested_ = false;
+  Params p_;
+  bool done_ = false, shutdown_requested_ = false;
   size_t next_ = 0;
-  int wait_for_readers_ = 0;
 };
 
 }  // namespace ssg::sensor

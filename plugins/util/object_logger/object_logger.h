@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cstdint>
+#include <string>
 #include <vector>
 
 #include "ssg/framework/component.h"
@@ -17,6 +19,16 @@ class ObjectLogger final : public Component {
   static constexpr const char* kDescription =
       "prints detected objects per frame and a summary; stops after a number of frames";
 
+  /// Every parameter of the component (README.md is generated from it).
+  struct Params {
+    int64_t expect_frames = 10;
+    int64_t print_every = 1;
+    double timeout_s = 30.0;
+
+    template <typename Archive>
+    void Describe(Archive* a);
+  };
+
   ObjectLogger();
   void OnConfigure() override;
   void OnActivate() override;
@@ -26,9 +38,7 @@ class ObjectLogger final : public Component {
   void OnObjects(const msgs::DetectedObjects& m);
   void Finish(int code, const std::string& why);
 
-  int64_t expect_ = 0;
-  int64_t print_every_ = 1;
-  double timeout_s_ = 0;
+  Params p_;
   int64_t frames_ = 0;
   int64_t activated_ns_ = 0;
   bool finished_ = false;

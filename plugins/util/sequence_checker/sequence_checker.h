@@ -1,9 +1,11 @@
 #pragma once
 
+#include <cstdint>
+#include <string>
 #include <vector>
 
-#include "ssg/framework/component.h"
 #include "ssg/core.h"
+#include "ssg/framework/component.h"
 
 namespace ssg::util {
 
@@ -19,6 +21,16 @@ class SequenceChecker final : public Component {
   static constexpr const char* kDescription =
       "checks that numbered Blob samples arrive complete, in order and intact; reports latency";
 
+  /// Every parameter of the component (README.md is generated from it).
+  struct Params {
+    int64_t expect = 100;
+    double timeout_s = 30.0;
+    bool verify_payload = true;
+
+    template <typename Archive>
+    void Describe(Archive* a);
+  };
+
   SequenceChecker();
   void OnConfigure() override;
   void OnActivate() override;
@@ -29,9 +41,7 @@ class SequenceChecker final : public Component {
   void Finish(const char* why);
   std::string Summary() const;
 
-  int64_t expect_ = 0;
-  double timeout_s_ = 0;
-  bool verify_payload_ = true;
+  Params p_;
   int64_t received_ = 0;
   int64_t out_of_order_ = 0;
   int64_t duplicates_ = 0;

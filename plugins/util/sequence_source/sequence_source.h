@@ -1,9 +1,11 @@
 #pragma once
 
+#include <cstdint>
+#include <string>
 #include <vector>
 
-#include "ssg/framework/component.h"
 #include "ssg/core.h"
+#include "ssg/framework/component.h"
 
 namespace ssg::util {
 
@@ -19,6 +21,19 @@ class SequenceSource final : public Component {
   static constexpr const char* kDescription =
       "publishes numbered Blob samples with a checkable payload at a fixed rate";
 
+  /// Every parameter of the component (README.md is generated from it).
+  struct Params {
+    int64_t count = 100;
+    double rate_hz = 100.0;
+    int64_t payload_bytes = 64;
+    int64_t wait_for_readers = 0;
+    double wait_timeout_s = 10.0;
+    std::string frame_id;
+
+    template <typename Archive>
+    void Describe(Archive* a);
+  };
+
   SequenceSource();
   void OnConfigure() override;
   void OnActivate() override;
@@ -28,14 +43,11 @@ class SequenceSource final : public Component {
 
   Output<ssg_core_Blob>* out_;
   std::vector<uint8_t> payload_;
-  int64_t count_ = 0;
+  Params p_;
   int64_t sent_ = 0;
-  int64_t wait_for_readers_ = 0;
-  double wait_timeout_s_ = 0;
   int64_t activated_ns_ = 0;
   bool waiting_logged_ = false;
   bool done_ = false;
-  std::string frame_id_;
 };
 
 }  // namespace ssg::util

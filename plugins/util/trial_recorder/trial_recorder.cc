@@ -7,6 +7,7 @@
 
 #include "ssg/framework/error.h"
 #include "ssg/framework/registry.h"
+#include "ssg/msgs/views.h"
 
 namespace ssg::util {
 namespace {
@@ -15,16 +16,22 @@ namespace {
 // periods after the state it describes was sent: a second of history is plenty.
 constexpr size_t kHistory = 1000;
 
-std::string Str(const char* s) { return s != nullptr ? s : ""; }
-
 std::string JsonString(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           out += fmt::format("\\u{:04x}", static_cast<int>(c));
@@ -37,6 +44,20 @@ std::string JsonString(const std::string& s) {
 }
 
 }  // namespace
+
+template <typename Archive>
+void TrialRecorder::Params::Describe(Archive* a) {
+  a->Visit("joint_speed_period_s", &joint_speed_period_s,
+           {"s", 0.0, 10.0,
+            "record the fastest joint's speed (joint_states) this often in simulated time; 0 = "
+            "not at all"});
+  a->Visit("object", &object,
+           {"ground-truth object to report (catalog name); empty = every object"});
+  a->Visit("out_file", &out_file,
+           {"append the JSON line to this file; empty = print it in the log"});
+  a->Visit("stop_on_outcome", &stop_on_outcome,
+           {"stop the process (exit code 0) once the line is written"});
+}
 
 TrialRecorder::TrialRecorder() {
   outcome_in_ = &DeclareInput<msgs::TaskOutcome>(
@@ -54,27 +75,16 @@ TrialRecorder::TrialRecorder() {
   DeclareOptionalInput<msgs::JointState>(
       "joint_states", Qos::Sensor(),
       [this](const msgs::JointState& m, const SampleInfo&) { OnJointState(m); });
-  DeclareDouble("joint_speed_period_s", 0.0, 0.0, 10.0, "s",
-                "record the fastest joint's speed (joint_states) this often in simulated "
-                "time; 0 = not at all");
-  DeclareString("object", "", {},
-                "ground-truth object to report (catalog name); empty = every object");
-  DeclareString("out_file", "", {},
-                "append the JSON line to this file; empty = print it in the log");
-  DeclareBool("stop_on_outcome", true, "stop the process (exit code 0) once the line is written");
+  DeclareParams("", &p_);
 }
 
 void TrialRecorder::OnConfigure() {
-  object_ = parameters().GetString("object");
-  out_file_ = parameters().GetString("out_file");
-  stop_on_outcome_ = parameters().GetBool("stop_on_outcome");
-  joint_speed_period_s_ = parameters().GetDouble("joint_speed_period_s");
-  if (!out_file_.empty()) {
-    std::ofstream probe(out_file_, std::ios::app);
+  if (!p_.out_file.empty()) {
+    std::ofstream probe(p_.out_file, std::ios::app);
     if (!probe) {
       throw ParameterError(fmt::format(
           "ssg.util.trial_recorder: parameter 'out_file': cannot open '{}' for appending",
-          out_file_));
+          p_.out_file));
     }
   }
 }
@@ -82,44 +92,42 @@ void TrialRecorder::OnConfigure() {
 void TrialRecorder::OnObjectStates(const msgs::ObjectStates& m) {
   States s;
   s.stamp_ns = m.header.stamp_ns;
-  const uint32_t n = m.objects._buffer != nullptr ? m.objects._length : 0;
-  for (uint32_t i = 0; i < n; ++i) {
-    const msgs::ObjectState& o = m.objects._buffer[i];
-    const std::string name = Str(o.name);
-    if (!object_.empty() && name != object_) continue;
-    s.objects.push_back(Pose{name,
-                             {o.pose.position_m.x, o.pose.position_m.y, o.pose.position_m.z},
-                             {o.pose.orientation.x, o.pose.orientation.y, o.pose.orientation.z,
-                              o.pose.orientation.w},
-                             o.touches_scoop, o.touches_fingers, o.touches_table});
+  for (const msgs::ObjectState& o : msgs::View(m.objects)) {
+    const std::string name = msgs::Text(o.name);
+    if (!p_.object.empty() && name != p_.object) continue;
+    s.objects.push_back(Pose{
+        name,
+        {o.pose.position_m.x, o.pose.position_m.y, o.pose.position_m.z},
+        {o.pose.orientation.x, o.pose.orientation.y, o.pose.orientation.z, o.pose.orientation.w},
+        o.touches_scoop,
+        o.touches_fingers,
+        o.touches_table});
   }
   states_.push_back(std::move(s));
   if (states_.size() > kHistory) states_.pop_front();
 }
 
 void TrialRecorder::OnStatus(const msgs::TaskStatus& m) {
-  statuses_.push_back(fmt::format("{}|{:.3f}|{}", m.attempt, m.header.stamp_ns * 1e-9, Str(m.detail)));
+  statuses_.push_back(
+      fmt::format("{}|{:.3f}|{}", m.attempt, m.header.stamp_ns * 1e-9, msgs::Text(m.detail)));
 }
 
 void TrialRecorder::OnControllerStatus(const msgs::ControllerStatus& m) {
   if (static_cast<int>(m.phase) == last_phase_) return;
   last_phase_ = static_cast<int>(m.phase);
-  controller_phases_.push_back(
-      fmt::format("{:.3f}|{}|{}", m.header.stamp_ns * 1e-9, msgs::ToString(m.phase),
-                  Str(m.detail)));
+  controller_phases_.push_back(fmt::format("{:.3f}|{}|{}", m.header.stamp_ns * 1e-9,
+                                           msgs::ToString(m.phase), msgs::Text(m.detail)));
 }
 
 void TrialRecorder::OnJointState(const msgs::JointState& m) {
-  if (joint_speed_period_s_ <= 0 || m.velocity_radps._buffer == nullptr ||
-      m.header.stamp_ns < next_speed_ns_) {
+  const auto velocity = msgs::View(m.velocity_radps);
+  if (p_.joint_speed_period_s <= 0 || velocity.empty() || m.header.stamp_ns < next_speed_ns_) {
     return;
   }
   double speed = 0;
-  for (uint32_t i = 0; i < m.velocity_radps._length; ++i) {
-    speed = std::max(speed, std::abs(m.velocity_radps._buffer[i]));
-  }
+  for (double qd : velocity) speed = std::max(speed, std::abs(qd));
   joint_speeds_.emplace_back(m.header.stamp_ns * 1e-9, speed);
-  next_speed_ns_ = m.header.stamp_ns + static_cast<int64_t>(joint_speed_period_s_ * 1e9);
+  next_speed_ns_ = m.header.stamp_ns + static_cast<int64_t>(p_.joint_speed_period_s * 1e9);
 }
 
 std::string TrialRecorder::Tail() const {
@@ -135,7 +143,7 @@ std::string TrialRecorder::Tail() const {
     }
     out += "]";
   }
-  if (joint_speed_period_s_ > 0) {
+  if (p_.joint_speed_period_s > 0) {
     out += ", \"joint_speeds\": [";
     for (size_t i = 0; i < joint_speeds_.size(); ++i) {
       out += fmt::format("{}[{:.3f}, {:.6g}]", i == 0 ? "" : ", ", joint_speeds_[i].first,
@@ -162,8 +170,8 @@ void TrialRecorder::OnOutcome(const msgs::TaskOutcome& m) {
           "{}{{\"name\": {}, \"position_m\": [{:.17g}, {:.17g}, {:.17g}], "
           "\"orientation_xyzw\": [{:.17g}, {:.17g}, {:.17g}, {:.17g}], \"touches_scoop\": {}, "
           "\"touches_fingers\": {}, \"touches_table\": {}}}",
-          i == 0 ? "" : ", ", JsonString(p.name), p.position_m[0], p.position_m[1],
-          p.position_m[2], p.orientation_xyzw[0], p.orientation_xyzw[1], p.orientation_xyzw[2],
+          i == 0 ? "" : ", ", JsonString(p.name), p.position_m[0], p.position_m[1], p.position_m[2],
+          p.orientation_xyzw[0], p.orientation_xyzw[1], p.orientation_xyzw[2],
           p.orientation_xyzw[3], p.touches_scoop, p.touches_fingers, p.touches_table);
     }
   }
@@ -172,10 +180,10 @@ void TrialRecorder::OnOutcome(const msgs::TaskOutcome& m) {
       "{{\"outcome\": true, \"success\": {}, \"failure\": {}, \"detail\": {}, \"attempts\": {}, "
       "\"config\": {}, \"outcome_stamp_ns\": {}, \"objects_stamp_ns\": {}, \"objects\": {}, "
       "{}}}",
-      m.success, JsonString(Str(m.failure)), JsonString(Str(m.detail)), m.attempts,
-      JsonString(Str(m.config)), m.header.stamp_ns, at != nullptr ? at->stamp_ns : -1, objects,
-      Tail()));
-  if (stop_on_outcome_) RequestShutdown(0, "trial recorded");
+      m.success, JsonString(msgs::Text(m.failure)), JsonString(msgs::Text(m.detail)), m.attempts,
+      JsonString(msgs::Text(m.config)), m.header.stamp_ns, at != nullptr ? at->stamp_ns : -1,
+      objects, Tail()));
+  if (p_.stop_on_outcome) RequestShutdown(0, "trial recorded");
 }
 
 void TrialRecorder::OnDeactivate() {
@@ -188,15 +196,17 @@ void TrialRecorder::OnDeactivate() {
 
 void TrialRecorder::Write(const std::string& json) {
   written_ = true;
-  if (out_file_.empty()) {
+  if (p_.out_file.empty()) {
     Info("trial: {}", json);
     return;
   }
-  std::ofstream f(out_file_, std::ios::app);
+  std::ofstream f(p_.out_file, std::ios::app);
   f << json << "\n";
-  if (!f) Warn("cannot write to '{}'", out_file_);
+  if (!f) Warn("cannot write to '{}'", p_.out_file);
 }
 
 }  // namespace ssg::util
 
-SSG_REGISTER_PLUGINS(registry) { registry.Add<ssg::util::TrialRecorder>("ssg.util.trial_recorder"); }
+SSG_REGISTER_PLUGINS(registry) {
+  registry.Add<ssg::util::TrialRecorder>("ssg.util.trial_recorder");
+}

@@ -23,6 +23,17 @@ class TrialRecorder final : public Component {
       "records a trial: the task's outcome and statuses, the ground-truth object poses at the "
       "outcome; one JSON line";
 
+  /// Every parameter of the component (README.md is generated from it).
+  struct Params {
+    double joint_speed_period_s = 0.0;
+    std::string object;
+    std::string out_file;
+    bool stop_on_outcome = true;
+
+    template <typename Archive>
+    void Describe(Archive* a);
+  };
+
   TrialRecorder();
   void OnConfigure() override;
   void OnDeactivate() override;
@@ -48,9 +59,7 @@ class TrialRecorder final : public Component {
   void Write(const std::string& json);
 
   InputBase* outcome_in_ = nullptr;
-  std::string object_;
-  std::string out_file_;
-  bool stop_on_outcome_ = true;
+  Params p_;
   bool written_ = false;
   // The last ground-truth samples: the outcome's stamp picks one of them.
   std::deque<States> states_;
@@ -59,7 +68,6 @@ class TrialRecorder final : public Component {
   std::vector<std::string> controller_phases_;
   int last_phase_ = -1;
   // The arm's fastest joint, [stamp s, max |qd| rad/s], every joint_speed_period_s.
-  double joint_speed_period_s_ = 0.0;
   int64_t next_speed_ns_ = 0;
   std::vector<std::pair<double, double>> joint_speeds_;
 };
