@@ -54,7 +54,8 @@ void OmplPlanner::Params::Describe(Archive* a) {
             "when the open fingers collide with the target at every pre-grasp, the standoff "
             "tried next (their tips clear of it); 0 = none"});
   a->Visit("seed", &seed, {"", 0, 1 << 30, "OMPL random seed (process-wide, set once)"});
-  a->Visit("urdf_file", &urdf_file, {"robot model; empty = the installed iiwa7_ssg.urdf"});
+  a->Visit("urdf_file", &urdf_file,
+           CellQuantity({"robot model; empty = the installed iiwa7_ssg.urdf"}));
   a->Visit("frame_id", &frame_id, {"frame of the trajectory and status headers"});
 }
 

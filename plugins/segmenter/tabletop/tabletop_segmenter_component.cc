@@ -14,9 +14,9 @@ namespace sp = ssg::perception;
 template <typename Archive>
 void TabletopSegmenterComponent::Params::Describe(Archive* a) {
   a->Visit("x_base_camera", &x_base_camera,
-           {"m", std::nullopt, std::nullopt,
-            "camera pose in the base frame until camera_pose arrives: x, y, z [m], qx, qy, qz, "
-            "qw; default: thesis calibration"});
+           CellQuantity({"m", std::nullopt, std::nullopt,
+                         "camera pose in the base frame until camera_pose arrives: x, y, z [m], "
+                         "qx, qy, qz, qw; default: thesis calibration"}));
   a->Visit("base_frame_id", &base_frame_id, {"frame of the published boxes"});
   a->Visit("", &segmenter);
   a->Visit("self_filter_padding_m", &self_filter_padding_m,
@@ -32,7 +32,8 @@ void TabletopSegmenterComponent::Params::Describe(Archive* a) {
            {"s", 0.001, 10.0,
             "a joint state farther than this from a cloud's stamp is stale: the static "
             "self-filter shapes are used instead"});
-  a->Visit("urdf_file", &urdf_file, {"robot model; empty = the installed iiwa7_ssg.urdf"});
+  a->Visit("urdf_file", &urdf_file,
+           CellQuantity({"robot model; empty = the installed iiwa7_ssg.urdf"}));
 }
 
 TabletopSegmenterComponent::TabletopSegmenterComponent() {

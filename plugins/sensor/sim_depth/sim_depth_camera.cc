@@ -18,9 +18,9 @@ void SimDepthCamera::Params::Describe(Archive* a) {
   a->Visit("", &noise);
   a->Visit("seed", &seed, {"", 0, std::nullopt, "noise seed"});
   a->Visit("x_base_camera", &x_base_camera,
-           {"m", std::nullopt, std::nullopt,
-            "camera pose in the base frame: x, y, z [m], qx, qy, qz, qw; default: thesis "
-            "calibration"});
+           CellQuantity({"m", std::nullopt, std::nullopt,
+                         "camera pose in the base frame: x, y, z [m], qx, qy, qz, qw; default: "
+                         "thesis calibration"}));
   a->Visit("frame_id", &frame_id, {"frame of the cloud"});
   a->Visit("base_frame_id", &base_frame_id, {"parent frame of camera_pose"});
 }

@@ -36,7 +36,8 @@ struct SceneOptions {
   /// cell's.
   template <typename Archive>
   void Describe(Archive* a) {
-    a->Visit("table_height_m", &table_height_m, {"m", -1.0, 1.0, "table top in the base frame"});
+    a->Visit("table_height_m", &table_height_m,
+             CellQuantity({"m", -1.0, 1.0, "table top in the base frame"}));
     a->Visit("target_margin_m", &target_margin_m, {"m", 0.0, 0.05, "growth of the target's box"});
     a->Visit("obstacle_margin_m", &obstacle_margin_m,
              {"m", 0.0, 0.2, "growth of the other objects' boxes"});

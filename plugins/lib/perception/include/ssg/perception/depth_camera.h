@@ -37,15 +37,16 @@ struct CameraIntrinsics {
   double max_range_m = 4.5;
 
   /// The names every camera plugin declares (the simulated Kinect, the simulator's
-  /// camera); min_range_m < max_range_m is the plugin's check.
+  /// camera); the image's are the cell's, which a deployment sets once for all of
+  /// them. min_range_m < max_range_m is the plugin's check.
   template <typename Archive>
   void Describe(Archive* a) {
-    a->Visit("width", &width, {"px", 8, 4096, "image width"});
-    a->Visit("height", &height, {"px", 8, 4096, "image height"});
-    a->Visit("fx", &fx, {"px", 1.0, 10000.0, "focal length along x"});
-    a->Visit("fy", &fy, {"px", 1.0, 10000.0, "focal length along y"});
-    a->Visit("cx", &cx, {"px", -10000.0, 10000.0, "principal point x"});
-    a->Visit("cy", &cy, {"px", -10000.0, 10000.0, "principal point y"});
+    a->Visit("width", &width, CellQuantity({"px", 8, 4096, "image width"}));
+    a->Visit("height", &height, CellQuantity({"px", 8, 4096, "image height"}));
+    a->Visit("fx", &fx, CellQuantity({"px", 1.0, 10000.0, "focal length along x"}));
+    a->Visit("fy", &fy, CellQuantity({"px", 1.0, 10000.0, "focal length along y"}));
+    a->Visit("cx", &cx, CellQuantity({"px", -10000.0, 10000.0, "principal point x"}));
+    a->Visit("cy", &cy, CellQuantity({"px", -10000.0, 10000.0, "principal point y"}));
     a->Visit("min_range_m", &min_range_m, {"m", 0.0, 100.0, "nearest valid depth"});
     a->Visit("max_range_m", &max_range_m, {"m", 0.01, 100.0, "farthest valid depth"});
   }
