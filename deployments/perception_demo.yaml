@@ -6,6 +6,7 @@
 # base frame; the logger prints them. Paths are relative to the repository root.
 name: perception_demo
 domain: 0
+cell: ../data/cells/thesis.yaml   # camera pose and intrinsics, robot model: shared by the plugins
 network:
   interfaces: [lo]
 processes:

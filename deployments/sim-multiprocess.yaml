@@ -16,7 +16,7 @@
 # attempt goes on once the process is back (docs/deployments.md, "Faults").
 name: sim-multiprocess
 domain: 0
-cell: data/cells/thesis.yaml   # table, robot model, camera: shared by the plugins
+cell: ../data/cells/thesis.yaml   # table, robot model, camera: shared by the plugins
 network:
   interfaces: [lo]
   # A killed process stays matched until its lease expires, and the lock-step waits

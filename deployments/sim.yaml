@@ -5,7 +5,7 @@
 # Paths are relative to the repository root.
 name: sim
 domain: 0
-cell: data/cells/thesis.yaml   # table, robot model, camera: shared by the plugins
+cell: ../data/cells/thesis.yaml   # table, robot model, camera: shared by the plugins
 network:
   interfaces: [lo]
 processes:

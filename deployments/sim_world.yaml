@@ -7,7 +7,7 @@
 # Paths are relative to the repository root.
 name: sim_world
 domain: 0
-cell: data/cells/thesis.yaml   # table, robot model, camera: shared by the plugins
+cell: ../data/cells/thesis.yaml   # table, robot model, camera: shared by the plugins
 network:
   interfaces: [lo]
 processes:

@@ -17,7 +17,7 @@
 # deployments/sim.yaml, which says why each is set.
 name: two-hosts
 domain: 0
-cell: data/cells/thesis.yaml   # table, robot model, camera: shared by the plugins
+cell: ../data/cells/thesis.yaml   # table, robot model, camera: shared by the plugins
 hosts:
   - name: perception_pc
     network: {interfaces: [veth-per], peers: [10.231.79.2, 10.231.79.1]}

@@ -35,6 +35,11 @@ foreach(file demo_two_process perception_demo transport_two_hosts two-hosts sim 
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()
 
+# Every plugin README's parameter table is the one the code declares
+# (scripts/plugin-param-docs.sh update rewrites them).
+add_test(NAME PluginReadmeParams
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/plugin-param-docs.sh check ${CMAKE_BINARY_DIR})
+
 # The simulation deployments run with `ssg run`: five processes against one, and a
 # killed perception process (tests/deployments/).
 add_executable(deployments_test deployments/deployments_test.cc)

@@ -333,16 +333,21 @@ class Parser {
   }
 
   void CellFile(const YAML::Node& n, std::map<std::string, RawParam>* out) {
-    const std::string path = n.Scalar();
+    std::string path = n.Scalar();
     if (path.empty()) {
       Problem(n, "cell: an empty path; name a cell file or give the quantities inline");
       return;
     }
-    // Relative to the working directory, as the plugins' files in a deployment are.
+    // Relative to the deployment file, so that a deployment runs from any directory
+    // (`ssg grasp` and `ssg experiment` do, with the plugins' files given absolute).
+    if (path.front() != '/') {
+      const size_t slash = file_.rfind('/');
+      if (slash != std::string::npos) path = file_.substr(0, slash + 1) + path;
+    }
     std::ifstream in(path);
     if (!in) {
-      Problem(n, fmt::format("cannot read cell file '{}' (a path relative to the working directory, as the "
-                             "plugins' files are): {}",
+      Problem(n, fmt::format("cannot read cell file '{}' (a relative path is relative to the deployment "
+                             "file): {}",
                              path, std::strerror(errno)));
       return;
     }

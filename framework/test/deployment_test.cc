@@ -363,7 +363,7 @@ TEST(DeploymentCellTest, UnknownAndBadCellQuantitiesAreNamed) {
   EXPECT_NE(issues[0].find("cell quantity 'gain' is not a cell parameter"), std::string::npos);
 }
 
-TEST(DeploymentCellTest, ACellFileIsRead) {
+TEST(DeploymentCellTest, ACellFileIsReadRelativeToTheDeployment) {
   const std::string dir = ::testing::TempDir() + "ssg_cell_test";
   std::filesystem::create_directories(dir + "/cells");
   {
@@ -373,7 +373,7 @@ TEST(DeploymentCellTest, ACellFileIsRead) {
   const std::string path = dir + "/deploy.yaml";
   {
     std::ofstream out(path);
-    out << CellDeployment("cell: " + dir + "/cells/lab.yaml\n", "");
+    out << CellDeployment("cell: cells/lab.yaml\n", "");
   }
   const Deployment d = Deployment::Load(path);
   EXPECT_TRUE(Validate(d, Loader()).empty());
@@ -382,7 +382,7 @@ TEST(DeploymentCellTest, ACellFileIsRead) {
   // A missing file and a bad quantity in a file name the file.
   {
     std::ofstream out(path);
-    out << CellDeployment("cell: " + dir + "/cells/none.yaml\n", "");
+    out << CellDeployment("cell: cells/none.yaml\n", "");
   }
   try {
     Deployment::Load(path);
@@ -398,7 +398,7 @@ TEST(DeploymentCellTest, ACellFileIsRead) {
   }
   {
     std::ofstream out(path);
-    out << CellDeployment("cell: " + dir + "/cells/lab.yaml\n", "");
+    out << CellDeployment("cell: cells/lab.yaml\n", "");
   }
   try {
     Deployment::Load(path);

@@ -52,6 +52,11 @@ std::string Slurp(const std::string& path) {
 std::string WithRecorder(const std::string& name, const std::string& out_file,
                          bool step_dispatch = false, const std::string& extra_parameters = "") {
   std::string text = Slurp(std::string(SSG_SOURCE_DIR) + "/deployments/" + name + ".yaml");
+  // The copy lives elsewhere: its cell path, relative to the deployment, made absolute.
+  const std::string cell = "cell: ../data/cells/";
+  if (const size_t at = text.find(cell); at != std::string::npos) {
+    text.replace(at, cell.size(), "cell: " + std::string(SSG_SOURCE_DIR) + "/data/cells/");
+  }
   if (step_dispatch) {
     // `dispatch: step` on every sim-clock process that does not say it already.
     std::string with;

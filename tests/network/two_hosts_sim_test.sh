@@ -37,7 +37,9 @@ decoy_tx() {
 # The shipped file, with a trial recorder on the robot host (wall clock, not a lock-step
 # participant): the verdict as a JSON line.
 file="$log/two-hosts.yaml"
-cat "$src_dir/deployments/two-hosts.yaml" - > "$file" <<YAML
+# (its cell path is relative to the deployment: made absolute for the copy)
+{ sed "s|^cell: \.\./data/cells/|cell: $src_dir/data/cells/|" "$src_dir/deployments/two-hosts.yaml"; cat; } \
+  > "$file" <<YAML
   - name: recorder
     host: robot_pc
     components:

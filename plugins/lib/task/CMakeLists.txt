@@ -29,6 +29,8 @@ if(TARGET ssg_perception AND TARGET ssg_hand)
     SSG_SOURCE_SIM_DEPLOYMENT="${SSG_SIM_DEPLOYMENT_SOURCE}")
   install(TARGETS ssg-grasp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   install(FILES ${SSG_SIM_DEPLOYMENT_SOURCE} DESTINATION ${CMAKE_INSTALL_DATADIR}/ssg/deployments)
+  # sim.yaml names its cell as ../data/cells/thesis.yaml.
+  install(FILES ${PROJECT_SOURCE_DIR}/data/cells/thesis.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/ssg/data/cells)
 endif()
 
 if(TARGET ssg-grasp AND SSG_BUILD_TESTS)

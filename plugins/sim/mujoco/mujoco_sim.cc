@@ -34,13 +34,6 @@ std::string NumberText(double v) { return std::isnan(v) ? "NaN" : fmt::format("{
 
 }  // namespace
 
-std::array<double, 7> MujocoSim::Params::ThesisCameraPoseVector() {
-  const std::vector<double> v = sp::PoseToVector(sp::ThesisCameraPose());
-  std::array<double, 7> out{};
-  std::copy(v.begin(), v.end(), out.begin());
-  return out;
-}
-
 template <typename Archive>
 void MujocoSim::Params::Describe(Archive* a) {
   a->Visit("objects_file", &objects_file, {"object catalog (YAML, docs/formats.md); required"});
@@ -85,14 +78,11 @@ void MujocoSim::Params::Describe(Archive* a) {
            {"N", 0.0, 10.0,
             "standard deviation of the wrist sensor's force noise (torque: x 0.01 m) when noise "
             "is on"});
-  a->Visit("width", &camera.width, CellQuantity({"px", 8, 4096, "depth image width"}));
-  a->Visit("height", &camera.height, CellQuantity({"px", 8, 4096, "depth image height"}));
-  a->Visit("fx", &camera.fx, CellQuantity({"px", 1.0, 10000.0, "focal length along x"}));
-  a->Visit("fy", &camera.fy, CellQuantity({"px", 1.0, 10000.0, "focal length along y"}));
-  a->Visit("cx", &camera.cx, CellQuantity({"px", -10000.0, 10000.0, "principal point x"}));
-  a->Visit("cy", &camera.cy, CellQuantity({"px", -10000.0, 10000.0, "principal point y"}));
+  a->Visit("", &camera);  // intrinsics: cell quantities (ssg::perception::CameraIntrinsics)
   a->Visit("x_base_camera", &x_base_camera,
-           CellQuantity({"m", {}, {},
+           CellQuantity({"m",
+                         {},
+                         {},
                          "camera pose in the base frame: x, y, z [m], qx, qy, qz, qw; default: "
                          "thesis calibration"}));
   a->Visit("", &hand_physics);
@@ -317,8 +307,7 @@ void MujocoSim::ConfigureWorld() {
 
 void MujocoSim::ConfigureCamera() {
   try {
-    X_base_camera_ =
-        sp::PoseFromVector(std::vector<double>(p_.x_base_camera.begin(), p_.x_base_camera.end()));
+    X_base_camera_ = sp::PoseFromArray(p_.x_base_camera);
   } catch (const std::exception& e) {
     throw ParameterError(fmt::format("{}: parameter 'x_base_camera': {}", kPlugin, e.what()));
   }

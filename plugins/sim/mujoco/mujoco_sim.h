@@ -74,7 +74,7 @@ class MujocoSim final : public Component {
     bool noise = true;
     double ft_noise_n = 0.02;
     perception::CameraIntrinsics camera;
-    std::array<double, 7> x_base_camera = ThesisCameraPoseVector();
+    std::array<double, 7> x_base_camera = perception::PoseToArray(perception::ThesisCameraPose());
     HandPhysics hand_physics;
     std::string render_file;
     int render_width = 640;
@@ -88,7 +88,6 @@ class MujocoSim final : public Component {
 
     template <typename Archive>
     void Describe(Archive* a);
-    static std::array<double, 7> ThesisCameraPoseVector();
   };
 
   ~MujocoSim() override;

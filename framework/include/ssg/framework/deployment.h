@@ -85,8 +85,7 @@ struct Deployment {
   /// The cell's shared quantities (the table, the camera, the robot model): parameter
   /// name -> value, given to every component that declares a cell parameter of that
   /// name (ParamSpec::cell). Written inline under `cell:` or in the file `cell:` names
-  /// (relative to the working directory, as the plugins'
-  /// files are). docs/deployments.md, "The cell".
+  /// (relative to the deployment file). docs/deployments.md, "The cell".
   std::map<std::string, RawParam> cell;
 
   /// Parses a file. Throws DeploymentError listing every problem with file and line.
