@@ -426,20 +426,9 @@ const arm::LinkInfo& Body7Link(const arm::RobotModel& robot, const std::string& 
                  "' rigidly attached to the last link (the simulator splits the arm there)");
 }
 
-void ValidateSpec(const WorldSpec& spec, const arm::RobotModel& robot) {
-  try {
-    spec.hand.Validate();
-  } catch (const std::exception& e) {
-    throw SimError(e.what());
-  }
-  try {
-    robot.ValidateJoints(spec.q_initial_rad, "world spec: q_initial_rad");
-  } catch (const std::exception& e) {
-    throw SimError(e.what());
-  }
-  RequireFinite("fingers.theta_left_rad", spec.fingers.theta_left_rad);
-  RequireFinite("fingers.theta_right_rad", spec.fingers.theta_right_rad);
-  const PhysicsOptions& o = spec.physics;
+namespace {
+
+void ValidatePhysics(const PhysicsOptions& o) {
   RequirePositive("physics.timestep_s", o.timestep_s, "s");
   if (o.timestep_s > 0.01)
     throw SimError("world spec: physics.timestep_s = " + F(o.timestep_s) +
@@ -450,18 +439,18 @@ void ValidateSpec(const WorldSpec& spec, const arm::RobotModel& robot) {
   RequirePositive("physics.solver_tolerance", o.solver_tolerance, "");
   RequirePositive("physics.contact_timeconst_s", o.contact_timeconst_s, "s");
   RequirePositive("physics.contact_dampratio", o.contact_dampratio, "");
-  for (const auto& [name, s] :
-       {std::pair<std::string, const ServoSpec*>{"finger_servo", &spec.finger_servo},
-        std::pair<std::string, const ServoSpec*>{"scoop_servo", &spec.scoop_servo}}) {
-    RequirePositive(name + ".stall_torque_nm", s->stall_torque_nm, "N*m");
-    RequirePositive(name + ".no_load_speed_radps", s->no_load_speed_radps, "rad/s");
-    RequirePositive(name + ".pulley_radius_m", s->pulley_radius_m, "m");
-    RequirePositive(name + ".position_gain_nm_per_rad", s->position_gain_nm_per_rad, "N*m/rad");
-    RequirePositive(name + ".max_position_rad", s->max_position_rad, "rad");
-    RequirePositive(name + ".rotor_inertia_kgm2", s->rotor_inertia_kgm2, "kg*m^2");
-  }
-  RequireNonNegative("ft_noise_n", spec.ft_noise_n, "N");
-  const HandPhysics& p = spec.hand_physics;
+}
+
+void ValidateServo(const std::string& name, const ServoSpec& s) {
+  RequirePositive(name + ".stall_torque_nm", s.stall_torque_nm, "N*m");
+  RequirePositive(name + ".no_load_speed_radps", s.no_load_speed_radps, "rad/s");
+  RequirePositive(name + ".pulley_radius_m", s.pulley_radius_m, "m");
+  RequirePositive(name + ".position_gain_nm_per_rad", s.position_gain_nm_per_rad, "N*m/rad");
+  RequirePositive(name + ".max_position_rad", s.max_position_rad, "rad");
+  RequirePositive(name + ".rotor_inertia_kgm2", s.rotor_inertia_kgm2, "kg*m^2");
+}
+
+void ValidateHandPhysics(const HandPhysics& p, const hand::HandGeometry& hand) {
   RequirePositive("hand_physics.rigid_density_kgpm3", p.rigid_density_kgpm3, "kg/m^3");
   RequirePositive("hand_physics.flex_density_kgpm3", p.flex_density_kgpm3, "kg/m^3");
   RequirePositive("hand_physics.finger_hinge_stiffness_nm_per_rad",
@@ -475,9 +464,9 @@ void ValidateSpec(const WorldSpec& spec, const arm::RobotModel& robot) {
   Require(p.finger_hinge_min_rad < 0 && p.finger_hinge_max_rad > 0,
           "world spec: hand_physics.finger_hinge_min_rad must be < 0 < finger_hinge_max_rad");
   RequirePositive("hand_physics.tendon_offset_m", p.tendon_offset_m, "m");
-  Require(p.tendon_offset_m < spec.hand.rigid_height_m / 2,
+  Require(p.tendon_offset_m < hand.rigid_height_m / 2,
           "world spec: hand_physics.tendon_offset_m must lie inside the phalanx (< " +
-              F(spec.hand.rigid_height_m / 2) + " m)");
+              F(hand.rigid_height_m / 2) + " m)");
   RequirePositive("hand_physics.scoop_thickness_m", p.scoop_thickness_m, "m");
   RequireNonNegative("hand_physics.scoop_bevel_length_m", p.scoop_bevel_length_m, "m");
   RequireNonNegative("hand_physics.scoop_tip_thickness_m", p.scoop_tip_thickness_m, "m");
@@ -487,9 +476,9 @@ void ValidateSpec(const WorldSpec& spec, const arm::RobotModel& robot) {
   Require(p.finger_tendon_slack_m <= 0.02,
           "world spec: hand_physics.finger_tendon_slack_m = " + F(p.finger_tendon_slack_m) +
               " m: must be at most 0.02 m");
-  Require(p.scoop_bevel_length_m < spec.hand.scoop_length_m,
+  Require(p.scoop_bevel_length_m < hand.scoop_length_m,
           "world spec: hand_physics.scoop_bevel_length_m must be shorter than the scoop (" +
-              F(spec.hand.scoop_length_m) + " m)");
+              F(hand.scoop_length_m) + " m)");
   Require(p.scoop_tip_thickness_m < p.scoop_thickness_m,
           "world spec: hand_physics.scoop_tip_thickness_m must be less than scoop_thickness_m");
   RequirePositive("hand_physics.scoop_hinge_stiffness_nm_per_rad",
@@ -504,57 +493,92 @@ void ValidateSpec(const WorldSpec& spec, const arm::RobotModel& robot) {
           "world spec: hand_physics needs scoop_hinge_min_rad < scoop_rest_rad <= 0 < "
           "scoop_hinge_max_rad");
   RequirePositive("hand_physics.friction", p.friction, "");
+}
+
+void ValidateArmServo(const ArmServoSpec& a) {
   for (int i = 0; i < arm::kNumJoints; ++i) {
-    RequirePositive("arm_servo.kp_nm_per_rad[" + std::to_string(i) + "]",
-                    spec.arm_servo.kp_nm_per_rad[i], "N*m/rad");
-    RequireNonNegative("arm_servo.armature_kgm2[" + std::to_string(i) + "]",
-                       spec.arm_servo.armature_kgm2[i], "kg*m^2");
+    RequirePositive("arm_servo.kp_nm_per_rad[" + std::to_string(i) + "]", a.kp_nm_per_rad[i],
+                    "N*m/rad");
+    RequireNonNegative("arm_servo.armature_kgm2[" + std::to_string(i) + "]", a.armature_kgm2[i],
+                       "kg*m^2");
   }
-  RequireNonNegative("arm_servo.damping_ratio", spec.arm_servo.damping_ratio, "");
-  const perception::TableSpec& t = spec.scene.table;
+  RequireNonNegative("arm_servo.damping_ratio", a.damping_ratio, "");
+}
+
+void ValidateTable(const perception::TableSpec& t) {
   RequireFinite("scene.table.top_z_m", t.top_z_m);
   RequirePositive("scene.table.thickness_m", t.thickness_m, "m");
   RequirePositive("scene.table.size_xy_m.x", t.size_xy_m.x(), "m");
   RequirePositive("scene.table.size_xy_m.y", t.size_xy_m.y(), "m");
+}
+
+// `what` names the part in the messages.
+void ValidateObjectPart(const perception::ObjectPart& part, const std::string& what) {
+  Require(part.shape != perception::Shape::kCompound,
+          "world spec: " + what + " is a compound (parts are primitives)");
+  for (int k = 0; k < 3; ++k) RequirePositive(what + " size_m", part.size_m[k], "m");
+  for (int k = 0; k < 3; ++k) RequireFinite(what + " center_m", part.center_m[k]);
+  Require(part.axis >= 0 && part.axis <= 2, "world spec: " + what + " axis must be 0, 1 or 2");
+  if (part.joint) {
+    for (int k = 0; k < 3; ++k) RequireFinite(what + " joint.anchor_m", part.joint->anchor_m[k]);
+    RequirePositive(what + " joint.stiffness_nm_per_rad", part.joint->stiffness_nm_per_rad,
+                    "N*m/rad");
+    RequireNonNegative(what + " joint.damping_nms_per_rad", part.joint->damping_nms_per_rad,
+                       "N*m*s/rad");
+  }
+}
+
+// `what` names the object in the messages.
+void ValidateObject(const perception::PlacedObject& placed, const perception::ObjectSpec& o,
+                    const std::string& what) {
+  for (int k = 0; k < 3; ++k) RequirePositive(what + " size_m", o.size_m[k], "m");
+  RequirePositive(what + " mass_kg", o.mass_kg, "kg");
+  if (o.friction) RequirePositive(what + " friction", *o.friction, "");
+  RequireFinite(what + " x_m", placed.x_m);
+  RequireFinite(what + " y_m", placed.y_m);
+  RequireFinite(what + " yaw_rad", placed.yaw_rad);
+  RequireNonNegative(what + " lift_m", placed.lift_m, "m");
+  Require(o.axis >= 0 && o.axis <= 2, "world spec: " + what + " axis must be 0, 1 or 2");
+  Require(o.shape != perception::Shape::kCompound || !o.parts.empty(),
+          "world spec: " + what + " is a compound without parts");
+  Require(o.shape == perception::Shape::kCompound || o.parts.empty(),
+          "world spec: " + what + " has parts but is not a compound");
+  Require(o.parts.empty() || !o.parts.front().joint,
+          "world spec: " + what + " part '" + (o.parts.empty() ? "" : o.parts.front().name) +
+              "' is the root (the first part): it has no joint");
+  for (const auto& part : o.parts) ValidateObjectPart(part, what + " part '" + part.name + "'");
+  if (o.soft) {
+    RequirePositive(what + " soft.stiffness_npm", o.soft->stiffness_npm, "N/m");
+    RequirePositive(what + " soft.damping_ratio", o.soft->damping_ratio, "");
+  }
+}
+
+}  // namespace
+
+void ValidateSpec(const WorldSpec& spec, const arm::RobotModel& robot) {
+  try {
+    spec.hand.Validate();
+  } catch (const std::exception& e) {
+    throw SimError(e.what());
+  }
+  try {
+    robot.ValidateJoints(spec.q_initial_rad, "world spec: q_initial_rad");
+  } catch (const std::exception& e) {
+    throw SimError(e.what());
+  }
+  RequireFinite("fingers.theta_left_rad", spec.fingers.theta_left_rad);
+  RequireFinite("fingers.theta_right_rad", spec.fingers.theta_right_rad);
+  ValidatePhysics(spec.physics);
+  ValidateServo("finger_servo", spec.finger_servo);
+  ValidateServo("scoop_servo", spec.scoop_servo);
+  RequireNonNegative("ft_noise_n", spec.ft_noise_n, "N");
+  ValidateHandPhysics(spec.hand_physics, spec.hand);
+  ValidateArmServo(spec.arm_servo);
+  ValidateTable(spec.scene.table);
   const std::vector<std::string> names = ObjectNames(spec);
   for (size_t i = 0; i < spec.scene.objects.size(); ++i) {
     const auto& placed = spec.scene.objects[i];
-    const auto& o = spec.catalog.Get(placed.object);
-    const std::string what = "object '" + names[i] + "'";
-    for (int k = 0; k < 3; ++k) RequirePositive(what + " size_m", o.size_m[k], "m");
-    RequirePositive(what + " mass_kg", o.mass_kg, "kg");
-    if (o.friction) RequirePositive(what + " friction", *o.friction, "");
-    RequireFinite(what + " x_m", placed.x_m);
-    RequireFinite(what + " y_m", placed.y_m);
-    RequireFinite(what + " yaw_rad", placed.yaw_rad);
-    RequireNonNegative(what + " lift_m", placed.lift_m, "m");
-    Require(o.axis >= 0 && o.axis <= 2, "world spec: " + what + " axis must be 0, 1 or 2");
-    Require(o.shape != perception::Shape::kCompound || !o.parts.empty(),
-            "world spec: " + what + " is a compound without parts");
-    Require(o.shape == perception::Shape::kCompound || o.parts.empty(),
-            "world spec: " + what + " has parts but is not a compound");
-    Require(o.parts.empty() || !o.parts.front().joint,
-            "world spec: " + what + " part '" + (o.parts.empty() ? "" : o.parts.front().name) +
-                "' is the root (the first part): it has no joint");
-    for (const auto& part : o.parts) {
-      const std::string pw = what + " part '" + part.name + "'";
-      Require(part.shape != perception::Shape::kCompound,
-              "world spec: " + pw + " is a compound (parts are primitives)");
-      for (int k = 0; k < 3; ++k) RequirePositive(pw + " size_m", part.size_m[k], "m");
-      for (int k = 0; k < 3; ++k) RequireFinite(pw + " center_m", part.center_m[k]);
-      Require(part.axis >= 0 && part.axis <= 2, "world spec: " + pw + " axis must be 0, 1 or 2");
-      if (part.joint) {
-        for (int k = 0; k < 3; ++k) RequireFinite(pw + " joint.anchor_m", part.joint->anchor_m[k]);
-        RequirePositive(pw + " joint.stiffness_nm_per_rad", part.joint->stiffness_nm_per_rad,
-                        "N*m/rad");
-        RequireNonNegative(pw + " joint.damping_nms_per_rad", part.joint->damping_nms_per_rad,
-                           "N*m*s/rad");
-      }
-    }
-    if (o.soft) {
-      RequirePositive(what + " soft.stiffness_npm", o.soft->stiffness_npm, "N/m");
-      RequirePositive(what + " soft.damping_ratio", o.soft->damping_ratio, "");
-    }
+    ValidateObject(placed, spec.catalog.Get(placed.object), "object '" + names[i] + "'");
   }
 }
 
