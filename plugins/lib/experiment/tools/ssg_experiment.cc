@@ -105,7 +105,8 @@ std::string RegionText(const ex::Region& r) {
 std::string Commit() {
   if (const char* c = std::getenv("SSG_COMMIT"); c && *c) return c;
   std::string out;
-  const std::string cmd = std::string("git -C '") + SSG_SOURCE_DIR + "' rev-parse --short HEAD 2>/dev/null";
+  const std::string cmd =
+      std::string("git -C '") + SSG_SOURCE_DIR + "' rev-parse --short HEAD 2>/dev/null";
   if (FILE* p = popen(cmd.c_str(), "r")) {
     char b[128];
     while (fgets(b, sizeof b, p)) out += b;
@@ -157,11 +158,11 @@ class Progress {
                    std::string(width - filled, '.').c_str(), done_, total_, rate, eta);
       if (done_ == total_) std::fprintf(stderr, "\n");
     } else {
-      const std::string what = r.value("success", false)
-                                   ? (r.value("scoop", false) ? "success, scoop" : "success")
-                                   : "failed: " + (r["failure"].is_string()
-                                                       ? r["failure"].get<std::string>()
-                                                       : std::string("?"));
+      const std::string what =
+          r.value("success", false)
+              ? (r.value("scoop", false) ? "success, scoop" : "success")
+              : "failed: " +
+                    (r["failure"].is_string() ? r["failure"].get<std::string>() : std::string("?"));
       std::fprintf(stderr, "[%zu/%zu] %s %s: %s (%.1f s); %s\n", done_, total_,
                    ex::KeyOf(r).ToString().c_str(), r.value("config", std::string("-")).c_str(),
                    what.c_str(), r.value("trial_wall_s", 0.0), rate);
@@ -210,9 +211,10 @@ json RecordOf(const Job& job, const ex::ChildResult* res, int domain) {
                     Short(res->wall_s, 1) + " s); killed. Last stderr: " + last;
     } else {
       r["failure"] = "error";
-      r["detail"] = (res->signaled ? "ssg grasp was killed by signal " + std::to_string(res->signal)
-                                   : "ssg grasp exited with code " + std::to_string(res->exit_code)) +
-                    " without a JSON result. Last stderr: " + last;
+      r["detail"] =
+          (res->signaled ? "ssg grasp was killed by signal " + std::to_string(res->signal)
+                         : "ssg grasp exited with code " + std::to_string(res->exit_code)) +
+          " without a JSON result. Last stderr: " + last;
     }
   }
   r["object"] = job.key.object;
@@ -235,11 +237,12 @@ json RecordOf(const Job& job, const ex::ChildResult* res, int domain) {
 
 void PrintText(const ex::Summary& s, const std::string& out) {
   const ex::ThesisHeadline h = ex::ThesisHeadlineFigures();
-  std::printf("%-22s %-4s %6s %9s %9s  %s\n", "object-pose", "conf", "trials", "success",
-              "scoop", "failures");
+  std::printf("%-22s %-4s %6s %9s %9s  %s\n", "object-pose", "conf", "trials", "success", "scoop",
+              "failures");
   for (const ex::ObjectSummary& o : s.per_object) {
     std::string f;
-    for (const auto& [k, n] : o.failures) f += (f.empty() ? "" : ", ") + k + " " + std::to_string(n);
+    for (const auto& [k, n] : o.failures)
+      f += (f.empty() ? "" : ", ") + k + " " + std::to_string(n);
     std::printf("%-22s %-4s %6d %9s %9s  %s%s\n", o.name.c_str(), o.config.c_str(), o.rates.trials,
                 Percent(o.rates.success_rate()).c_str(), Percent(o.rates.scoop_rate()).c_str(),
                 o.forced ? "(forced) " : "", f.c_str());
@@ -248,12 +251,13 @@ void PrintText(const ex::Summary& s, const std::string& out) {
     std::printf("%s: %d/%d success (%s), scoop %d/%d (%s)\n", c.c_str(), r.successes, r.trials,
                 Percent(r.success_rate()).c_str(), r.scoops, r.successes,
                 Percent(r.scoop_rate()).c_str());
-  std::printf("overall: %d/%d success (%s), scoop rate %d/%d (%s); thesis %d/%d (%.0f %%), "
-              "%d/%d (%.0f %%)\n",
-              s.overall.successes, s.overall.trials, Percent(s.overall.success_rate()).c_str(),
-              s.overall.scoops, s.overall.successes, Percent(s.overall.scoop_rate()).c_str(),
-              h.successes, h.trials, 100.0 * h.successes / h.trials, h.scoops, h.successes,
-              100.0 * h.scoops / h.successes);
+  std::printf(
+      "overall: %d/%d success (%s), scoop rate %d/%d (%s); thesis %d/%d (%.0f %%), "
+      "%d/%d (%.0f %%)\n",
+      s.overall.successes, s.overall.trials, Percent(s.overall.success_rate()).c_str(),
+      s.overall.scoops, s.overall.successes, Percent(s.overall.scoop_rate()).c_str(), h.successes,
+      h.trials, 100.0 * h.successes / h.trials, h.scoops, h.successes,
+      100.0 * h.scoops / h.successes);
   if (!s.swap.empty()) {
     std::printf("configuration swap (Table 5.1), by length:\n");
     for (const ex::SwapRow& r : s.swap)
@@ -268,30 +272,51 @@ void PrintText(const ex::Summary& s, const std::string& out) {
   std::printf("wrote %s/trials.jsonl, summary.json, report.html\n", out.c_str());
 }
 
-int Run(const Args& a, const std::vector<std::string>& argv) {
-  const auto t_start = std::chrono::steady_clock::now();
-  // Arguments.
+void WriteJson(const std::string& path, const json& j) {
+  std::ofstream f(path);
+  f << j.dump(2) << "\n";
+}
+
+// The checked arguments the run works with.
+struct Setup {
+  int swap_trials = 0;  // swapped trials per object-pose
+  ex::Region region;
+  ssg::perception::ObjectCatalog catalog;
+  std::string grasp;       // the trial tool
+  std::string deployment;  // absolute; empty: the trial tool's default (deployments/sim.yaml)
+};
+
+void CheckCounts(const Args& a) {
   if (a.trials <= 0) throw UsageError("--trials " + std::to_string(a.trials) + ": must be >= 1");
   if (a.swap_trials != -1 && (a.swap_trials < 1 || a.swap_trials > a.trials))
-    throw UsageError("--swap-trials " + std::to_string(a.swap_trials) + ": must be in 1..--trials (" +
-                     std::to_string(a.trials) + ")");
-  const int swap_trials = a.swap_trials == -1 ? a.trials : a.swap_trials;
+    throw UsageError("--swap-trials " + std::to_string(a.swap_trials) +
+                     ": must be in 1..--trials (" + std::to_string(a.trials) + ")");
   if (a.jobs < 1 || a.jobs > kMaxJobs)
     throw UsageError("--jobs " + std::to_string(a.jobs) + ": must be in 1.." +
                      std::to_string(kMaxJobs));
   if (a.domain_base < 0 || a.domain_base + a.jobs - 1 > 230)
     throw UsageError("--domain-base " + std::to_string(a.domain_base) + " with --jobs " +
                      std::to_string(a.jobs) + ": the domains must lie in 0..230");
+}
+
+ex::Region RegionOf(const Args& a) {
   ex::Region region;
   try {
-    if (!a.x_range.empty()) std::tie(region.x_min_m, region.x_max_m) = ParseRange(a.x_range, "--x-range");
-    if (!a.y_range.empty()) std::tie(region.y_min_m, region.y_max_m) = ParseRange(a.y_range, "--y-range");
+    if (!a.x_range.empty())
+      std::tie(region.x_min_m, region.x_max_m) = ParseRange(a.x_range, "--x-range");
+    if (!a.y_range.empty())
+      std::tie(region.y_min_m, region.y_max_m) = ParseRange(a.y_range, "--y-range");
     if (!a.yaw_range.empty())
       std::tie(region.yaw_min_rad, region.yaw_max_rad) = ParseRange(a.yaw_range, "--yaw-range");
     ex::ValidateRegion(region);
   } catch (const ex::ExperimentError& e) {
     throw UsageError(e.what());
   }
+  return region;
+}
+
+// The catalog, which must hold every --object.
+ssg::perception::ObjectCatalog LoadCatalog(const Args& a) {
   ssg::perception::ObjectCatalog catalog;
   try {
     catalog = ssg::perception::ObjectCatalog::Load(a.objects);
@@ -305,44 +330,61 @@ int Run(const Args& a, const std::vector<std::string>& argv) {
       throw UsageError("--object '" + n + "' is not in " + a.objects + "; known: " + names);
     }
   }
-  const std::string grasp = a.grasp.empty() ? ex::ExecutableDir() + "/ssg-grasp" : a.grasp;
-  if (access(grasp.c_str(), X_OK) != 0)
-    throw UsageError("the trial tool '" + grasp + "' is not an executable (--grasp to name it)");
-  std::string deployment;  // empty: the trial tool's default (deployments/sim.yaml)
+  return catalog;
+}
+
+Setup CheckArguments(const Args& a) {
+  CheckCounts(a);
+  Setup s;
+  s.swap_trials = a.swap_trials == -1 ? a.trials : a.swap_trials;
+  s.region = RegionOf(a);
+  s.catalog = LoadCatalog(a);
+  s.grasp = a.grasp.empty() ? ex::ExecutableDir() + "/ssg-grasp" : a.grasp;
+  if (access(s.grasp.c_str(), X_OK) != 0)
+    throw UsageError("the trial tool '" + s.grasp + "' is not an executable (--grasp to name it)");
   if (!a.deployment.empty()) {
     std::ifstream f(a.deployment);
     if (!f) throw UsageError("--deployment '" + a.deployment + "': cannot be read");
-    deployment = fs::absolute(a.deployment).lexically_normal().string();
+    s.deployment = fs::absolute(a.deployment).lexically_normal().string();
   }
+  return s;
+}
 
-  // The output directory.
+// Creates --out with its logs/ and images/ folders; refuses one that cannot be written.
+void PrepareOutputDirectory(const std::string& out) {
   std::error_code ec;
-  fs::create_directories(a.out, ec);
-  if (ec || !fs::is_directory(a.out))
-    throw UsageError("--out '" + a.out + "': cannot create the directory" +
+  fs::create_directories(out, ec);
+  if (ec || !fs::is_directory(out))
+    throw UsageError("--out '" + out + "': cannot create the directory" +
                      (ec ? ": " + ec.message() : ""));
   {
-    const std::string probe = a.out + "/.ssg-experiment-write-test";
+    const std::string probe = out + "/.ssg-experiment-write-test";
     std::ofstream f(probe);
     if (!f || !(f << "x") || !f.flush())
-      throw UsageError("--out '" + a.out + "': the directory is not writable");
+      throw UsageError("--out '" + out + "': the directory is not writable");
     f.close();
     fs::remove(probe, ec);
   }
-  fs::create_directories(a.out + "/logs", ec);
-  fs::create_directories(a.out + "/images", ec);
-  const std::string log_path = a.out + "/trials.jsonl";
-  const std::string run_path = a.out + "/run.json";
+  fs::create_directories(out + "/logs", ec);
+  fs::create_directories(out + "/images", ec);
+}
+
+// The run's identity in run.json (seed, catalog, deployment, region: what a --resume
+// must match) and its invocations so far. Refuses an --out that holds records without
+// --resume, and a --resume of another experiment: the records would mix.
+json OpenRunInfo(const Args& a, const Setup& s, const ex::TrialLog& log,
+                 const std::string& run_path) {
+  const ex::Region& region = s.region;
   json run_info = {{"seed", a.seed},
-                         {"objects", fs::absolute(a.objects).lexically_normal().string()},
-                         {"deployment", deployment.empty() ? json() : json(deployment)},
-                         {"region",
-                          {region.x_min_m, region.x_max_m, region.y_min_m, region.y_max_m,
-                           region.yaw_min_rad, region.yaw_max_rad}}};
-  ex::TrialLog log = ex::ReadTrialLog(log_path);
+                   {"objects", fs::absolute(a.objects).lexically_normal().string()},
+                   {"deployment", s.deployment.empty() ? json() : json(s.deployment)},
+                   {"region",
+                    {region.x_min_m, region.x_max_m, region.y_min_m, region.y_max_m,
+                     region.yaw_min_rad, region.yaw_max_rad}}};
   if (!a.resume && (!log.records.empty() || log.torn_last_line)) {
-    throw UsageError("--out '" + a.out + "' already holds " + std::to_string(log.records.size()) +
-                     " trial record(s): add --resume to continue that run, or choose another --out");
+    throw UsageError(
+        "--out '" + a.out + "' already holds " + std::to_string(log.records.size()) +
+        " trial record(s): add --resume to continue that run, or choose another --out");
   }
   if (a.resume && fs::exists(run_path)) {
     json prev;
@@ -363,21 +405,22 @@ int Run(const Args& a, const std::vector<std::string>& argv) {
       run_info["invocations"] = prev["invocations"];
   }
   if (!run_info.contains("invocations")) run_info["invocations"] = json::array();
-  {
-    std::ofstream f(run_path);
-    f << run_info.dump(2) << "\n";
-  }
-  if (log.torn_last_line)
-    std::fprintf(stderr, "ssg experiment: %s: dropped a torn last line (an interrupted write)\n",
-                 log_path.c_str());
+  return run_info;
+}
 
-  // The plan: every (object, trial[, forced configuration]) not yet in the log.
-  ex::PlacementSampler sampler(region, static_cast<uint64_t>(a.seed));
+// The trials of the run that are not yet in its log.
+struct Plan {
   std::vector<Job> jobs;
   std::vector<json> immediate;  // no reachable placement: recorded without a run
-  size_t total = 0;
-  for (size_t i = 0; i < catalog.objects().size(); ++i) {
-    const auto& spec = catalog.objects()[i];
+  size_t total = 0;             // of the whole run, those in the log included
+};
+
+// Every (object, trial[, forced configuration]) of the run not yet in the log.
+Plan PlanTrials(const Args& a, const Setup& s, const ex::TrialLog& log) {
+  ex::PlacementSampler sampler(s.region, static_cast<uint64_t>(a.seed));
+  Plan plan;
+  for (size_t i = 0; i < s.catalog.objects().size(); ++i) {
+    const auto& spec = s.catalog.objects()[i];
     if (!a.only.empty() && std::find(a.only.begin(), a.only.end(), spec.name) == a.only.end())
       continue;
     const std::string selected = ex::PlacementSampler::SelectedConfig(spec);
@@ -387,8 +430,8 @@ int Run(const Args& a, const std::vector<std::string>& argv) {
     for (int t = 0; t < a.trials; ++t) {
       std::optional<ex::Placement> placement;
       for (const std::string& f : forced) {
-        if (!f.empty() && t >= swap_trials) continue;
-        ++total;
+        if (!f.empty() && t >= s.swap_trials) continue;
+        ++plan.total;
         Job job;
         job.key = {spec.name, t, f};
         if (log.keys.count(job.key)) continue;
@@ -399,184 +442,278 @@ int Run(const Args& a, const std::vector<std::string>& argv) {
         if (!placement) placement = sampler.Sample(spec, t);
         job.placement = *placement;
         if (!job.placement.reachable) {
-          immediate.push_back(RecordOf(job, nullptr, -1));
+          plan.immediate.push_back(RecordOf(job, nullptr, -1));
           continue;
         }
-        jobs.push_back(job);
+        plan.jobs.push_back(job);
       }
     }
   }
-  const size_t already = total - jobs.size() - immediate.size();
-  if (already > 0 || a.resume)
-    std::fprintf(stderr, "ssg experiment: %zu of %zu trial(s) already in %s; %zu to run\n",
-                 already, total, log_path.c_str(), jobs.size() + immediate.size());
+  return plan;
+}
 
-  // Images: one per configuration, a successful grasp preferred.
-  const std::string images_path = a.out + "/images/images.json";
-  json images = json::object();
-  if (fs::exists(images_path)) {
-    try {
-      std::ifstream f(images_path);
-      images = json::parse(f);
-    } catch (const std::exception&) {
-      images = json::object();
+std::string ConfigOf(const Job& j) {
+  return j.key.forced_config.empty() ? j.expected_config : j.key.forced_config;
+}
+
+// The report's pictures: one per configuration, a successful grasp preferred. The
+// choice so far (images/images.json) carries over to a resumed run.
+class ImageChoice {
+ public:
+  ImageChoice(const std::string& out, int per_config)
+      : out_(out), path_(out + "/images/images.json"), per_config_(per_config) {
+    if (fs::exists(path_)) {
+      try {
+        std::ifstream f(path_);
+        images_ = json::parse(f);
+      } catch (const std::exception&) {
+        images_ = json::object();
+      }
     }
   }
-  std::map<std::string, int> image_requests;
 
-  ex::TrialLogWriter writer(log_path, log.complete_bytes);
-  Progress progress(total, already);
-  std::vector<json> records = log.records;
-  for (json& r : immediate) {
-    writer.Append(r);
-    records.push_back(r);
-    progress.Trial(r);
+  // Whether a trial in configuration `cfg` is to render a picture: until one of them
+  // succeeded, per_config of them.
+  bool Request(const std::string& cfg) {
+    const bool have_good = images_.contains(cfg) && images_[cfg].value("success", false);
+    if (per_config_ > 0 && !have_good && requests_[cfg] < per_config_) {
+      ++requests_[cfg];
+      return true;
+    }
+    return false;
   }
-  auto config_of = [](const Job& j) {
-    return j.key.forced_config.empty() ? j.expected_config : j.key.forced_config;
-  };
+
+  // Keeps the picture of trial `j` (record `r`) for its configuration when there is
+  // none yet or only a failed one and this trial succeeded; otherwise deletes it.
+  void Offer(const Job& j, const json& r) {
+    if (j.image_path.empty() || !fs::exists(j.image_path)) return;
+    std::error_code ec;
+    const std::string cfg = ConfigOf(j);
+    const bool success = r.value("success", false);
+    const bool have = images_.contains(cfg);
+    const bool have_good = have && images_[cfg].value("success", false);
+    if (!have || (success && !have_good)) {
+      const std::string name = "images/" + cfg + ".png";
+      fs::rename(j.image_path, out_ + "/" + name, ec);
+      std::string caption =
+          j.key.ToString() + " (" + r.value("config", cfg) + ") after the lift: " +
+          (success ? std::string(r.value("scoop", false) ? "success, scoop used"
+                                                         : "success, scoop not used")
+                   : "failed (" + r.value("failure", json("?")).dump() + ")");
+      images_[cfg] = {{"file", name}, {"caption", caption}, {"success", success}};
+      WriteJson(path_, images_);
+    } else {
+      fs::remove(j.image_path, ec);
+    }
+  }
+
+  const json& images() const { return images_; }
+
+ private:
+  std::string out_, path_;
+  int per_config_;
+  json images_ = json::object();
+  std::map<std::string, int> requests_;
+};
+
+// The child `ssg grasp` of trial `j` on DDS domain `domain`, its output in `stem`.json
+// and its log in `stem`.log.
+ex::ChildSpec TrialChild(const Args& a, const Setup& s, const Job& j, int domain,
+                         const std::string& stem) {
+  ex::ChildSpec c;
+  c.argv = {s.grasp,
+            "--objects",
+            a.objects,
+            "--object",
+            j.key.object,
+            "--x",
+            Num(j.placement.x_m),
+            "--y",
+            Num(j.placement.y_m),
+            "--yaw",
+            Num(j.placement.yaw_rad),
+            "--seed",
+            std::to_string(j.placement.trial_seed),
+            "--timeout",
+            Num(a.sim_timeout_s),
+            "--domain",
+            std::to_string(domain),
+            "--json"};
+  if (!s.deployment.empty()) {
+    c.argv.push_back("--deployment");
+    c.argv.push_back(s.deployment);
+  }
+  if (!j.key.forced_config.empty()) {
+    c.argv.push_back("--config");
+    c.argv.push_back(j.key.forced_config);
+  }
+  c.stdout_path = stem + ".json";
+  c.stderr_path = stem + ".log";
+  c.wall_timeout_s = a.trial_timeout_s;
+  return c;
+}
+
+// Runs the planned trials, --jobs at a time, each on its own domain; every record goes
+// to the log and `records` as its trial ends. False when a signal stopped the run.
+bool RunTrials(const Args& a, const Setup& s, std::vector<Job>* jobs, ex::TrialLogWriter* writer,
+               Progress* progress, ImageChoice* images, std::vector<json>* records) {
   signal(SIGINT, OnSignal);
   signal(SIGTERM, OnSignal);
   ex::TrialRunner runner(a.jobs);
-  std::vector<int> job_domain(jobs.size(), -1);
-  const bool finished = runner.Run(
-      jobs.size(),
+  std::vector<int> job_domain(jobs->size(), -1);
+  return runner.Run(
+      jobs->size(),
       [&](size_t i, int slot) {
-        Job& j = jobs[i];
+        Job& j = (*jobs)[i];
         const std::string stem = a.out + "/logs/" + j.key.ToString();
-        ex::ChildSpec c;
         const int domain = a.domain_base + slot;
         job_domain[i] = domain;
-        c.argv = {grasp, "--objects", a.objects, "--object", j.key.object, "--x",
-                  Num(j.placement.x_m), "--y", Num(j.placement.y_m), "--yaw",
-                  Num(j.placement.yaw_rad), "--seed", std::to_string(j.placement.trial_seed),
-                  "--timeout", Num(a.sim_timeout_s), "--domain", std::to_string(domain), "--json"};
-        if (!deployment.empty()) {
-          c.argv.push_back("--deployment");
-          c.argv.push_back(deployment);
-        }
-        if (!j.key.forced_config.empty()) {
-          c.argv.push_back("--config");
-          c.argv.push_back(j.key.forced_config);
-        }
-        const std::string cfg = config_of(j);
-        const bool have_good = images.contains(cfg) && images[cfg].value("success", false);
-        if (a.images > 0 && !have_good && image_requests[cfg] < a.images) {
-          ++image_requests[cfg];
+        ex::ChildSpec c = TrialChild(a, s, j, domain, stem);
+        if (images->Request(ConfigOf(j))) {
           j.image_path = stem + ".png";
           c.argv.push_back("--image");
           c.argv.push_back(j.image_path);
         }
-        c.stdout_path = stem + ".json";
-        c.stderr_path = stem + ".log";
-        c.wall_timeout_s = a.trial_timeout_s;
         return c;
       },
       [&](size_t i, const ex::ChildResult& res) {
-        const Job& j = jobs[i];
+        const Job& j = (*jobs)[i];
         json r = RecordOf(j, &res, job_domain[i]);
         const std::string stem = a.out + "/logs/" + j.key.ToString();
         r["log"] = "logs/" + j.key.ToString() + ".log";
-        writer.Append(r);
-        records.push_back(r);
+        writer->Append(r);
+        records->push_back(r);
+        std::error_code ec;
         fs::remove(stem + ".json", ec);  // its content is the record
-        if (!j.image_path.empty() && fs::exists(j.image_path)) {
-          const std::string cfg = config_of(j);
-          const bool success = r.value("success", false);
-          const bool have = images.contains(cfg);
-          const bool have_good = have && images[cfg].value("success", false);
-          if (!have || (success && !have_good)) {
-            const std::string name = "images/" + cfg + ".png";
-            fs::rename(j.image_path, a.out + "/" + name, ec);
-            std::string caption = j.key.ToString() + " (" + r.value("config", cfg) + ") after the lift: " +
-                                  (success ? std::string(r.value("scoop", false) ? "success, scoop used"
-                                                                                 : "success, scoop not used")
-                                           : "failed (" + r.value("failure", json("?")).dump() + ")");
-            images[cfg] = {{"file", name}, {"caption", caption}, {"success", success}};
-            std::ofstream f(images_path);
-            f << images.dump(2) << "\n";
-          } else {
-            fs::remove(j.image_path, ec);
-          }
-        }
-        progress.Trial(r);
+        images->Offer(j, r);
+        progress->Trial(r);
       },
       [] { return g_signal.load() != 0; });
-  if (!finished) {
-    std::fprintf(stderr,
-                 "\nssg experiment: interrupted (signal %d): the finished trials are in %s; run the "
-                 "same command with --resume to run the rest\n",
-                 g_signal.load(), log_path.c_str());
-    return 130;
-  }
+}
 
-  // Summary and report from every record of the run (earlier ones included).
-  const ex::Summary summary = ex::Summarize(records, catalog);
+// What the summary and the report say about this invocation.
+struct Invocation {
+  std::string command;
+  double wall_s = 0;
+  size_t trials_run = 0;
+};
+
+json RunJson(const Args& a, const Setup& s, const Invocation& now, double trial_wall_s) {
+  return {{"seed", a.seed},
+          {"objects", a.objects},
+          {"deployment", s.deployment.empty() ? json() : json(s.deployment)},
+          {"trials_per_object", a.trials},
+          {"jobs", a.jobs},
+          {"swap", a.swap},
+          {"swap_trials", a.swap ? s.swap_trials : 0},
+          {"region", RegionText(s.region)},
+          {"wall_time_s", now.wall_s},
+          {"trials_run_now", now.trials_run},
+          {"trial_wall_time_sum_s", trial_wall_s},
+          {"date", NowUtc()},
+          {"commit", Commit()},
+          {"command", now.command}};
+}
+
+ex::ReportInputs ReportInputsOf(const Args& a, const Setup& s, const Invocation& now,
+                                const json& run_info, const ImageChoice& images) {
+  ex::ReportInputs in;
+  in.title = "ssg experiment: scoop grasps in simulation";
+  in.objects_file = a.objects;
+  in.command = now.command;
+  in.date_utc = NowUtc();
+  in.commit = Commit();
+  in.seed = static_cast<uint64_t>(a.seed);
+  in.trials_per_object = a.trials;
+  in.jobs = a.jobs;
+  in.wall_time_s = now.wall_s;
+  in.region_text = RegionText(s.region);
+  for (const json& i : run_info["invocations"])
+    in.invocations.push_back({i.value("date", ""), i.value("commit", ""),
+                              i.value("wall_time_s", 0.0), i.value("trials_run", 0),
+                              i.value("jobs", 0)});
+  for (const auto& [cfg, v] : images.images().items())
+    in.images[cfg] = {v.value("file", ""), v.value("caption", "")};
+  return in;
+}
+
+// The summary and report of every record of the run (earlier invocations' included):
+// summary.json, this invocation in run.json, report.html, and the summary on stdout.
+void WriteResults(const Args& a, const Setup& s, const std::vector<json>& records,
+                  const Invocation& now, const std::string& run_path, const ImageChoice& images,
+                  json* run_info) {
+  const ex::Summary summary = ex::Summarize(records, s.catalog);
   json sj = ex::SummaryJson(summary);
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   double trial_wall = 0;
   for (const json& r : records) trial_wall += r.value("trial_wall_s", 0.0);
-  std::string command;
-  for (const std::string& s : argv) command += (command.empty() ? "" : " ") + s;
-  sj["run"] = {{"seed", a.seed},
-               {"objects", a.objects},
-               {"deployment", deployment.empty() ? json() : json(deployment)},
-               {"trials_per_object", a.trials},
-               {"jobs", a.jobs},
-               {"swap", a.swap},
-               {"swap_trials", a.swap ? swap_trials : 0},
-               {"region", RegionText(region)},
-               {"wall_time_s", wall_s},
-               {"trials_run_now", jobs.size()},
-               {"trial_wall_time_sum_s", trial_wall},
-               {"date", NowUtc()},
-               {"commit", Commit()},
-               {"command", command}};
+  sj["run"] = RunJson(a, s, now, trial_wall);
   {
     std::ofstream f(a.out + "/summary.json");
     f << sj.dump(2) << "\n";
     if (!f) throw ex::ExperimentError(a.out + "/summary.json: cannot be written");
   }
   // Every invocation of this run, for the report's wall times (a resume adds one).
-  run_info["invocations"].push_back({{"date", NowUtc()},
-                                     {"commit", Commit()},
-                                     {"wall_time_s", wall_s},
-                                     {"trials_run", jobs.size()},
-                                     {"jobs", a.jobs},
-                                     {"command", command}});
-  {
-    std::ofstream f(run_path);
-    f << run_info.dump(2) << "\n";
-  }
-  sj["run"]["invocations"] = run_info["invocations"];
-  {
-    std::ofstream f(a.out + "/summary.json");
-    f << sj.dump(2) << "\n";
-  }
-  ex::ReportInputs in;
-  in.title = "ssg experiment: scoop grasps in simulation";
-  in.objects_file = a.objects;
-  in.command = command;
-  in.date_utc = NowUtc();
-  in.commit = Commit();
-  in.seed = static_cast<uint64_t>(a.seed);
-  in.trials_per_object = a.trials;
-  in.jobs = a.jobs;
-  in.wall_time_s = wall_s;
-  in.region_text = RegionText(region);
-  for (const json& i : run_info["invocations"])
-    in.invocations.push_back({i.value("date", ""), i.value("commit", ""), i.value("wall_time_s", 0.0),
-                              i.value("trials_run", 0), i.value("jobs", 0)});
-  for (const auto& [cfg, v] : images.items())
-    in.images[cfg] = {v.value("file", ""), v.value("caption", "")};
-  ex::WriteReport(a.out, summary, in);
+  (*run_info)["invocations"].push_back({{"date", NowUtc()},
+                                        {"commit", Commit()},
+                                        {"wall_time_s", now.wall_s},
+                                        {"trials_run", now.trials_run},
+                                        {"jobs", a.jobs},
+                                        {"command", now.command}});
+  WriteJson(run_path, *run_info);
+  sj["run"]["invocations"] = (*run_info)["invocations"];
+  WriteJson(a.out + "/summary.json", sj);
+  ex::WriteReport(a.out, summary, ReportInputsOf(a, s, now, *run_info, images));
   if (a.json) {
     std::cout << sj.dump(2) << "\n";
   } else {
     PrintText(summary, a.out);
-    std::printf("wall time %.1f s (%zu trial(s) run now, %d job(s))\n", wall_s, jobs.size(), a.jobs);
+    std::printf("wall time %.1f s (%zu trial(s) run now, %d job(s))\n", now.wall_s, now.trials_run,
+                a.jobs);
   }
+}
+
+int Run(const Args& a, const std::vector<std::string>& argv) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const Setup s = CheckArguments(a);
+  PrepareOutputDirectory(a.out);
+  const std::string log_path = a.out + "/trials.jsonl";
+  const std::string run_path = a.out + "/run.json";
+  const ex::TrialLog log = ex::ReadTrialLog(log_path);
+  json run_info = OpenRunInfo(a, s, log, run_path);
+  WriteJson(run_path, run_info);
+  if (log.torn_last_line)
+    std::fprintf(stderr, "ssg experiment: %s: dropped a torn last line (an interrupted write)\n",
+                 log_path.c_str());
+
+  Plan plan = PlanTrials(a, s, log);
+  const size_t already = plan.total - plan.jobs.size() - plan.immediate.size();
+  if (already > 0 || a.resume)
+    std::fprintf(stderr, "ssg experiment: %zu of %zu trial(s) already in %s; %zu to run\n", already,
+                 plan.total, log_path.c_str(), plan.jobs.size() + plan.immediate.size());
+
+  ImageChoice images(a.out, a.images);
+  ex::TrialLogWriter writer(log_path, log.complete_bytes);
+  Progress progress(plan.total, already);
+  std::vector<json> records = log.records;
+  for (json& r : plan.immediate) {
+    writer.Append(r);
+    records.push_back(r);
+    progress.Trial(r);
+  }
+  if (!RunTrials(a, s, &plan.jobs, &writer, &progress, &images, &records)) {
+    std::fprintf(
+        stderr,
+        "\nssg experiment: interrupted (signal %d): the finished trials are in %s; run the "
+        "same command with --resume to run the rest\n",
+        g_signal.load(), log_path.c_str());
+    return 130;
+  }
+
+  Invocation now;
+  for (const std::string& arg : argv) now.command += (now.command.empty() ? "" : " ") + arg;
+  now.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  now.trials_run = plan.jobs.size();
+  WriteResults(a, s, records, now, run_path, images, &run_info);
   return 0;
 }
 
@@ -595,7 +732,8 @@ int main(int argc, char** argv) {
   app.add_option("--jobs", a.jobs, "trials in parallel (each its own process and DDS domain)")
       ->capture_default_str();
   app.add_flag("--json", a.json, "print the summary as JSON on stdout");
-  app.add_option("--x-range", a.x_range, "A,B [m]: object centre x in the base frame (default 0.62,0.8)");
+  app.add_option("--x-range", a.x_range,
+                 "A,B [m]: object centre x in the base frame (default 0.62,0.8)");
   app.add_option("--y-range", a.y_range, "A,B [m]: object centre y (default -0.2,0.2)");
   app.add_option("--yaw-range", a.yaw_range, "A,B [rad]: object yaw (default -pi/2,pi/2)");
   app.add_option("--object", a.only, "run only this catalog object-pose (repeatable)");
