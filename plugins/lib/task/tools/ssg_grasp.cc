@@ -15,8 +15,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "ssg/arm/robot_model.h"
 #include "ssg/framework/deployment.h"
@@ -75,7 +79,7 @@ struct Evaluation {
   double finger_sum = 0, finger_sq = 0, scoop_sum = 0, scoop_sq = 0;
   int holding_samples = 0;
   int64_t holding_first_ns = -1, holding_last_ns = -1;
-  double object_max_lift_m = 0;   ///< highest rise of the object above its start
+  double object_max_lift_m = 0;  ///< highest rise of the object above its start
   /// Per attempt, when the grasp motion ended (the task lifts or recovers): the object's
   /// centre in {H} and the task's status detail.
   std::vector<std::pair<Eigen::Vector3d, std::string>> at_grasp_end;
@@ -92,92 +96,104 @@ class Evaluator final : public ssg::Component {
     render_out_ = &DeclareOutput<ssg_core_Blob>("render", ssg::Qos::Reliable(10));
     DeclareInput<ssg_msgs_TaskStatus>(
         "task_status", ssg::Qos::Reliable(50),
-        [this](const ssg_msgs_TaskStatus& m, const ssg::SampleInfo&) {
-          const std::string detail = m.detail ? m.detail : "";
-          // The lift is done when the task moves on from it (to the carry or a recovery).
-          if (m.state == ssg_msgs_TASK_LIFTING) lifting_ = true;
-          if (lifting_ && m.state != ssg_msgs_TASK_LIFTING) {
-            lifting_ = false;
-            RequestRender();
-          }
-          const bool grasp_ended =
-              m.state == ssg_msgs_TASK_LIFTING ||
-              (m.state == ssg_msgs_TASK_IDLE && detail.rfind("recovering", 0) == 0);
-          if (!grasp_ended || !out_->q || !out_->have_object) return;
-          out_->at_grasp_end.push_back(
-              {model_.CalcHandPose(*out_->q).inverse() * out_->object_final, detail});
-        });
+        [this](const ssg_msgs_TaskStatus& m, const ssg::SampleInfo&) { OnTaskStatus(m); });
     DeclareInput<ssg_msgs_TaskOutcome>(
-        "outcome", ssg::Qos::Latched(), [this](const ssg_msgs_TaskOutcome& m, const ssg::SampleInfo&) {
-          out_->have_outcome = true;
-          out_->success = m.success;
-          out_->failure = m.failure ? m.failure : "";
-          out_->detail = m.detail ? m.detail : "";
-          out_->config = m.config ? m.config : "";
-          out_->attempts = m.attempts;
-          out_->perception_s = m.perception_s;
-          out_->selection_s = m.selection_s;
-          out_->planning_s = m.planning_s;
-          out_->execution_s = m.execution_s;
-          out_->sim_time_ns = NowNs();
-          if (render_ && !render_requested_) {
-            // No lift: the picture of the end. The simulator takes the request at its
-            // next step; stop a few steps later.
-            RequestRender();
-            stop_at_ns_ = NowNs() + 20'000'000;
-            return;
-          }
-          RequestShutdown(0, "trial over");
-        });
+        "outcome", ssg::Qos::Latched(),
+        [this](const ssg_msgs_TaskOutcome& m, const ssg::SampleInfo&) { OnOutcome(m); });
     DeclareInput<ssg_msgs_ObjectStates>(
         "object_states", ssg::Qos::Reliable(10),
-        [this](const ssg_msgs_ObjectStates& m, const ssg::SampleInfo&) {
-          if (m.objects._length < 1) return;
-          const auto& p = m.objects._buffer[0].pose;
-          Eigen::Vector3d pos(p.position_m.x, p.position_m.y, p.position_m.z);
-          if (!out_->have_object) out_->object_initial = pos;
-          out_->have_object = true;
-          out_->object_final = pos;
-          out_->object_max_lift_m =
-              std::max(out_->object_max_lift_m, pos.z() - out_->object_initial.z());
-          out_->object_q = Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y,
-                                              p.orientation.z);
-          out_->touches_scoop = m.objects._buffer[0].touches_scoop;
-          out_->touches_fingers = m.objects._buffer[0].touches_fingers;
-          out_->touches_table = m.objects._buffer[0].touches_table;
-        });
+        [this](const ssg_msgs_ObjectStates& m, const ssg::SampleInfo&) { OnObjectStates(m); });
     DeclareInput<ssg_msgs_GripperMotorStatus>(
         "gripper_status", ssg::Qos::Reliable(10),
         [this](const ssg_msgs_GripperMotorStatus& m, const ssg::SampleInfo&) {
-          if (std::isfinite(m.finger_torque_nm))
-            out_->max_finger_load_nm = std::max(out_->max_finger_load_nm, m.finger_torque_nm);
-          if (std::isfinite(m.scoop_torque_nm))
-            out_->max_scoop_load_nm = std::max(out_->max_scoop_load_nm, m.scoop_torque_nm);
-          if (m.state == ssg_msgs_GRIPPER_READY_TO_BE_EXTENDED && std::isfinite(m.finger_torque_nm) &&
-              std::isfinite(m.scoop_torque_nm)) {
-            out_->finger_sum += m.finger_torque_nm;
-            out_->finger_sq += m.finger_torque_nm * m.finger_torque_nm;
-            out_->scoop_sum += m.scoop_torque_nm;
-            out_->scoop_sq += m.scoop_torque_nm * m.scoop_torque_nm;
-            ++out_->holding_samples;
-            if (out_->holding_first_ns < 0) out_->holding_first_ns = NowNs();
-            out_->holding_last_ns = NowNs();
-          }
+          OnGripperStatus(m);
         });
     DeclareInput<ssg_msgs_JointState>(
-        "joint_states", ssg::Qos::Sensor(), [this](const ssg_msgs_JointState& m, const ssg::SampleInfo&) {
-          if (m.position_rad._length != ssg::arm::kNumJoints) return;
-          ssg::arm::JointVector q;
-          for (int i = 0; i < ssg::arm::kNumJoints; ++i) q[i] = m.position_rad._buffer[i];
-          out_->q = q;
-          if (stop_at_ns_ > 0 && NowNs() >= stop_at_ns_) {
-            stop_at_ns_ = 0;
-            RequestShutdown(0, "trial over");
-          }
-        });
+        "joint_states", ssg::Qos::Sensor(),
+        [this](const ssg_msgs_JointState& m, const ssg::SampleInfo&) { OnJointState(m); });
   }
 
  private:
+  void OnTaskStatus(const ssg_msgs_TaskStatus& m) {
+    const std::string detail = m.detail ? m.detail : "";
+    // The lift is done when the task moves on from it (to the carry or a recovery).
+    if (m.state == ssg_msgs_TASK_LIFTING) lifting_ = true;
+    if (lifting_ && m.state != ssg_msgs_TASK_LIFTING) {
+      lifting_ = false;
+      RequestRender();
+    }
+    const bool grasp_ended = m.state == ssg_msgs_TASK_LIFTING ||
+                             (m.state == ssg_msgs_TASK_IDLE && detail.rfind("recovering", 0) == 0);
+    if (!grasp_ended || !out_->q || !out_->have_object) return;
+    out_->at_grasp_end.push_back(
+        {model_.CalcHandPose(*out_->q).inverse() * out_->object_final, detail});
+  }
+
+  void OnOutcome(const ssg_msgs_TaskOutcome& m) {
+    out_->have_outcome = true;
+    out_->success = m.success;
+    out_->failure = m.failure ? m.failure : "";
+    out_->detail = m.detail ? m.detail : "";
+    out_->config = m.config ? m.config : "";
+    out_->attempts = m.attempts;
+    out_->perception_s = m.perception_s;
+    out_->selection_s = m.selection_s;
+    out_->planning_s = m.planning_s;
+    out_->execution_s = m.execution_s;
+    out_->sim_time_ns = NowNs();
+    if (render_ && !render_requested_) {
+      // No lift: the picture of the end. The simulator takes the request at its
+      // next step; stop a few steps later.
+      RequestRender();
+      stop_at_ns_ = NowNs() + 20'000'000;
+      return;
+    }
+    RequestShutdown(0, "trial over");
+  }
+
+  void OnObjectStates(const ssg_msgs_ObjectStates& m) {
+    if (m.objects._length < 1) return;
+    const auto& p = m.objects._buffer[0].pose;
+    Eigen::Vector3d pos(p.position_m.x, p.position_m.y, p.position_m.z);
+    if (!out_->have_object) out_->object_initial = pos;
+    out_->have_object = true;
+    out_->object_final = pos;
+    out_->object_max_lift_m = std::max(out_->object_max_lift_m, pos.z() - out_->object_initial.z());
+    out_->object_q =
+        Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z);
+    out_->touches_scoop = m.objects._buffer[0].touches_scoop;
+    out_->touches_fingers = m.objects._buffer[0].touches_fingers;
+    out_->touches_table = m.objects._buffer[0].touches_table;
+  }
+
+  void OnGripperStatus(const ssg_msgs_GripperMotorStatus& m) {
+    if (std::isfinite(m.finger_torque_nm))
+      out_->max_finger_load_nm = std::max(out_->max_finger_load_nm, m.finger_torque_nm);
+    if (std::isfinite(m.scoop_torque_nm))
+      out_->max_scoop_load_nm = std::max(out_->max_scoop_load_nm, m.scoop_torque_nm);
+    if (m.state == ssg_msgs_GRIPPER_READY_TO_BE_EXTENDED && std::isfinite(m.finger_torque_nm) &&
+        std::isfinite(m.scoop_torque_nm)) {
+      out_->finger_sum += m.finger_torque_nm;
+      out_->finger_sq += m.finger_torque_nm * m.finger_torque_nm;
+      out_->scoop_sum += m.scoop_torque_nm;
+      out_->scoop_sq += m.scoop_torque_nm * m.scoop_torque_nm;
+      ++out_->holding_samples;
+      if (out_->holding_first_ns < 0) out_->holding_first_ns = NowNs();
+      out_->holding_last_ns = NowNs();
+    }
+  }
+
+  void OnJointState(const ssg_msgs_JointState& m) {
+    if (m.position_rad._length != ssg::arm::kNumJoints) return;
+    ssg::arm::JointVector q;
+    for (int i = 0; i < ssg::arm::kNumJoints; ++i) q[i] = m.position_rad._buffer[i];
+    out_->q = q;
+    if (stop_at_ns_ > 0 && NowNs() >= stop_at_ns_) {
+      stop_at_ns_ = 0;
+      RequestShutdown(0, "trial over");
+    }
+  }
+
   void RequestRender() {
     if (!render_ || render_requested_) return;
     render_requested_ = true;
@@ -220,42 +236,41 @@ double ScoopGap(const Eigen::Isometry3d& X_base_hand, const sp::ObjectSpec& spec
   return c_H.z() - half_extent_z;
 }
 
-int Run(const Args& a) {
-  const sp::ObjectCatalog catalog = sp::ObjectCatalog::Load(a.objects);
-  if (!catalog.Has(a.object)) {
-    std::string names;
-    for (const auto& o : catalog.objects()) names += (names.empty() ? "" : ", ") + o.name;
-    std::fprintf(stderr, "ssg grasp: --object '%s' is not in %s; known: %s\n", a.object.c_str(),
-                 a.objects.c_str(), names.c_str());
-    return 2;
-  }
-  const sp::ObjectSpec& spec = catalog.Get(a.object);
-
-  // A scene with the one object, in a private temporary file.
-  char tmpl[] = "/tmp/ssg-grasp-scene-XXXXXX";
-  const int fd = mkstemp(tmpl);
-  if (fd < 0) throw std::runtime_error("cannot create a temporary scene file in /tmp");
-  close(fd);
-  const std::string scene_path = tmpl;
-  struct Remove {
-    std::string p;
-    ~Remove() { std::remove(p.c_str()); }
-  } remove_scene{scene_path};
-  {
-    std::ofstream f(scene_path);
+// A scene file holding the one object at the trial's placement, private to this
+// process (mkstemp), removed with this object.
+class TemporaryScene {
+ public:
+  explicit TemporaryScene(const Args& a) {
+    char tmpl[] = "/tmp/ssg-grasp-scene-XXXXXX";
+    const int fd = mkstemp(tmpl);
+    if (fd < 0) throw std::runtime_error("cannot create a temporary scene file in /tmp");
+    close(fd);
+    path_ = tmpl;
+    std::ofstream f(path_);
     f << "objects:\n  - {object: \"" << a.object << "\", x_m: " << Num(a.x) << ", y_m: " << Num(a.y)
       << ", yaw_rad: " << Num(a.yaw) << "}\n";
   }
-  sp::Scene::Load(scene_path, catalog);  // same checks as the simulator's, before starting
+  ~TemporaryScene() { std::remove(path_.c_str()); }
+  TemporaryScene(const TemporaryScene&) = delete;
+  TemporaryScene& operator=(const TemporaryScene&) = delete;
 
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+// The one-process deployment with this trial's settings: the simulator's catalog,
+// scene, seed and picture; the selector's forced configuration; the task's target
+// hint; the planner's seed.
+ssg::Deployment TrialDeployment(const Args& a, const std::string& scene_path) {
   ssg::Deployment d = ssg::Deployment::Load(a.deployment);
   if (d.processes.size() != 1) {
     throw ssg::DeploymentError(a.deployment + ": ssg grasp needs a one-process deployment, found " +
                                std::to_string(d.processes.size()));
   }
-  ssg::ProcessSpec& p = d.processes[0];
   bool have_sim = false, have_task = false, have_selector = false;
-  for (auto& c : p.components) {
+  for (auto& c : d.processes[0].components) {
     if (c.plugin == "ssg.sim.mujoco") {
       have_sim = true;
       c.parameters["objects_file"] = Scalar(a.objects, true);
@@ -283,6 +298,194 @@ int Run(const Args& a) {
     throw ssg::DeploymentError(a.deployment +
                                ": ssg grasp needs ssg.sim.mujoco and ssg.task.scoop_grasp in it");
   }
+  return d;
+}
+
+// The executor of the deployment's one process with its components.
+std::unique_ptr<ssg::Executor> MakeExecutor(const Args& a, const ssg::Deployment& d,
+                                            ssg::PluginLoader* loader) {
+  const ssg::ProcessSpec& p = d.processes[0];
+  ssg::Executor::Options opts;
+  opts.process_name = p.name;
+  opts.domain_id = a.domain >= 0 ? static_cast<uint32_t>(a.domain) : d.domain;
+  opts.network = d.NetworkOf(p);
+  opts.clock = p.clock;
+  opts.run_for_s = a.timeout_s;
+  auto executor = std::make_unique<ssg::Executor>(opts);
+  for (const auto& cs : p.components) {
+    executor->Add(ssg::Instantiate(d, cs, *loader), cs.name, cs.plugin, cs.on_error);
+  }
+  return executor;
+}
+
+// How the run of the pipeline went.
+struct RunStats {
+  int code = 0;  // the executor's
+  double wall_s = 0, sim_s = 0;
+};
+
+// Runs until the evaluator stops the process or the simulated time is up; the failed
+// components on stderr.
+RunStats RunToEnd(ssg::Executor* executor) {
+  ssg::Executor::InstallSignalHandlers();
+  RunStats run;
+  const auto t0 = std::chrono::steady_clock::now();
+  run.code = executor->Run();
+  run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  run.sim_s = executor->clock().NowNs() * 1e-9;
+  for (const auto& s : executor->stats()) {
+    if (s.failed)
+      std::fprintf(stderr, "component '%s' failed: %s\n", s.name.c_str(), s.failure.c_str());
+  }
+  return run;
+}
+
+// What the ground truth says of the trial beside the task's outcome.
+struct Verdict {
+  bool task_success = false;
+  bool scoop = false;
+  double gap_m = NAN;
+  double lifted_m = NAN;
+  Eigen::Vector3d object_in_hand = Eigen::Vector3d::Constant(NAN);
+};
+
+// Why a trial the task reports as a success is not one by the ground truth at its end
+// ("" when it is one): the object off the table, held by the hand (touching the scoop
+// or the fingers) and at least kMinLiftM above where it started.
+std::string WhyNotHeld(const Evaluation& e, double lifted_m) {
+  constexpr double kMinLiftM = 0.05;
+  if (!e.have_object) return "no ground truth of the object";
+  if (!(lifted_m >= kMinLiftM))
+    return "the object rose only " + Num(std::round(lifted_m * 1e4) / 10) + " mm";
+  if (e.touches_table) return "the object still touches the table";
+  if (!e.touches_scoop && !e.touches_fingers) return "the object does not touch the hand";
+  return {};
+}
+
+// The verdict, and the outcome in `e` corrected by it: a timeout or an error when the
+// task gave none, a false success when the ground truth disagrees.
+Verdict Judge(const Args& a, const sp::ObjectSpec& spec, const ssg::arm::RobotModel& model,
+              int code, Evaluation* e) {
+  Verdict v;
+  if (e->have_object && e->q) {
+    const Eigen::Isometry3d X_base_hand = model.CalcHandPose(*e->q);
+    v.gap_m = ScoopGap(X_base_hand, spec, *e);
+    // Thesis eq. 4.2.1: the scoop was used if the held object rests on it at the end,
+    // i.e. touches the scoop plate (the simulator's contacts).
+    v.scoop = e->success && e->touches_scoop;
+    v.object_in_hand = X_base_hand.inverse() * e->object_final;
+  }
+  if (!e->have_outcome) {
+    e->failure = code != 0 ? "error" : "timeout";
+    e->detail = code != 0
+                    ? "the pipeline stopped (exit code " + std::to_string(code) + ")"
+                    : "no outcome within --timeout " + Num(a.timeout_s) + " s of simulated time";
+  }
+  v.lifted_m = e->object_final.z() - e->object_initial.z();
+  // The verdict is the simulator's, not the task's: the task judges from its camera and
+  // finger load, which a knocked-over object and fingertips pressed on each other can
+  // fool.
+  v.task_success = e->success;
+  if (e->success) {
+    const std::string why = WhyNotHeld(*e, v.lifted_m);
+    if (!why.empty()) {
+      e->success = false;
+      e->failure = "false_success";
+      e->detail = "the task reported success (" + e->detail + ") but " + why;
+    }
+  }
+  v.scoop = v.scoop && e->success;
+  return v;
+}
+
+// Fig. 4.6: a motor's load the gripper reported [N*m], largest over the trial and mean
+// and std while holding (null when it never held).
+nlohmann::json MotorJson(const Evaluation& e, double max, double sum, double sq) {
+  const int n = e.holding_samples;
+  const double mean = n > 0 ? sum / n : NAN;
+  const double var = n > 0 ? std::max(0.0, sq / n - mean * mean) : NAN;
+  return nlohmann::json{
+      {"max", max},
+      {"mean_holding", n > 0 ? nlohmann::json(mean) : nlohmann::json(nullptr)},
+      {"std_holding", n > 0 ? nlohmann::json(std::sqrt(var)) : nlohmann::json(nullptr)}};
+}
+
+// Diagnostics for failed trials: where the object ended up in {H}, how high it ever
+// rose, what it touches, the motor loads and where it was each time a grasp ended.
+void AddDiagnostics(const Evaluation& e, const Verdict& v, nlohmann::json* j) {
+  (*j)["object_in_hand_m"] =
+      v.object_in_hand.allFinite()
+          ? nlohmann::json({v.object_in_hand.x(), v.object_in_hand.y(), v.object_in_hand.z()})
+          : nlohmann::json(nullptr);
+  (*j)["object_max_lift_m"] = e.object_max_lift_m;
+  (*j)["object_touches"] = {
+      {"scoop", e.touches_scoop}, {"fingers", e.touches_fingers}, {"table", e.touches_table}};
+  (*j)["max_finger_load_nm"] = e.max_finger_load_nm;
+  (*j)["motor_torques_nm"] = {
+      {"finger", MotorJson(e, e.max_finger_load_nm, e.finger_sum, e.finger_sq)},
+      {"scoop", MotorJson(e, e.max_scoop_load_nm, e.scoop_sum, e.scoop_sq)},
+      {"holding_samples", e.holding_samples},
+      {"holding_s", e.holding_samples > 0 ? (e.holding_last_ns - e.holding_first_ns) * 1e-9 : 0.0}};
+}
+
+void PrintJson(const Args& a, const Evaluation& e, const Verdict& v, const RunStats& run) {
+  nlohmann::json j;
+  j["success"] = e.success;
+  j["task_success"] = v.task_success;
+  j["scoop"] = v.scoop;
+  j["config"] = e.config;
+  j["failure"] = e.success ? nlohmann::json(nullptr) : nlohmann::json(e.failure);
+  j["detail"] = e.detail;
+  j["attempts"] = e.attempts;
+  j["stage_times_s"] = {{"perception", e.perception_s},
+                        {"selection", e.selection_s},
+                        {"planning", e.planning_s},
+                        {"execution", e.execution_s}};
+  j["object"] = a.object;
+  j["object_lifted_m"] =
+      std::isfinite(v.lifted_m) ? nlohmann::json(v.lifted_m) : nlohmann::json(nullptr);
+  j["scoop_gap_m"] = std::isfinite(v.gap_m) ? nlohmann::json(v.gap_m) : nlohmann::json(nullptr);
+  AddDiagnostics(e, v, &j);
+  j["forced_config"] = a.config.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.config);
+  j["image"] = !a.image.empty() && std::filesystem::exists(a.image) ? nlohmann::json(a.image)
+                                                                    : nlohmann::json(nullptr);
+  nlohmann::json ends = nlohmann::json::array();
+  for (const auto& [p, d] : e.at_grasp_end) {
+    ends.push_back({{"object_in_hand_m", {p.x(), p.y(), p.z()}}, {"status", d}});
+  }
+  j["grasp_ends"] = ends;
+  j["sim_time_s"] = run.sim_s;
+  j["wall_time_s"] = run.wall_s;
+  j["real_time_factor"] = run.wall_s > 0 ? run.sim_s / run.wall_s : 0.0;
+  std::cout << j.dump(2) << "\n";
+}
+
+void PrintText(const Args& a, const Evaluation& e, const Verdict& v, const RunStats& run) {
+  std::printf("%s: %s%s, config %s, %u attempt(s)%s\n", a.object.c_str(),
+              e.success ? "success" : "FAILED",
+              e.success ? (v.scoop ? ", scoop used" : ", scoop not used") : "",
+              e.config.empty() ? "-" : e.config.c_str(), e.attempts,
+              e.success ? "" : (" - " + e.failure + ": " + e.detail).c_str());
+  std::printf(
+      "time: perception %.2f s, selection %.2f s, planning %.2f s, execution %.2f s "
+      "(simulated %.1f s in %.1f s wall, %.1fx real time)\n",
+      e.perception_s, e.selection_s, e.planning_s, e.execution_s, run.sim_s, run.wall_s,
+      run.wall_s > 0 ? run.sim_s / run.wall_s : 0.0);
+}
+
+int Run(const Args& a) {
+  const sp::ObjectCatalog catalog = sp::ObjectCatalog::Load(a.objects);
+  if (!catalog.Has(a.object)) {
+    std::string names;
+    for (const auto& o : catalog.objects()) names += (names.empty() ? "" : ", ") + o.name;
+    std::fprintf(stderr, "ssg grasp: --object '%s' is not in %s; known: %s\n", a.object.c_str(),
+                 a.objects.c_str(), names.c_str());
+    return 2;
+  }
+  const sp::ObjectSpec& spec = catalog.Get(a.object);
+  const TemporaryScene scene(a);
+  sp::Scene::Load(scene.path(), catalog);  // same checks as the simulator's, before starting
+  const ssg::Deployment d = TrialDeployment(a, scene.path());
 
   ssg::PluginLoader loader;
   loader.LoadAll();
@@ -291,137 +494,21 @@ int Run(const Args& a) {
     for (const auto& i : issues) std::fprintf(stderr, "%s\n", i.ToString().c_str());
     return 1;
   }
-  ssg::Executor::Options opts;
-  opts.process_name = p.name;
-  opts.domain_id = a.domain >= 0 ? static_cast<uint32_t>(a.domain) : d.domain;
-  opts.network = d.NetworkOf(p);
-  opts.clock = p.clock;
-  opts.run_for_s = a.timeout_s;
-  ssg::Executor executor(opts);
-  for (const auto& cs : p.components) {
-    executor.Add(ssg::Instantiate(d, cs, loader), cs.name, cs.plugin, cs.on_error);
-  }
+  const std::unique_ptr<ssg::Executor> executor = MakeExecutor(a, d, &loader);
   Evaluation e;
   const ssg::arm::RobotModel model = ssg::arm::RobotModel::LoadDefault();
   if (!a.image.empty()) std::filesystem::remove(a.image);  // no stale picture
-  executor.Add(std::make_unique<Evaluator>(&e, model, !a.image.empty()), "evaluator",
-               "ssg-grasp.evaluator");
-  ssg::Executor::InstallSignalHandlers();
-  const auto t0 = std::chrono::steady_clock::now();
-  const int code = executor.Run();
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const double sim_s = executor.clock().NowNs() * 1e-9;
-  for (const auto& s : executor.stats()) {
-    if (s.failed) std::fprintf(stderr, "component '%s' failed: %s\n", s.name.c_str(), s.failure.c_str());
-  }
+  executor->Add(std::make_unique<Evaluator>(&e, model, !a.image.empty()), "evaluator",
+                "ssg-grasp.evaluator");
+  const RunStats run = RunToEnd(executor.get());
 
-  bool scoop = false;
-  double gap_m = NAN;
-  Eigen::Vector3d object_in_hand = Eigen::Vector3d::Constant(NAN);
-  if (e.have_object && e.q) {
-    const Eigen::Isometry3d X_base_hand = model.CalcHandPose(*e.q);
-    gap_m = ScoopGap(X_base_hand, spec, e);
-    // Thesis eq. 4.2.1: the scoop was used if the held object rests on it at the end,
-    // i.e. touches the scoop plate (the simulator's contacts).
-    scoop = e.success && e.touches_scoop;
-    object_in_hand = X_base_hand.inverse() * e.object_final;
-  }
-  if (!e.have_outcome) {
-    e.failure = code != 0 ? "error" : "timeout";
-    e.detail = code != 0 ? "the pipeline stopped (exit code " + std::to_string(code) + ")"
-                         : "no outcome within --timeout " + Num(a.timeout_s) + " s of simulated time";
-  }
-  const double lifted_m = e.object_final.z() - e.object_initial.z();
-  // The verdict is the simulator's, not the task's: the task judges from its camera and
-  // finger load, which a knocked-over object and fingertips pressed on each other can
-  // fool. A trial succeeds when the task says so and, at its end, the object is off the
-  // table, held by the hand (touching the scoop or the fingers) and at least
-  // kMinLiftM above where it started.
-  constexpr double kMinLiftM = 0.05;
-  const bool task_success = e.success;
-  if (e.success) {
-    std::string why;
-    if (!e.have_object) {
-      why = "no ground truth of the object";
-    } else if (!(lifted_m >= kMinLiftM)) {
-      why = "the object rose only " + Num(std::round(lifted_m * 1e4) / 10) + " mm";
-    } else if (e.touches_table) {
-      why = "the object still touches the table";
-    } else if (!e.touches_scoop && !e.touches_fingers) {
-      why = "the object does not touch the hand";
-    }
-    if (!why.empty()) {
-      e.success = false;
-      e.failure = "false_success";
-      e.detail = "the task reported success (" + e.detail + ") but " + why;
-    }
-  }
-  scoop = scoop && e.success;
+  const Verdict v = Judge(a, spec, model, run.code, &e);
   if (a.json) {
-    nlohmann::json j;
-    j["success"] = e.success;
-    j["task_success"] = task_success;
-    j["scoop"] = scoop;
-    j["config"] = e.config;
-    j["failure"] = e.success ? nlohmann::json(nullptr) : nlohmann::json(e.failure);
-    j["detail"] = e.detail;
-    j["attempts"] = e.attempts;
-    j["stage_times_s"] = {{"perception", e.perception_s},
-                          {"selection", e.selection_s},
-                          {"planning", e.planning_s},
-                          {"execution", e.execution_s}};
-    j["object"] = a.object;
-    j["object_lifted_m"] = std::isfinite(lifted_m) ? nlohmann::json(lifted_m) : nlohmann::json(nullptr);
-    j["scoop_gap_m"] = std::isfinite(gap_m) ? nlohmann::json(gap_m) : nlohmann::json(nullptr);
-    // Diagnostics for failed trials: where the object ended up in {H}, how high it ever
-    // rose, and the largest finger motor load the gripper reported.
-    j["object_in_hand_m"] = object_in_hand.allFinite()
-                                ? nlohmann::json({object_in_hand.x(), object_in_hand.y(),
-                                                  object_in_hand.z()})
-                                : nlohmann::json(nullptr);
-    j["object_max_lift_m"] = e.object_max_lift_m;
-    j["object_touches"] = {{"scoop", e.touches_scoop},
-                           {"fingers", e.touches_fingers},
-                           {"table", e.touches_table}};
-    j["max_finger_load_nm"] = e.max_finger_load_nm;
-    // Fig. 4.6: the motor loads the gripper reported, largest over the trial and mean and
-    // std while holding (null when it never held).
-    auto motor = [&](double max, double sum, double sq) {
-      const int n = e.holding_samples;
-      const double mean = n > 0 ? sum / n : NAN;
-      const double var = n > 0 ? std::max(0.0, sq / n - mean * mean) : NAN;
-      return nlohmann::json{{"max", max},
-                            {"mean_holding", n > 0 ? nlohmann::json(mean) : nlohmann::json(nullptr)},
-                            {"std_holding", n > 0 ? nlohmann::json(std::sqrt(var)) : nlohmann::json(nullptr)}};
-    };
-    j["motor_torques_nm"] = {
-        {"finger", motor(e.max_finger_load_nm, e.finger_sum, e.finger_sq)},
-        {"scoop", motor(e.max_scoop_load_nm, e.scoop_sum, e.scoop_sq)},
-        {"holding_samples", e.holding_samples},
-        {"holding_s", e.holding_samples > 0 ? (e.holding_last_ns - e.holding_first_ns) * 1e-9 : 0.0}};
-    j["forced_config"] = a.config.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.config);
-    j["image"] = !a.image.empty() && std::filesystem::exists(a.image) ? nlohmann::json(a.image)
-                                                                     : nlohmann::json(nullptr);
-    nlohmann::json ends = nlohmann::json::array();
-    for (const auto& [p, d] : e.at_grasp_end) {
-      ends.push_back({{"object_in_hand_m", {p.x(), p.y(), p.z()}}, {"status", d}});
-    }
-    j["grasp_ends"] = ends;
-    j["sim_time_s"] = sim_s;
-    j["wall_time_s"] = wall_s;
-    j["real_time_factor"] = wall_s > 0 ? sim_s / wall_s : 0.0;
-    std::cout << j.dump(2) << "\n";
+    PrintJson(a, e, v, run);
   } else {
-    std::printf("%s: %s%s, config %s, %u attempt(s)%s\n", a.object.c_str(),
-                e.success ? "success" : "FAILED", e.success ? (scoop ? ", scoop used" : ", scoop not used") : "",
-                e.config.empty() ? "-" : e.config.c_str(), e.attempts,
-                e.success ? "" : (" - " + e.failure + ": " + e.detail).c_str());
-    std::printf("time: perception %.2f s, selection %.2f s, planning %.2f s, execution %.2f s "
-                "(simulated %.1f s in %.1f s wall, %.1fx real time)\n",
-                e.perception_s, e.selection_s, e.planning_s, e.execution_s, sim_s, wall_s,
-                wall_s > 0 ? sim_s / wall_s : 0.0);
+    PrintText(a, e, v, run);
   }
-  if (!e.have_outcome && code != 0) return 1;
+  if (!e.have_outcome && run.code != 0) return 1;
   return e.success ? 0 : 3;
 }
 
@@ -470,7 +557,8 @@ int main(int argc, char** argv) {
       return 2;
     }
     if (!fs::is_directory(dir) || access(dir.c_str(), W_OK) != 0) {
-      std::fprintf(stderr, "ssg grasp: --image '%s': directory '%s' does not exist or is not writable\n",
+      std::fprintf(stderr,
+                   "ssg grasp: --image '%s': directory '%s' does not exist or is not writable\n",
                    a.image.c_str(), dir.c_str());
       return 2;
     }
