@@ -32,9 +32,7 @@ std::string Pct(const std::optional<double>& v) { return v ? Fmt(*v * 100, 0) + 
 
 std::string PctNum(const std::optional<double>& v) { return v ? Fmt(*v, 0) + " %" : "–"; }
 
-std::string RatioText(int num, int den) {
-  return std::to_string(num) + "/" + std::to_string(den);
-}
+std::string RatioText(int num, int den) { return std::to_string(num) + "/" + std::to_string(den); }
 
 std::optional<double> FromPercent(const std::optional<double>& v) {
   if (!v) return std::nullopt;
@@ -56,11 +54,20 @@ std::string HtmlEscape(const std::string& text) {
   std::string o;
   for (char c : text) {
     switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
     }
   }
   return o;
@@ -92,99 +99,116 @@ std::string Base64(const std::string& in) {
   return out;
 }
 
-std::string RenderSvg(const BarChart& c) {
-  const double left = 56, right = 12, top = 34, bottom = 92;
-  const double pw = c.width - left - right, ph = c.height - top - bottom;
-  auto Y = [&](double v) {
+namespace {
+
+// A chart's plot area [px] inside its margins, and where a value goes on it.
+struct PlotArea {
+  explicit PlotArea(const BarChart& chart)
+      : c(chart), pw(c.width - left - right), ph(c.height - top - bottom) {}
+
+  double Y(double v) const {
     const double t = (std::clamp(v, c.y_min, c.y_max) - c.y_min) / (c.y_max - c.y_min);
     return top + ph * (1 - t);
-  };
-  std::ostringstream s;
-  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << c.width << "\" height=\""
-    << c.height << "\" viewBox=\"0 0 " << c.width << " " << c.height
-    << "\" font-family=\"sans-serif\" font-size=\"11\">\n";
+  }
+  double ZeroY() const { return Y(std::max(c.y_min, 0.0)); }
+
+  const BarChart& c;
+  const double left = 56, right = 12, top = 34, bottom = 92;
+  const double pw, ph;
+};
+
+std::string ValueText(const BarChart& c, double v) {
+  return c.percent ? Fmt(v * 100, 0) + "%" : Fmt(v, 3);
+}
+
+// The title, the grid with the y axis's labels, the axis's name and the zero line.
+void WriteFrame(std::ostream& s, const PlotArea& p) {
+  const BarChart& c = p.c;
   s << "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
-  s << "<text x=\"" << c.width / 2 << "\" y=\"18\" text-anchor=\"middle\" font-size=\"13\" "
+  s << "<text x=\"" << c.width / 2
+    << "\" y=\"18\" text-anchor=\"middle\" font-size=\"13\" "
        "font-weight=\"bold\">"
     << HtmlEscape(c.title) << "</text>\n";
-  // Grid and y axis.
   for (double v = c.y_min; v <= c.y_max + 1e-9; v += c.y_tick) {
-    const double y = Y(v);
-    s << "<line x1=\"" << left << "\" y1=\"" << Fmt(y) << "\" x2=\"" << left + pw << "\" y2=\""
-      << Fmt(y) << "\" stroke=\"#dddddd\"/>\n";
-    s << "<text x=\"" << left - 4 << "\" y=\"" << Fmt(y + 4) << "\" text-anchor=\"end\">"
+    const double y = p.Y(v);
+    s << "<line x1=\"" << p.left << "\" y1=\"" << Fmt(y) << "\" x2=\"" << p.left + p.pw
+      << "\" y2=\"" << Fmt(y) << "\" stroke=\"#dddddd\"/>\n";
+    s << "<text x=\"" << p.left - 4 << "\" y=\"" << Fmt(y + 4) << "\" text-anchor=\"end\">"
       << (c.percent ? Fmt(v * 100, 0) + "%" : Fmt(v, 2)) << "</text>\n";
   }
-  s << "<text transform=\"translate(14," << top + ph / 2 << ") rotate(-90)\" "
+  s << "<text transform=\"translate(14," << p.top + p.ph / 2
+    << ") rotate(-90)\" "
        "text-anchor=\"middle\">"
     << HtmlEscape(c.y_label) << "</text>\n";
-  const double zero_y = Y(std::max(c.y_min, 0.0));
-  s << "<line x1=\"" << left << "\" y1=\"" << Fmt(zero_y) << "\" x2=\"" << left + pw << "\" y2=\""
-    << Fmt(zero_y) << "\" stroke=\"#333333\"/>\n";
-  const size_t n = std::max<size_t>(1, c.categories.size());
-  const double group = pw / n;
-  size_t bar_series = 0;
-  for (const Series& se : c.series) bar_series += se.markers ? 0 : 1;
-  const double bw = group * 0.8 / std::max<size_t>(1, bar_series);
-  for (size_t i = 0; i < c.categories.size(); ++i) {
-    const double gx = left + group * i + group * 0.1;
-    size_t b = 0;
-    for (const Series& se : c.series) {
-      const double x = gx + bw * (se.markers ? 0 : b);
-      std::optional<double> v = i < se.values.size() ? se.values[i] : std::nullopt;
-      if (!se.markers) {
-        if (v) {
-          const double y0 = Y(0), y1 = Y(*v);
-          s << "<rect class=\"bar\" x=\"" << Fmt(x) << "\" y=\"" << Fmt(std::min(y0, y1))
-            << "\" width=\"" << Fmt(bw * 0.92) << "\" height=\""
-            << Fmt(std::max(0.8, std::abs(y1 - y0))) << "\" fill=\"" << se.color << "\"><title>"
-            << HtmlEscape(se.name + " " + c.categories[i] + ": " +
-                          (c.percent ? Fmt(*v * 100, 0) + "%" : Fmt(*v, 3)))
-            << "</title></rect>\n";
-          if (i < se.errors.size() && se.errors[i]) {
-            const double cx = x + bw * 0.46;
-            s << "<line x1=\"" << Fmt(cx) << "\" y1=\"" << Fmt(Y(*v - *se.errors[i])) << "\" x2=\""
-              << Fmt(cx) << "\" y2=\"" << Fmt(Y(*v + *se.errors[i]))
-              << "\" stroke=\"#000000\" stroke-width=\"1.2\"/>\n";
-          }
-        } else {
-          s << "<text x=\"" << Fmt(x + bw * 0.46) << "\" y=\"" << Fmt(zero_y - 3)
-            << "\" text-anchor=\"middle\" font-size=\"8\" fill=\"#999999\">n/a</text>\n";
-        }
-        ++b;
-      } else if (v) {
-        // Thesis markers: a diamond over the bar of the same index among the bars.
-        size_t slot = 0;
-        for (const Series& o : c.series) {
-          if (&o == &se) break;
-          if (!o.markers) ++slot;
-        }
-        // The k-th marker series sits on the k-th bar series.
-        size_t k = 0;
-        for (const Series& o : c.series) {
-          if (&o == &se) break;
-          if (o.markers) ++k;
-        }
-        const double cx = gx + bw * std::min(k, bar_series ? bar_series - 1 : 0) + bw * 0.46;
-        const double cy = Y(*v);
-        (void)slot;
-        s << "<path class=\"marker\" d=\"M" << Fmt(cx) << " " << Fmt(cy - 5) << " L" << Fmt(cx + 5)
-          << " " << Fmt(cy) << " L" << Fmt(cx) << " " << Fmt(cy + 5) << " L" << Fmt(cx - 5) << " "
-          << Fmt(cy) << " Z\" fill=\"#ffffff\" stroke=\"" << se.color
-          << "\" stroke-width=\"2\"><title>"
-          << HtmlEscape(se.name + " " + c.categories[i] + ": " +
-                        (c.percent ? Fmt(*v * 100, 0) + "%" : Fmt(*v, 3)))
-          << "</title></path>\n";
-      }
-    }
-    const double lx = left + group * (i + 0.5);
-    s << "<text transform=\"translate(" << Fmt(lx) << "," << Fmt(top + ph + 10)
-      << ") rotate(35)\" text-anchor=\"start\">" << HtmlEscape(c.categories[i]) << "</text>\n";
+  const double zero_y = p.ZeroY();
+  s << "<line x1=\"" << p.left << "\" y1=\"" << Fmt(zero_y) << "\" x2=\"" << p.left + p.pw
+    << "\" y2=\"" << Fmt(zero_y) << "\" stroke=\"#333333\"/>\n";
+}
+
+// Series `se`'s bar for category i at x, width bw, with its error bar; "n/a" without a
+// value.
+void WriteBar(std::ostream& s, const PlotArea& p, const Series& se, size_t i, double x, double bw) {
+  const std::optional<double> v = i < se.values.size() ? se.values[i] : std::nullopt;
+  if (!v) {
+    s << "<text x=\"" << Fmt(x + bw * 0.46) << "\" y=\"" << Fmt(p.ZeroY() - 3)
+      << "\" text-anchor=\"middle\" font-size=\"8\" fill=\"#999999\">n/a</text>\n";
+    return;
   }
-  // Legend.
-  double lx = left;
-  const double ly = c.height - 12;
+  const double y0 = p.Y(0), y1 = p.Y(*v);
+  s << "<rect class=\"bar\" x=\"" << Fmt(x) << "\" y=\"" << Fmt(std::min(y0, y1)) << "\" width=\""
+    << Fmt(bw * 0.92) << "\" height=\"" << Fmt(std::max(0.8, std::abs(y1 - y0))) << "\" fill=\""
+    << se.color << "\"><title>"
+    << HtmlEscape(se.name + " " + p.c.categories[i] + ": " + ValueText(p.c, *v))
+    << "</title></rect>\n";
+  if (i < se.errors.size() && se.errors[i]) {
+    const double cx = x + bw * 0.46;
+    s << "<line x1=\"" << Fmt(cx) << "\" y1=\"" << Fmt(p.Y(*v - *se.errors[i])) << "\" x2=\""
+      << Fmt(cx) << "\" y2=\"" << Fmt(p.Y(*v + *se.errors[i]))
+      << "\" stroke=\"#000000\" stroke-width=\"1.2\"/>\n";
+  }
+}
+
+// A thesis marker of series `se` (a diamond) for category i centred at cx.
+void WriteMarker(std::ostream& s, const PlotArea& p, const Series& se, size_t i, double cx) {
+  const std::optional<double> v = i < se.values.size() ? se.values[i] : std::nullopt;
+  if (!v) return;
+  const double cy = p.Y(*v);
+  s << "<path class=\"marker\" d=\"M" << Fmt(cx) << " " << Fmt(cy - 5) << " L" << Fmt(cx + 5) << " "
+    << Fmt(cy) << " L" << Fmt(cx) << " " << Fmt(cy + 5) << " L" << Fmt(cx - 5) << " " << Fmt(cy)
+    << " Z\" fill=\"#ffffff\" stroke=\"" << se.color << "\" stroke-width=\"2\"><title>"
+    << HtmlEscape(se.name + " " + p.c.categories[i] + ": " + ValueText(p.c, *v))
+    << "</title></path>\n";
+}
+
+// Category i: the bar series side by side, the marker series over them, the label.
+void WriteCategory(std::ostream& s, const PlotArea& p, size_t i, double group, double bw,
+                   size_t bar_series) {
+  const BarChart& c = p.c;
+  const double gx = p.left + group * i + group * 0.1;
+  size_t b = 0;
   for (const Series& se : c.series) {
+    if (!se.markers) {
+      WriteBar(s, p, se, i, gx + bw * b, bw);
+      ++b;
+      continue;
+    }
+    // The k-th marker series sits on the k-th bar series.
+    size_t k = 0;
+    for (const Series& o : c.series) {
+      if (&o == &se) break;
+      if (o.markers) ++k;
+    }
+    WriteMarker(s, p, se, i, gx + bw * std::min(k, bar_series ? bar_series - 1 : 0) + bw * 0.46);
+  }
+  const double lx = p.left + group * (i + 0.5);
+  s << "<text transform=\"translate(" << Fmt(lx) << "," << Fmt(p.top + p.ph + 10)
+    << ") rotate(35)\" text-anchor=\"start\">" << HtmlEscape(c.categories[i]) << "</text>\n";
+}
+
+void WriteLegend(std::ostream& s, const PlotArea& p) {
+  double lx = p.left;
+  const double ly = p.c.height - 12;
+  for (const Series& se : p.c.series) {
     if (se.markers) {
       s << "<path d=\"M" << lx + 5 << " " << ly - 9 << " l5 5 l-5 5 l-5 -5 Z\" fill=\"#ffffff\" "
         << "stroke=\"" << se.color << "\" stroke-width=\"2\"/>\n";
@@ -195,6 +219,24 @@ std::string RenderSvg(const BarChart& c) {
     s << "<text x=\"" << lx + 14 << "\" y=\"" << ly << "\">" << HtmlEscape(se.name) << "</text>\n";
     lx += 20 + 6.5 * se.name.size();
   }
+}
+
+}  // namespace
+
+std::string RenderSvg(const BarChart& c) {
+  const PlotArea p(c);
+  std::ostringstream s;
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << c.width << "\" height=\"" << c.height
+    << "\" viewBox=\"0 0 " << c.width << " " << c.height
+    << "\" font-family=\"sans-serif\" font-size=\"11\">\n";
+  WriteFrame(s, p);
+  const size_t n = std::max<size_t>(1, c.categories.size());
+  const double group = p.pw / n;
+  size_t bar_series = 0;
+  for (const Series& se : c.series) bar_series += se.markers ? 0 : 1;
+  const double bw = group * 0.8 / std::max<size_t>(1, bar_series);
+  for (size_t i = 0; i < c.categories.size(); ++i) WriteCategory(s, p, i, group, bw, bar_series);
+  WriteLegend(s, p);
   s << "</svg>\n";
   return s.str();
 }
@@ -221,20 +263,20 @@ std::string ConfigFigure(const Summary& s, const std::string& config, const std:
     Series tsucc{"thesis success", kThesisSuccessColor, {}, true, {}};
     Series tscoop{"thesis scoop", kThesisScoopColor, {}, true, {}};
     for (const ObjectSummary* o : v) {
-      c.categories.push_back(Pretty(o->name) + (by_weight ? " " + Fmt(o->mass_kg * 1000, 0) + " g"
-                                                          : " " + Fmt(o->approached_side_m * 100, 1) +
-                                                                " cm"));
+      c.categories.push_back(Pretty(o->name) +
+                             (by_weight ? " " + Fmt(o->mass_kg * 1000, 0) + " g"
+                                        : " " + Fmt(o->approached_side_m * 100, 1) + " cm"));
       succ.values.push_back(o->rates.success_rate());
       scoop.values.push_back(o->rates.scoop_rate());
       const ThesisObject* t = FindThesisObject(o->name);
       // Table 5.1 has both C2 and C3 for its ten object-poses.
       const bool thesis_config = t != nullptr;
       tsucc.values.push_back(!thesis_config ? std::nullopt
-                                            : FromPercent(config == "C2" ? t->succ_c2
+                                            : FromPercent(config == "C2"   ? t->succ_c2
                                                           : config == "C3" ? t->succ_c3
                                                                            : std::nullopt));
       tscoop.values.push_back(!thesis_config ? std::nullopt
-                                             : FromPercent(config == "C2" ? t->scoop_c2
+                                             : FromPercent(config == "C2"   ? t->scoop_c2
                                                            : config == "C3" ? t->scoop_c3
                                                                             : std::nullopt));
     }
@@ -257,6 +299,94 @@ std::string ConfigFigure(const Summary& s, const std::string& config, const std:
   return out.str();
 }
 
+// Ours beside the thesis's, overall.
+std::string OverallFigure(const Summary& s) {
+  BarChart c;
+  c.title = "Overall: success and scoop rate";
+  c.y_label = "rate";
+  c.categories = {"ours", "thesis"};
+  const ThesisHeadline h = ThesisHeadlineFigures();
+  c.series = {{"success",
+               kSuccessColor,
+               {s.overall.success_rate(), static_cast<double>(h.successes) / h.trials},
+               false,
+               {}},
+              {"scoop (eq. 4.2.1)",
+               kScoopColor,
+               {s.overall.scoop_rate(), static_cast<double>(h.scoops) / h.successes},
+               false,
+               {}}};
+  c.width = 360;
+  return RenderSvg(c);
+}
+
+// Fig. 5.1: SR(C2) - SR(C3) by length (the swapped rows).
+std::string SwapFigure(const Summary& s) {
+  BarChart c;
+  c.title = "Fig. 5.1: scoop rate C2 - C3, by length l";
+  c.y_label = "SR(C2) - SR(C3)";
+  c.y_min = -1;
+  c.y_max = 1;
+  c.y_tick = 0.5;
+  Series ours{"ours", kScoopColor, {}, false, {}};
+  Series th{"thesis (Table 5.1)", kThesisScoopColor, {}, false, {}};
+  for (const SwapRow& r : s.swap) {
+    c.categories.push_back(Pretty(r.name) + " " + Fmt(r.l_m * 100, 1) + " cm");
+    if (r.c2.trials > 0 && r.c3.trials > 0)
+      ours.values.push_back(r.c2.scoop_rate().value_or(0) - r.c3.scoop_rate().value_or(0));
+    else
+      ours.values.push_back(std::nullopt);
+    const ThesisObject* t = FindThesisObject(r.name);
+    if (t && t->scoop_c2 && t->scoop_c3)
+      th.values.push_back((*t->scoop_c2 - *t->scoop_c3) / 100.0);
+    else
+      th.values.push_back(std::nullopt);
+  }
+  c.series = {ours, th};
+  c.width = std::max(480, 80 * static_cast<int>(s.swap.size()) + 80);
+  return RenderSvg(c);
+}
+
+// Fig. 4.6: torques per configuration, finger above and scoop below.
+std::string TorqueFigure(const Summary& s) {
+  double top = 0.5;
+  for (const TorqueSummary& t : s.torques)
+    for (const Stat* st :
+         {&t.finger_mean_holding_nm, &t.scoop_mean_holding_nm, &t.finger_max_nm, &t.scoop_max_nm})
+      if (st->n > 0 && std::isfinite(st->max)) top = std::max(top, st->max);
+  top = std::ceil(top * 4) / 4;
+  auto chart = [&](bool finger) {
+    BarChart c;
+    c.title = std::string("Fig. 4.6: ") + (finger ? "finger" : "scoop") +
+              " motor torque while holding (mean ± std)";
+    c.y_label = "N·m";
+    c.percent = false;
+    c.y_max = top;
+    c.y_tick = top / 4;
+    Series mean{"mean while holding", finger ? kFingerColor : kScoopMotorColor, {}, false, {}};
+    Series mx{"largest in the trial (mean)", finger ? "#98df8a" : "#c5b0d5", {}, false, {}};
+    for (const TorqueSummary& t : s.torques) {
+      c.categories.push_back(t.config);
+      const Stat& m = finger ? t.finger_mean_holding_nm : t.scoop_mean_holding_nm;
+      const Stat& sd = finger ? t.finger_std_holding_nm : t.scoop_std_holding_nm;
+      const Stat& x = finger ? t.finger_max_nm : t.scoop_max_nm;
+      mean.values.push_back(m.n ? std::optional<double>(m.mean) : std::nullopt);
+      mean.errors.push_back(sd.n ? std::optional<double>(sd.mean) : std::nullopt);
+      mx.values.push_back(x.n ? std::optional<double>(x.mean) : std::nullopt);
+    }
+    c.series = {mean, mx};
+    c.width = 420;
+    c.height = 260;
+    return RenderSvg(c);
+  };
+  const std::string a = chart(true), b = chart(false);
+  std::ostringstream o;
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"420\" height=\"520\">\n"
+    << "<svg x=\"0\" y=\"0\"" << a.substr(4) << "<svg x=\"0\" y=\"260\"" << b.substr(4)
+    << "</svg>\n";
+  return o.str();
+}
+
 }  // namespace
 
 std::map<std::string, std::string> MakeFigures(const Summary& s) {
@@ -270,85 +400,9 @@ std::map<std::string, std::string> MakeFigures(const Summary& s) {
     name[5] = '_';
     figs[name] = svg;
   }
-  // Overall, ours beside the thesis's.
-  {
-    BarChart c;
-    c.title = "Overall: success and scoop rate";
-    c.y_label = "rate";
-    c.categories = {"ours", "thesis"};
-    const ThesisHeadline h = ThesisHeadlineFigures();
-    c.series = {{"success", kSuccessColor,
-                 {s.overall.success_rate(), static_cast<double>(h.successes) / h.trials}, false, {}},
-                {"scoop (eq. 4.2.1)", kScoopColor,
-                 {s.overall.scoop_rate(), static_cast<double>(h.scoops) / h.successes}, false, {}}};
-    c.width = 360;
-    figs["fig_overall.svg"] = RenderSvg(c);
-  }
-  // Fig. 5.1: SR(C2) - SR(C3) by length.
-  if (!s.swap.empty()) {
-    BarChart c;
-    c.title = "Fig. 5.1: scoop rate C2 - C3, by length l";
-    c.y_label = "SR(C2) - SR(C3)";
-    c.y_min = -1;
-    c.y_max = 1;
-    c.y_tick = 0.5;
-    Series ours{"ours", kScoopColor, {}, false, {}};
-    Series th{"thesis (Table 5.1)", kThesisScoopColor, {}, false, {}};
-    for (const SwapRow& r : s.swap) {
-      c.categories.push_back(Pretty(r.name) + " " + Fmt(r.l_m * 100, 1) + " cm");
-      if (r.c2.trials > 0 && r.c3.trials > 0)
-        ours.values.push_back(r.c2.scoop_rate().value_or(0) - r.c3.scoop_rate().value_or(0));
-      else
-        ours.values.push_back(std::nullopt);
-      const ThesisObject* t = FindThesisObject(r.name);
-      if (t && t->scoop_c2 && t->scoop_c3)
-        th.values.push_back((*t->scoop_c2 - *t->scoop_c3) / 100.0);
-      else
-        th.values.push_back(std::nullopt);
-    }
-    c.series = {ours, th};
-    c.width = std::max(480, 80 * static_cast<int>(s.swap.size()) + 80);
-    figs["fig_5_1_swap.svg"] = RenderSvg(c);
-  }
-  // Fig. 4.6: torques per configuration, finger above and scoop below.
-  if (!s.torques.empty()) {
-    double top = 0.5;
-    for (const TorqueSummary& t : s.torques)
-      for (const Stat* st : {&t.finger_mean_holding_nm, &t.scoop_mean_holding_nm, &t.finger_max_nm,
-                             &t.scoop_max_nm})
-        if (st->n > 0 && std::isfinite(st->max)) top = std::max(top, st->max);
-    top = std::ceil(top * 4) / 4;
-    auto chart = [&](bool finger) {
-      BarChart c;
-      c.title = std::string("Fig. 4.6: ") + (finger ? "finger" : "scoop") +
-                " motor torque while holding (mean ± std)";
-      c.y_label = "N·m";
-      c.percent = false;
-      c.y_max = top;
-      c.y_tick = top / 4;
-      Series mean{"mean while holding", finger ? kFingerColor : kScoopMotorColor, {}, false, {}};
-      Series mx{"largest in the trial (mean)", finger ? "#98df8a" : "#c5b0d5", {}, false, {}};
-      for (const TorqueSummary& t : s.torques) {
-        c.categories.push_back(t.config);
-        const Stat& m = finger ? t.finger_mean_holding_nm : t.scoop_mean_holding_nm;
-        const Stat& sd = finger ? t.finger_std_holding_nm : t.scoop_std_holding_nm;
-        const Stat& x = finger ? t.finger_max_nm : t.scoop_max_nm;
-        mean.values.push_back(m.n ? std::optional<double>(m.mean) : std::nullopt);
-        mean.errors.push_back(sd.n ? std::optional<double>(sd.mean) : std::nullopt);
-        mx.values.push_back(x.n ? std::optional<double>(x.mean) : std::nullopt);
-      }
-      c.series = {mean, mx};
-      c.width = 420;
-      c.height = 260;
-      return RenderSvg(c);
-    };
-    const std::string a = chart(true), b = chart(false);
-    std::ostringstream o;
-    o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"420\" height=\"520\">\n"
-      << "<svg x=\"0\" y=\"0\"" << a.substr(4) << "<svg x=\"0\" y=\"260\"" << b.substr(4)
-      << "</svg>\n";
-    figs["fig_4_6_torques.svg"] = o.str();
-  }
+  figs["fig_overall.svg"] = OverallFigure(s);
+  if (!s.swap.empty()) figs["fig_5_1_swap.svg"] = SwapFigure(s);
+  if (!s.torques.empty()) figs["fig_4_6_torques.svg"] = TorqueFigure(s);
   return figs;
 }
 
@@ -370,13 +424,10 @@ std::string ReadBinary(const std::string& path) {
 // The SVG document without its XML header, to inline.
 std::string Inline(const std::string& svg) { return svg; }
 
-}  // namespace
+using Figures = std::map<std::string, std::string>;
 
-void WriteReport(const std::string& dir, const Summary& s, const ReportInputs& in) {
-  const auto figs = MakeFigures(s);
-  for (const auto& [name, svg] : figs) WriteText(dir + "/" + name, svg);
-  const ThesisHeadline h = ThesisHeadlineFigures();
-  std::ostringstream o;
+// The document's head and the run's description.
+void WriteHead(std::ostream& o, const ReportInputs& in) {
   o << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>"
     << HtmlEscape(in.title) << "</title>\n<style>\n"
     << "body{font-family:sans-serif;margin:24px;max-width:1200px;color:#222}\n"
@@ -384,18 +435,24 @@ void WriteReport(const std::string& dir, const Summary& s, const ReportInputs& i
     << "td,th{border:1px solid #bbb;padding:3px 8px;text-align:right}\n"
     << "th{background:#eee} td.l,th.l{text-align:left}\n"
     << ".fig{margin:10px 0 24px} .note{color:#555;font-size:90%}\n"
-    << "figure{display:inline-block;margin:8px 16px 8px 0} img{max-width:480px;border:1px solid #ccc}\n"
+    << "figure{display:inline-block;margin:8px 16px 8px 0} img{max-width:480px;border:1px solid "
+       "#ccc}\n"
     << "</style></head><body>\n";
   o << "<h1>" << HtmlEscape(in.title) << "</h1>\n";
   o << "<p class=\"note\">Catalog <code>" << HtmlEscape(in.objects_file) << "</code>, seed "
     << in.seed << ", " << in.trials_per_object << " trial(s) per object-pose, " << in.jobs
     << " job(s), placements in " << HtmlEscape(in.region_text) << ". Run "
-    << HtmlEscape(in.date_utc) << ", commit <code>" << HtmlEscape(in.commit) << "</code>, wall time "
-    << Fmt(in.wall_time_s, 1) << " s.<br>Command: <code>" << HtmlEscape(in.command)
+    << HtmlEscape(in.date_utc) << ", commit <code>" << HtmlEscape(in.commit)
+    << "</code>, wall time " << Fmt(in.wall_time_s, 1) << " s.<br>Command: <code>"
+    << HtmlEscape(in.command)
     << "</code><br>Thesis numbers: chapter 4 (Table 4.1, eq. 4.2.1) and section 5.1 (Table "
        "5.1, the 130/150 and 109/130 figures) of the thesis, typed into "
        "<code>plugins/lib/experiment/src/thesis_results.cc</code>; Figs. 4.3-4.6 carry no numbers "
        "in the text, so only Table 5.1's values are drawn beside ours.</p>\n";
+}
+
+// One row per invocation of the run (the first, then each --resume).
+void WriteInvocations(std::ostream& o, const ReportInputs& in) {
   if (!in.invocations.empty()) {
     o << "<table id=\"invocations\"><tr><th class=\"l\">run</th><th class=\"l\">date</th>"
          "<th class=\"l\">commit</th><th>trials run</th><th>jobs</th><th>wall time [s]</th></tr>\n";
@@ -408,7 +465,10 @@ void WriteReport(const std::string& dir, const Summary& s, const ReportInputs& i
     }
     o << "</table>\n";
   }
+}
 
+// Ours beside the thesis's overall, per configuration, and the failures.
+void WriteOverall(std::ostream& o, const Summary& s, const ThesisHeadline& h, const Figures& figs) {
   o << "<h2>Overall</h2>\n<table id=\"overall\"><tr><th class=\"l\"></th><th>trials</th>"
        "<th>successes</th><th>success rate</th><th>with the scoop</th><th>scoop rate "
        "(eq. 4.2.1)</th></tr>\n";
@@ -419,7 +479,8 @@ void WriteReport(const std::string& dir, const Summary& s, const ReportInputs& i
     << h.successes << "</td><td>" << Fmt(100.0 * h.successes / h.trials, 0) << " %</td><td>"
     << h.scoops << "</td><td>" << Fmt(100.0 * h.scoops / h.successes, 0) << " %</td></tr>\n";
   o << "</table>\n";
-  if (figs.count("fig_overall.svg")) o << "<div class=\"fig\">" << Inline(figs.at("fig_overall.svg")) << "</div>\n";
+  if (figs.count("fig_overall.svg"))
+    o << "<div class=\"fig\">" << Inline(figs.at("fig_overall.svg")) << "</div>\n";
   if (!s.per_config.empty()) {
     o << "<table id=\"per-config\"><tr><th class=\"l\">configuration</th><th>trials</th>"
          "<th>success rate</th><th>scoop rate</th></tr>\n";
@@ -438,7 +499,10 @@ void WriteReport(const std::string& dir, const Summary& s, const ReportInputs& i
     }
     o << ".</p>\n";
   }
+}
 
+// Table 4.1 with our rates, and Figs. 4.3-4.5.
+void WriteObjectTable(std::ostream& o, const Summary& s, const Figures& figs) {
   o << "<h2>Table 4.1: objects, with our rates</h2>\n<table id=\"table-4-1\"><tr><th>ID</th>"
        "<th class=\"l\">object-pose</th><th>weight [g]</th><th>w × l × h [cm]</th><th>thesis "
        "conf.</th><th>our conf.</th><th>trials</th><th>success</th><th>scoop rate</th>"
@@ -469,7 +533,11 @@ void WriteReport(const std::string& dir, const Summary& s, const ReportInputs& i
        "the scoop used less than half of the time (section 4.2).</p>\n";
   for (const char* f : {"fig_4_3_c1.svg", "fig_4_4_c2.svg", "fig_4_5_c3.svg"})
     if (figs.count(f)) o << "<div class=\"fig\">" << Inline(figs.at(f)) << "</div>\n";
+}
 
+// Table 5.1: the configuration swap, and Fig. 5.1.
+void WriteSwapTable(std::ostream& o, const Summary& s, const ThesisHeadline& h,
+                    const Figures& figs) {
   o << "<h2>Table 5.1: configuration swap (C2 objects with C3 and the reverse)</h2>\n";
   if (s.swap.empty()) {
     o << "<p>Not run (<code>--swap</code>).</p>\n";
@@ -498,7 +566,10 @@ void WriteReport(const std::string& dir, const Summary& s, const ReportInputs& i
     if (figs.count("fig_5_1_swap.svg"))
       o << "<div class=\"fig\">" << Inline(figs.at("fig_5_1_swap.svg")) << "</div>\n";
   }
+}
 
+// Fig. 4.6: the motor torques while holding.
+void WriteTorques(std::ostream& o, const Summary& s, const ThesisHeadline& h, const Figures& figs) {
   o << "<h2>Fig. 4.6: motor torques</h2>\n";
   if (s.torques.empty()) {
     o << "<p>No trial held an object: no torques while holding.</p>\n";
@@ -518,21 +589,41 @@ void WriteReport(const std::string& dir, const Summary& s, const ReportInputs& i
          "the trial; the table gives the mean over the trials of the first two and the largest "
          "of the third. Thesis (section 4.3): contact threshold about "
       << Fmt(h.contact_threshold_nm) << " N·m, C1's largest finger torque around "
-      << Fmt(h.c1_max_finger_torque_nm) << " N·m (the simulated hand's thresholds are scaled "
+      << Fmt(h.c1_max_finger_torque_nm)
+      << " N·m (the simulated hand's thresholds are scaled "
          "down, docs/sim.md).</p>\n";
     if (figs.count("fig_4_6_torques.svg"))
       o << "<div class=\"fig\">" << Inline(figs.at("fig_4_6_torques.svg")) << "</div>\n";
   }
+}
 
+// The rendered grasps, inlined as PNG data.
+void WriteGrasps(std::ostream& o, const std::string& dir, const ReportInputs& in) {
   o << "<h2>Grasps</h2>\n";
   if (in.images.empty()) o << "<p>No image rendered.</p>\n";
   for (const auto& [config, img] : in.images) {
     const std::string bytes = ReadBinary(dir + "/" + img.first);
     if (bytes.empty()) continue;
-    o << "<figure><img alt=\"" << config << " grasp\" src=\"data:image/png;base64,"
-      << Base64(bytes) << "\"><figcaption>" << config << ": " << HtmlEscape(img.second)
+    o << "<figure><img alt=\"" << config << " grasp\" src=\"data:image/png;base64," << Base64(bytes)
+      << "\"><figcaption>" << config << ": " << HtmlEscape(img.second)
       << "</figcaption></figure>\n";
   }
+}
+
+}  // namespace
+
+void WriteReport(const std::string& dir, const Summary& s, const ReportInputs& in) {
+  const auto figs = MakeFigures(s);
+  for (const auto& [name, svg] : figs) WriteText(dir + "/" + name, svg);
+  const ThesisHeadline h = ThesisHeadlineFigures();
+  std::ostringstream o;
+  WriteHead(o, in);
+  WriteInvocations(o, in);
+  WriteOverall(o, s, h, figs);
+  WriteObjectTable(o, s, figs);
+  WriteSwapTable(o, s, h, figs);
+  WriteTorques(o, s, h, figs);
+  WriteGrasps(o, dir, in);
   o << "</body></html>\n";
   WriteText(dir + "/report.html", o.str());
 }
