@@ -38,126 +38,101 @@ Json GeometryJson(const HandGeometry& g) {
       {"flex_max_bend_rad", g.flex_max_bend_rad}, {"scoop_max_lift_rad", g.scoop_max_lift_rad}};
 }
 
-int Run(int argc, char** argv) {
-  CLI::App app{
-      "Closure signature of the Soft ScoopGripper (thesis section 3.2). Vectors in {H}: "
-      "y out of the palm, z normal to the scoop, x = y x z; o_h in m."};
-  std::string config, angles, rule = "log";
-  bool json = false, table = false, identify = false;
-  int samples = 41;
-  app.add_option("--config", config, "C1, C2 or C3");
-  app.add_option("--angles", angles, "THETA_L,THETA_R [rad], e.g. 1.5708,-1.5708");
-  app.add_flag("--table", table, "Table 3.3: C1-C3 beside the thesis, and the thresholds");
-  app.add_flag("--identify", identify,
-               "identify the finger base placement (x, spacing, y, z), bend and scoop lift from "
-               "Table 3.3 (Ceres)");
-  app.add_option("--samples", samples, "samples of the closing motion (>= 2)");
-  app.add_option("--rule", rule, "direction rule: log (|ln stretch| largest), largest, smallest");
-  app.add_flag("--json", json, "JSON on stdout");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+// Identifies the unknown geometry (finger base placement, bend, scoop lift) from
+// Table 3.3 (Ceres), from a naive start and with the physical placement held.
+int RunIdentify(const HandModel& model, bool json) {
+  HandGeometry start;  // a naive symmetric start: centred fingers, no offsets
+  start.mid_plane_x_m = 0.0;
+  start.finger_spacing_m = 0.06;
+  start.finger_base_y_m = 0.0;
+  start.finger_base_z_m = 0.09;
+  start.flex_max_bend_rad = M_PI / 4;
+  start.scoop_max_lift_rad = 0.3;
+  const IdentificationResult res = IdentifyGeometryFromTable33(start);
+  // The same with the physical placement of HandGeometry held (spacing, base y, z):
+  // what Table 3.3 asks of the rest (docs/hand.md).
+  HandGeometry placed = model.geometry();
+  placed.mid_plane_x_m = 0.0;
+  placed.flex_max_bend_rad = M_PI / 4;
+  placed.scoop_max_lift_rad = 0.3;
+  const IdentificationResult held = IdentifyGeometryFromTable33(placed, false);
+  if (json) {
+    std::cout << Json{{"start", GeometryJson(start)},
+                      {"identified", GeometryJson(res.geometry)},
+                      {"max_angle_error_deg", res.max_angle_error_rad * 180 / M_PI},
+                      {"max_o_h_error_m", res.max_point_error_m},
+                      {"final_cost", res.final_cost},
+                      {"placement_held",
+                       {{"identified", GeometryJson(held.geometry)},
+                        {"max_angle_error_deg", held.max_angle_error_rad * 180 / M_PI},
+                        {"max_o_h_error_m", held.max_point_error_m},
+                        {"final_cost", held.final_cost}}}}
+                     .dump(2)
+              << "\n";
+  } else {
+    std::cout << "identified from Table 3.3 (start: centred fingers):\n"
+              << GeometryJson(res.geometry).dump(2) << "\n"
+              << "max direction error " << res.max_angle_error_rad * 180 / M_PI
+              << " deg, max o_h error " << res.max_point_error_m * 1000 << " mm, cost "
+              << res.final_cost << "\n"
+              << "with the placement of HandGeometry held (spacing, base y, base z):\n"
+              << GeometryJson(held.geometry).dump(2) << "\n"
+              << "max direction error " << held.max_angle_error_rad * 180 / M_PI
+              << " deg, max o_h error " << held.max_point_error_m * 1000 << " mm, cost "
+              << held.final_cost << "\n";
   }
-  const int modes = !config.empty() + !angles.empty() + table + identify;
-  if (modes != 1) {
-    throw UsageError(
-        "give exactly one of --config C1|C2|C3, --angles THETA_L,THETA_R, --table, --identify");
-  }
-  if (samples < 2 || samples > 100000) throw UsageError("--samples must be in [2, 100000]");
-  const DirectionRule r = ParseRule(rule);
-  const HandModel model;
+  return 0;
+}
 
-  if (identify) {
-    HandGeometry start;  // a naive symmetric start: centred fingers, no offsets
-    start.mid_plane_x_m = 0.0;
-    start.finger_spacing_m = 0.06;
-    start.finger_base_y_m = 0.0;
-    start.finger_base_z_m = 0.09;
-    start.flex_max_bend_rad = M_PI / 4;
-    start.scoop_max_lift_rad = 0.3;
-    const IdentificationResult res = IdentifyGeometryFromTable33(start);
-    // The same with the physical placement of HandGeometry held (spacing, base y, z):
-    // what Table 3.3 asks of the rest (docs/hand.md).
-    HandGeometry placed = model.geometry();
-    placed.mid_plane_x_m = 0.0;
-    placed.flex_max_bend_rad = M_PI / 4;
-    placed.scoop_max_lift_rad = 0.3;
-    const IdentificationResult held = IdentifyGeometryFromTable33(placed, false);
-    if (json) {
-      std::cout << Json{{"start", GeometryJson(start)},
-                        {"identified", GeometryJson(res.geometry)},
-                        {"max_angle_error_deg", res.max_angle_error_rad * 180 / M_PI},
-                        {"max_o_h_error_m", res.max_point_error_m},
-                        {"final_cost", res.final_cost},
-                        {"placement_held",
-                         {{"identified", GeometryJson(held.geometry)},
-                          {"max_angle_error_deg", held.max_angle_error_rad * 180 / M_PI},
-                          {"max_o_h_error_m", held.max_point_error_m},
-                          {"final_cost", held.final_cost}}}}
-                       .dump(2)
-                << "\n";
-    } else {
-      std::cout << "identified from Table 3.3 (start: centred fingers):\n"
-                << GeometryJson(res.geometry).dump(2) << "\n"
-                << "max direction error " << res.max_angle_error_rad * 180 / M_PI
-                << " deg, max o_h error " << res.max_point_error_m * 1000 << " mm, cost "
-                << res.final_cost << "\n"
-                << "with the placement of HandGeometry held (spacing, base y, base z):\n"
-                << GeometryJson(held.geometry).dump(2) << "\n"
-                << "max direction error " << held.max_angle_error_rad * 180 / M_PI
-                << " deg, max o_h error " << held.max_point_error_m * 1000 << " mm, cost "
-                << held.final_cost << "\n";
+// Table 3.3: C1-C3 beside the thesis, and the thresholds of section 3.2.
+int RunTable(const HandModel& model, int samples, DirectionRule r, bool json) {
+  Json rows = Json::array();
+  std::vector<ClosureSignature> css;
+  if (!json)
+    std::printf("%-4s %-28s %-28s %-24s %-24s %8s %8s\n", "cfg", "v_CS (ours)", "v_CS (thesis)",
+                "o_h [m] (ours)", "o_h [m] (thesis)", "dv[deg]", "do[mm]");
+  for (const auto& t : ThesisTable33()) {
+    const auto c = *FindConfiguration(t.name);
+    const ClosureSignature cs =
+        ComputeClosureSignature(model.TrackClosure(c.setting, c.reference_points, samples), r);
+    css.push_back(cs);
+    const double dv = AxisAngle(cs.direction, t.v_cs) * 180 / M_PI;
+    const double dof = (cs.application_point_m - t.o_h_m).norm();
+    Json j = SignatureJson(t.name, c.setting, cs);
+    j["thesis_v_cs"] = Vec(t.v_cs);
+    j["thesis_o_h"] = Vec(t.o_h_m);
+    j["direction_error_deg"] = dv;
+    j["o_h_error_m"] = dof;
+    rows.push_back(j);
+    if (!json) {
+      std::printf("%-4s %-28s %-28s %-24s %-24s %8.2f %8.2f\n", t.name.c_str(),
+                  Fmt(cs.direction).c_str(), Fmt(t.v_cs).c_str(),
+                  Fmt(cs.application_point_m, 3).c_str(), Fmt(t.o_h_m, 3).c_str(), dv, dof * 1000);
     }
-    return 0;
   }
-
-  if (table) {
-    Json rows = Json::array();
-    std::vector<ClosureSignature> css;
-    if (!json)
-      std::printf("%-4s %-28s %-28s %-24s %-24s %8s %8s\n", "cfg", "v_CS (ours)", "v_CS (thesis)",
-                  "o_h [m] (ours)", "o_h [m] (thesis)", "dv[deg]", "do[mm]");
-    for (const auto& t : ThesisTable33()) {
-      const auto c = *FindConfiguration(t.name);
-      const ClosureSignature cs =
-          ComputeClosureSignature(model.TrackClosure(c.setting, c.reference_points, samples), r);
-      css.push_back(cs);
-      const double dv = AxisAngle(cs.direction, t.v_cs) * 180 / M_PI;
-      const double dof = (cs.application_point_m - t.o_h_m).norm();
-      Json j = SignatureJson(t.name, c.setting, cs);
-      j["thesis_v_cs"] = Vec(t.v_cs);
-      j["thesis_o_h"] = Vec(t.o_h_m);
-      j["direction_error_deg"] = dv;
-      j["o_h_error_m"] = dof;
-      rows.push_back(j);
-      if (!json) {
-        std::printf("%-4s %-28s %-28s %-24s %-24s %8.2f %8.2f\n", t.name.c_str(),
-                    Fmt(cs.direction).c_str(), Fmt(t.v_cs).c_str(),
-                    Fmt(cs.application_point_m, 3).c_str(), Fmt(t.o_h_m, 3).c_str(), dv,
-                    dof * 1000);
-      }
-    }
-    const Thresholds th = DeriveThresholds(css[1], css[2]);
-    if (json) {
-      std::cout << Json{{"rows", rows},
-                        {"h_thold_m", th.h_thold_m},
-                        {"l_thold_m", th.l_thold_m},
-                        {"thesis_h_thold_m", 0.097},
-                        {"thesis_l_thold_m", 0.116},
-                        {"thesis_table_midpoint_l_thold_m", 0.1125},
-                        {"thesis_experimental_l_thold_m", 0.126}}
-                       .dump(2)
-                << "\n";
-    } else {
-      std::printf(
-          "h_thold %.4f m (thesis 0.097); l_thold %.4f m (thesis text 0.116, midpoint of "
-          "its Table 3.3 0.1125, experiments ~0.126)\n",
-          th.h_thold_m, th.l_thold_m);
-    }
-    return 0;
+  const Thresholds th = DeriveThresholds(css[1], css[2]);
+  if (json) {
+    std::cout << Json{{"rows", rows},
+                      {"h_thold_m", th.h_thold_m},
+                      {"l_thold_m", th.l_thold_m},
+                      {"thesis_h_thold_m", 0.097},
+                      {"thesis_l_thold_m", 0.116},
+                      {"thesis_table_midpoint_l_thold_m", 0.1125},
+                      {"thesis_experimental_l_thold_m", 0.126}}
+                     .dump(2)
+              << "\n";
+  } else {
+    std::printf(
+        "h_thold %.4f m (thesis 0.097); l_thold %.4f m (thesis text 0.116, midpoint of "
+        "its Table 3.3 0.1125, experiments ~0.126)\n",
+        th.h_thold_m, th.l_thold_m);
   }
+  return 0;
+}
 
+// The closure signature of configuration `config` or of the dovetail angles `angles`.
+int RunSignature(const std::string& config, const std::string& angles, const HandModel& model,
+                 int samples, DirectionRule r, bool json) {
   std::string name = "custom";
   FingerSetting setting;
   std::vector<ReferencePoint> points = DefaultReferencePoints();
@@ -189,6 +164,40 @@ int Run(int argc, char** argv) {
                                        : "");
   }
   return 0;
+}
+
+int Run(int argc, char** argv) {
+  CLI::App app{
+      "Closure signature of the Soft ScoopGripper (thesis section 3.2). Vectors in {H}: "
+      "y out of the palm, z normal to the scoop, x = y x z; o_h in m."};
+  std::string config, angles, rule = "log";
+  bool json = false, table = false, identify = false;
+  int samples = 41;
+  app.add_option("--config", config, "C1, C2 or C3");
+  app.add_option("--angles", angles, "THETA_L,THETA_R [rad], e.g. 1.5708,-1.5708");
+  app.add_flag("--table", table, "Table 3.3: C1-C3 beside the thesis, and the thresholds");
+  app.add_flag("--identify", identify,
+               "identify the finger base placement (x, spacing, y, z), bend and scoop lift from "
+               "Table 3.3 (Ceres)");
+  app.add_option("--samples", samples, "samples of the closing motion (>= 2)");
+  app.add_option("--rule", rule, "direction rule: log (|ln stretch| largest), largest, smallest");
+  app.add_flag("--json", json, "JSON on stdout");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  const int modes = !config.empty() + !angles.empty() + table + identify;
+  if (modes != 1) {
+    throw UsageError(
+        "give exactly one of --config C1|C2|C3, --angles THETA_L,THETA_R, --table, --identify");
+  }
+  if (samples < 2 || samples > 100000) throw UsageError("--samples must be in [2, 100000]");
+  const DirectionRule r = ParseRule(rule);
+  const HandModel model;
+  if (identify) return RunIdentify(model, json);
+  if (table) return RunTable(model, samples, r, json);
+  return RunSignature(config, angles, model, samples, r, json);
 }
 
 }  // namespace
