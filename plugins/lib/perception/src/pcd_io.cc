@@ -49,19 +49,21 @@ double ReadValue(const char* p, const Field& f) {
   }
 }
 
-}  // namespace
-
-OrganizedCloud ReadPcd(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) Fail(path, "cannot open file (does it exist and is it readable?)");
+// The header as read, before its lines are checked against each other.
+struct PcdHeader {
   std::vector<Field> fields;
   std::vector<int> sizes, counts;
   std::vector<char> types;
   long long width = -1, height = -1, points = -1;
-  std::string data;
+  std::string data;  // the encoding
+};
+
+// Reads the header lines up to DATA.
+PcdHeader ReadHeader(std::istream& in, const std::string& path) {
+  PcdHeader h;
   std::string line;
   int line_no = 0;
-  while (data.empty() && std::getline(in, line)) {
+  while (h.data.empty() && std::getline(in, line)) {
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
@@ -72,53 +74,68 @@ OrganizedCloud ReadPcd(const std::string& path) {
     if (key == "VERSION") continue;
     if (key == "FIELDS") {
       std::string name;
-      while (s >> name) fields.push_back(Field{name});
+      while (s >> name) h.fields.push_back(Field{name});
     } else if (key == "SIZE") {
       int v;
-      while (s >> v) sizes.push_back(v);
+      while (s >> v) h.sizes.push_back(v);
     } else if (key == "TYPE") {
       std::string t;
-      while (s >> t) types.push_back(t.empty() ? '?' : t[0]);
+      while (s >> t) h.types.push_back(t.empty() ? '?' : t[0]);
     } else if (key == "COUNT") {
       int v;
-      while (s >> v) counts.push_back(v);
+      while (s >> v) h.counts.push_back(v);
     } else if (key == "WIDTH") {
-      if (!(s >> width) || width < 0) Fail(path, where() + ": not a non-negative integer");
+      if (!(s >> h.width) || h.width < 0) Fail(path, where() + ": not a non-negative integer");
     } else if (key == "HEIGHT") {
-      if (!(s >> height) || height < 0) Fail(path, where() + ": not a non-negative integer");
+      if (!(s >> h.height) || h.height < 0) Fail(path, where() + ": not a non-negative integer");
     } else if (key == "POINTS") {
-      if (!(s >> points) || points < 0) Fail(path, where() + ": not a non-negative integer");
+      if (!(s >> h.points) || h.points < 0) Fail(path, where() + ": not a non-negative integer");
     } else if (key == "VIEWPOINT") {
       continue;
     } else if (key == "DATA") {
-      s >> data;
-      if (data.empty()) Fail(path, where() + ": missing encoding");
+      s >> h.data;
+      if (h.data.empty()) Fail(path, where() + ": missing encoding");
     } else {
       Fail(path, "unknown header line " + std::to_string(line_no) + ": '" + line +
                      "' (is this a PCD file?)");
     }
   }
-  if (data.empty()) Fail(path, "no DATA line: not a PCD file or truncated header");
-  if (fields.empty()) Fail(path, "no FIELDS in the header");
-  if (sizes.size() != fields.size() || types.size() != fields.size()) {
+  return h;
+}
+
+// Checks that the header's lines agree and fills in the defaults (HEIGHT 1, COUNT 1,
+// POINTS = WIDTH * HEIGHT).
+void CheckHeader(const std::string& path, PcdHeader* h) {
+  if (h->data.empty()) Fail(path, "no DATA line: not a PCD file or truncated header");
+  if (h->fields.empty()) Fail(path, "no FIELDS in the header");
+  if (h->sizes.size() != h->fields.size() || h->types.size() != h->fields.size()) {
     Fail(path, "FIELDS, SIZE and TYPE have different lengths");
   }
-  if (counts.empty()) counts.assign(fields.size(), 1);
-  if (counts.size() != fields.size()) Fail(path, "FIELDS and COUNT have different lengths");
-  if (width < 0) Fail(path, "no WIDTH in the header");
-  if (height < 0) height = 1;
-  if (points < 0) points = width * height;
-  if (points != width * height) {
-    Fail(path, "POINTS " + std::to_string(points) + " != WIDTH * HEIGHT " +
-                   std::to_string(width * height));
+  if (h->counts.empty()) h->counts.assign(h->fields.size(), 1);
+  if (h->counts.size() != h->fields.size()) Fail(path, "FIELDS and COUNT have different lengths");
+  if (h->width < 0) Fail(path, "no WIDTH in the header");
+  if (h->height < 0) h->height = 1;
+  if (h->points < 0) h->points = h->width * h->height;
+  if (h->points != h->width * h->height) {
+    Fail(path, "POINTS " + std::to_string(h->points) + " != WIDTH * HEIGHT " +
+                   std::to_string(h->width * h->height));
   }
-  size_t record = 0;
-  int ix = -1, iy = -1, iz = -1;
-  for (size_t k = 0; k < fields.size(); ++k) {
-    Field& f = fields[k];
-    f.size = sizes[k];
-    f.type = types[k];
-    f.count = counts[k];
+}
+
+// Where the fields lie in a point record.
+struct RecordLayout {
+  size_t bytes = 0;           // of a binary record
+  int xyz[3] = {-1, -1, -1};  // the fields x, y, z
+};
+
+// Gives each field its size, type, count and offset; checks them and finds x, y and z.
+RecordLayout LayOutFields(const std::string& path, PcdHeader* h) {
+  RecordLayout layout;
+  for (size_t k = 0; k < h->fields.size(); ++k) {
+    Field& f = h->fields[k];
+    f.size = h->sizes[k];
+    f.type = h->types[k];
+    f.count = h->counts[k];
     if (f.type != 'F' && f.type != 'I' && f.type != 'U') {
       Fail(path, "field '" + f.name + "': TYPE must be F, I or U");
     }
@@ -126,64 +143,88 @@ OrganizedCloud ReadPcd(const std::string& path) {
         (f.type == 'F' && f.size != 4 && f.size != 8) || f.count < 1) {
       Fail(path, "field '" + f.name + "': unsupported SIZE/COUNT");
     }
-    f.offset = record;
-    record += static_cast<size_t>(f.size) * f.count;
-    if (f.name == "x") ix = static_cast<int>(k);
-    if (f.name == "y") iy = static_cast<int>(k);
-    if (f.name == "z") iz = static_cast<int>(k);
+    f.offset = layout.bytes;
+    layout.bytes += static_cast<size_t>(f.size) * f.count;
+    if (f.name == "x") layout.xyz[0] = static_cast<int>(k);
+    if (f.name == "y") layout.xyz[1] = static_cast<int>(k);
+    if (f.name == "z") layout.xyz[2] = static_cast<int>(k);
   }
-  if (ix < 0 || iy < 0 || iz < 0) Fail(path, "the FIELDS must include x, y and z");
-  OrganizedCloud cloud;
-  cloud.width = static_cast<uint32_t>(width);
-  cloud.height = static_cast<uint32_t>(height);
-  const size_t n = static_cast<size_t>(points);
-  cloud.xyz_m.resize(3 * n);
-  const int xyz[3] = {ix, iy, iz};
-  if (data == "ascii") {
-    std::string token;
-    for (size_t i = 0; i < n; ++i) {
-      // A point is one line, but readers in the wild tolerate any whitespace.
-      for (size_t k = 0; k < fields.size(); ++k) {
-        for (int c = 0; c < fields[k].count; ++c) {
-          if (!(in >> token)) {
-            Fail(path, "truncated: " + std::to_string(i) + " of " + std::to_string(n) +
-                           " points in the ASCII data");
-          }
-          for (int a = 0; a < 3; ++a) {
-            if (static_cast<int>(k) != xyz[a] || c != 0) continue;
-            if (token == "nan" || token == "NaN" || token == "-nan") {
-              cloud.xyz_m[3 * i + a] = std::numeric_limits<float>::quiet_NaN();
-            } else {
-              char* end = nullptr;
-              const float v = std::strtof(token.c_str(), &end);
-              if (end == token.c_str() || *end != '\0') {
-                Fail(path, "point " + std::to_string(i) + ": '" + token + "' is not a number");
-              }
-              cloud.xyz_m[3 * i + a] = v;
+  if (layout.xyz[0] < 0 || layout.xyz[1] < 0 || layout.xyz[2] < 0)
+    Fail(path, "the FIELDS must include x, y and z");
+  return layout;
+}
+
+// The x, y, z of the `n` points of ASCII data.
+void ReadAsciiPoints(std::istream& in, const std::string& path, const std::vector<Field>& fields,
+                     const RecordLayout& layout, size_t n, OrganizedCloud* cloud) {
+  std::string token;
+  for (size_t i = 0; i < n; ++i) {
+    // A point is one line, but readers in the wild tolerate any whitespace.
+    for (size_t k = 0; k < fields.size(); ++k) {
+      for (int c = 0; c < fields[k].count; ++c) {
+        if (!(in >> token)) {
+          Fail(path, "truncated: " + std::to_string(i) + " of " + std::to_string(n) +
+                         " points in the ASCII data");
+        }
+        for (int a = 0; a < 3; ++a) {
+          if (static_cast<int>(k) != layout.xyz[a] || c != 0) continue;
+          if (token == "nan" || token == "NaN" || token == "-nan") {
+            cloud->xyz_m[3 * i + a] = std::numeric_limits<float>::quiet_NaN();
+          } else {
+            char* end = nullptr;
+            const float v = std::strtof(token.c_str(), &end);
+            if (end == token.c_str() || *end != '\0') {
+              Fail(path, "point " + std::to_string(i) + ": '" + token + "' is not a number");
             }
+            cloud->xyz_m[3 * i + a] = v;
           }
         }
       }
     }
-  } else if (data == "binary") {
-    std::vector<char> buf(record * n);
-    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
-    if (static_cast<size_t>(in.gcount()) != buf.size()) {
-      Fail(path, "truncated: " + std::to_string(in.gcount()) + " of " + std::to_string(buf.size()) +
-                     " bytes of binary data");
+  }
+}
+
+// The x, y, z of the `n` points of binary data.
+void ReadBinaryPoints(std::istream& in, const std::string& path, const std::vector<Field>& fields,
+                      const RecordLayout& layout, size_t n, OrganizedCloud* cloud) {
+  const size_t record = layout.bytes;
+  std::vector<char> buf(record * n);
+  in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+  if (static_cast<size_t>(in.gcount()) != buf.size()) {
+    Fail(path, "truncated: " + std::to_string(in.gcount()) + " of " + std::to_string(buf.size()) +
+                   " bytes of binary data");
+  }
+  for (size_t i = 0; i < n; ++i) {
+    for (int a = 0; a < 3; ++a) {
+      const Field& f = fields[layout.xyz[a]];
+      cloud->xyz_m[3 * i + a] = static_cast<float>(ReadValue(&buf[i * record + f.offset], f));
     }
-    for (size_t i = 0; i < n; ++i) {
-      for (int a = 0; a < 3; ++a) {
-        const Field& f = fields[xyz[a]];
-        cloud.xyz_m[3 * i + a] = static_cast<float>(ReadValue(&buf[i * record + f.offset], f));
-      }
-    }
-  } else if (data == "binary_compressed") {
+  }
+}
+
+}  // namespace
+
+OrganizedCloud ReadPcd(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) Fail(path, "cannot open file (does it exist and is it readable?)");
+  PcdHeader h = ReadHeader(in, path);
+  CheckHeader(path, &h);
+  const RecordLayout layout = LayOutFields(path, &h);
+  OrganizedCloud cloud;
+  cloud.width = static_cast<uint32_t>(h.width);
+  cloud.height = static_cast<uint32_t>(h.height);
+  const size_t n = static_cast<size_t>(h.points);
+  cloud.xyz_m.resize(3 * n);
+  if (h.data == "ascii") {
+    ReadAsciiPoints(in, path, h.fields, layout, n, &cloud);
+  } else if (h.data == "binary") {
+    ReadBinaryPoints(in, path, h.fields, layout, n, &cloud);
+  } else if (h.data == "binary_compressed") {
     Fail(path,
          "DATA binary_compressed is not supported; convert with "
          "'pcl_convert_pcd_ascii_binary FILE OUT 1'");
   } else {
-    Fail(path, "unknown DATA encoding '" + data + "' (ascii or binary)");
+    Fail(path, "unknown DATA encoding '" + h.data + "' (ascii or binary)");
   }
   return cloud;
 }
