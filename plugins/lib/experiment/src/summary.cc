@@ -109,80 +109,89 @@ std::optional<double> EmpiricalLThreshold(const std::vector<SwapRow>& rows) {
   return threshold;
 }
 
-Summary Summarize(const std::vector<nlohmann::json>& records,
-                  const perception::ObjectCatalog& catalog) {
-  Summary s;
-  // (object, config, forced) -> index in per_object
-  std::map<std::tuple<std::string, std::string, bool>, size_t> index;
-  std::map<std::string, SwapRow> swap;
-  struct TorqueSamples {
-    std::vector<double> fm, sm, fs, ss, fx, sx;
-  };
-  std::map<std::string, TorqueSamples> torques;
-  for (const nlohmann::json& r : records) {
-    const TrialKey key = KeyOf(r);
-    if (!catalog.Has(key.object)) {
-      throw ExperimentError("trial record " + key.ToString() + ": object '" + key.object +
-                            "' is not in the catalog");
-    }
-    const perception::ObjectSpec& spec = catalog.Get(key.object);
-    const bool success = Flag(r, "success");
-    const bool scoop = Flag(r, "scoop");
-    const bool forced = !key.forced_config.empty();
-    const std::string config = ConfigOf(r);
-    const auto k = std::make_tuple(key.object, config, forced);
-    auto it = index.find(k);
-    if (it == index.end()) {
-      ObjectSummary o;
-      o.name = key.object;
-      o.config = config;
-      o.forced = forced;
-      o.mass_kg = spec.mass_kg;
-      o.w_m = spec.size_m.x();
-      o.l_m = spec.size_m.y();
-      o.h_m = spec.size_m.z();
-      o.approached_side_m = config == "C1" ? o.w_m : o.l_m;
-      it = index.emplace(k, s.per_object.size()).first;
-      s.per_object.push_back(o);
-    }
-    ObjectSummary& o = s.per_object[it->second];
-    o.rates.Add(success, scoop);
-    const std::string failure = success ? "" : Str(r, "failure");
-    if (!success) ++o.failures[failure.empty() ? "unknown" : failure];
-    if (!forced) {
-      s.overall.Add(success, scoop);
-      s.per_config[config].Add(success, scoop);
-      if (!success) ++s.failures[failure.empty() ? "unknown" : failure];
-    }
-    // Table 5.1: the C2/C3 object-poses, with the selector's and the forced configuration.
-    const std::string selected = Str(r, "expected_config");
-    if ((config == "C2" || config == "C3") && (selected == "C2" || selected == "C3")) {
-      SwapRow& row = swap[key.object];
-      row.name = key.object;
-      row.l_m = spec.size_m.y();
-      row.selected_config = selected;
-      (config == "C2" ? row.c2 : row.c3).Add(success, scoop);
-    }
-    // Fig. 4.6: the successful trials (a failed one may have held for a while, then lost
-    // the object: its torques are not a grasp's).
-    if (auto fm = Number(r, {"motor_torques_nm", "finger", "mean_holding"}); fm && success) {
-      TorqueSamples& t = torques[config];
-      t.fm.push_back(*fm);
-      if (auto v = Number(r, {"motor_torques_nm", "scoop", "mean_holding"})) t.sm.push_back(*v);
-      if (auto v = Number(r, {"motor_torques_nm", "finger", "std_holding"})) t.fs.push_back(*v);
-      if (auto v = Number(r, {"motor_torques_nm", "scoop", "std_holding"})) t.ss.push_back(*v);
-      if (auto v = Number(r, {"motor_torques_nm", "finger", "max"})) t.fx.push_back(*v);
-      if (auto v = Number(r, {"motor_torques_nm", "scoop", "max"})) t.sx.push_back(*v);
-    }
+namespace {
+
+// Fig. 4.6's samples of one configuration: finger and scoop, mean and std while
+// holding, largest in the trial.
+struct TorqueSamples {
+  std::vector<double> fm, sm, fs, ss, fx, sx;
+};
+
+using ObjectIndex = std::map<std::tuple<std::string, std::string, bool>, size_t>;
+
+// The row of (object, config, forced) in s.per_object, added on its first trial.
+ObjectSummary& ObjectRow(const TrialKey& key, const std::string& config, bool forced,
+                         const perception::ObjectSpec& spec, ObjectIndex* index, Summary* s) {
+  const auto k = std::make_tuple(key.object, config, forced);
+  auto it = index->find(k);
+  if (it == index->end()) {
+    ObjectSummary o;
+    o.name = key.object;
+    o.config = config;
+    o.forced = forced;
+    o.mass_kg = spec.mass_kg;
+    o.w_m = spec.size_m.x();
+    o.l_m = spec.size_m.y();
+    o.h_m = spec.size_m.z();
+    o.approached_side_m = config == "C1" ? o.w_m : o.l_m;
+    it = index->emplace(k, s->per_object.size()).first;
+    s->per_object.push_back(o);
   }
-  // Catalog order, the selector's configuration first.
-  std::map<std::string, size_t> order;
-  for (size_t i = 0; i < catalog.objects().size(); ++i) order[catalog.objects()[i].name] = i;
-  std::stable_sort(s.per_object.begin(), s.per_object.end(),
-                   [&](const ObjectSummary& a, const ObjectSummary& b) {
-                     return std::make_tuple(a.forced, order[a.name], a.config) <
-                            std::make_tuple(b.forced, order[b.name], b.config);
-                   });
+  return s->per_object[it->second];
+}
+
+// Fig. 4.6: the successful trials (a failed one may have held for a while, then lost
+// the object: its torques are not a grasp's).
+void AddTorques(const nlohmann::json& r, bool success, const std::string& config,
+                std::map<std::string, TorqueSamples>* torques) {
+  if (auto fm = Number(r, {"motor_torques_nm", "finger", "mean_holding"}); fm && success) {
+    TorqueSamples* t = &(*torques)[config];
+    t->fm.push_back(*fm);
+    if (auto v = Number(r, {"motor_torques_nm", "scoop", "mean_holding"})) t->sm.push_back(*v);
+    if (auto v = Number(r, {"motor_torques_nm", "finger", "std_holding"})) t->fs.push_back(*v);
+    if (auto v = Number(r, {"motor_torques_nm", "scoop", "std_holding"})) t->ss.push_back(*v);
+    if (auto v = Number(r, {"motor_torques_nm", "finger", "max"})) t->fx.push_back(*v);
+    if (auto v = Number(r, {"motor_torques_nm", "scoop", "max"})) t->sx.push_back(*v);
+  }
+}
+
+// Adds one trial record to the rows it counts in.
+void AddRecord(const nlohmann::json& r, const perception::ObjectCatalog& catalog,
+               ObjectIndex* index, std::map<std::string, SwapRow>* swap,
+               std::map<std::string, TorqueSamples>* torques, Summary* s) {
+  const TrialKey key = KeyOf(r);
+  if (!catalog.Has(key.object)) {
+    throw ExperimentError("trial record " + key.ToString() + ": object '" + key.object +
+                          "' is not in the catalog");
+  }
+  const perception::ObjectSpec& spec = catalog.Get(key.object);
+  const bool success = Flag(r, "success");
+  const bool scoop = Flag(r, "scoop");
+  const bool forced = !key.forced_config.empty();
+  const std::string config = ConfigOf(r);
+  ObjectSummary& o = ObjectRow(key, config, forced, spec, index, s);
+  o.rates.Add(success, scoop);
+  const std::string failure = success ? "" : Str(r, "failure");
+  if (!success) ++o.failures[failure.empty() ? "unknown" : failure];
+  if (!forced) {
+    s->overall.Add(success, scoop);
+    s->per_config[config].Add(success, scoop);
+    if (!success) ++s->failures[failure.empty() ? "unknown" : failure];
+  }
+  // Table 5.1: the C2/C3 object-poses, with the selector's and the forced configuration.
+  const std::string selected = Str(r, "expected_config");
+  if ((config == "C2" || config == "C3") && (selected == "C2" || selected == "C3")) {
+    SwapRow& row = (*swap)[key.object];
+    row.name = key.object;
+    row.l_m = spec.size_m.y();
+    row.selected_config = selected;
+    (config == "C2" ? row.c2 : row.c3).Add(success, scoop);
+  }
+  AddTorques(r, success, config, torques);
+}
+
+std::vector<TorqueSummary> TorqueSummaries(const std::map<std::string, TorqueSamples>& torques) {
+  std::vector<TorqueSummary> out;
   for (const char* c : {"C1", "C2", "C3"}) {
     auto t = torques.find(c);
     if (t == torques.end()) continue;
@@ -194,8 +203,29 @@ Summary Summarize(const std::vector<nlohmann::json>& records,
     ts.scoop_std_holding_nm = StatOf(t->second.ss);
     ts.finger_max_nm = StatOf(t->second.fx);
     ts.scoop_max_nm = StatOf(t->second.sx);
-    s.torques.push_back(ts);
+    out.push_back(ts);
   }
+  return out;
+}
+
+}  // namespace
+
+Summary Summarize(const std::vector<nlohmann::json>& records,
+                  const perception::ObjectCatalog& catalog) {
+  Summary s;
+  ObjectIndex index;
+  std::map<std::string, SwapRow> swap;
+  std::map<std::string, TorqueSamples> torques;
+  for (const nlohmann::json& r : records) AddRecord(r, catalog, &index, &swap, &torques, &s);
+  // Catalog order, the selector's configuration first.
+  std::map<std::string, size_t> order;
+  for (size_t i = 0; i < catalog.objects().size(); ++i) order[catalog.objects()[i].name] = i;
+  std::stable_sort(s.per_object.begin(), s.per_object.end(),
+                   [&](const ObjectSummary& a, const ObjectSummary& b) {
+                     return std::make_tuple(a.forced, order[a.name], a.config) <
+                            std::make_tuple(b.forced, order[b.name], b.config);
+                   });
+  s.torques = TorqueSummaries(torques);
   for (auto& [name, row] : swap) s.swap.push_back(row);
   std::stable_sort(s.swap.begin(), s.swap.end(),
                    [](const SwapRow& a, const SwapRow& b) { return a.l_m < b.l_m; });
@@ -237,12 +267,14 @@ nlohmann::json SummaryJson(const Summary& s) {
   nlohmann::json tq = nlohmann::json::array();
   for (const TorqueSummary& t : s.torques) {
     tq.push_back({{"config", t.config},
-                  {"finger", {{"mean_holding", StatJson(t.finger_mean_holding_nm)},
-                              {"std_holding", StatJson(t.finger_std_holding_nm)},
-                              {"max", StatJson(t.finger_max_nm)}}},
-                  {"scoop", {{"mean_holding", StatJson(t.scoop_mean_holding_nm)},
-                             {"std_holding", StatJson(t.scoop_std_holding_nm)},
-                             {"max", StatJson(t.scoop_max_nm)}}}});
+                  {"finger",
+                   {{"mean_holding", StatJson(t.finger_mean_holding_nm)},
+                    {"std_holding", StatJson(t.finger_std_holding_nm)},
+                    {"max", StatJson(t.finger_max_nm)}}},
+                  {"scoop",
+                   {{"mean_holding", StatJson(t.scoop_mean_holding_nm)},
+                    {"std_holding", StatJson(t.scoop_std_holding_nm)},
+                    {"max", StatJson(t.scoop_max_nm)}}}});
   }
   j["torques_nm"] = tq;
   nlohmann::json sw = nlohmann::json::array();
@@ -253,8 +285,10 @@ nlohmann::json SummaryJson(const Summary& s) {
                        {"C2", RatesJson(r.c2)},
                        {"C3", RatesJson(r.c3)}};
     if (const ThesisObject* t = FindThesisObject(r.name)) {
-      row["thesis"] = {{"succ_c2", Opt(t->succ_c2)}, {"succ_c3", Opt(t->succ_c3)},
-                       {"scoop_c2", Opt(t->scoop_c2)}, {"scoop_c3", Opt(t->scoop_c3)}};
+      row["thesis"] = {{"succ_c2", Opt(t->succ_c2)},
+                       {"succ_c3", Opt(t->succ_c3)},
+                       {"scoop_c2", Opt(t->scoop_c2)},
+                       {"scoop_c3", Opt(t->scoop_c3)}};
     }
     sw.push_back(row);
   }
