@@ -118,82 +118,88 @@ WorldSpec FreeSpaceWorldSpec(const hand::HandGeometry& hand, const Eigen::Isomet
   return spec;
 }
 
-SimulatedClosure TrackSimulatedClosure(const WorldSpec& spec, const hand::FingerSetting& setting,
-                                       const std::vector<hand::ReferencePoint>& points,
-                                       const ClosureTrackingOptions& options) {
-  CheckOptions(options, spec.physics.timestep_s);
-  if (points.empty()) throw SimError("closure tracking: no reference points to track");
+namespace {
 
-  World world(spec);
-  // Step 1 of section 3.2: the configuration set on the open hand, as by hand on the real
-  // gripper, and left to settle under gravity before the closing starts.
-  world.SetFingerSetting(setting);
-  const double dt_s = spec.physics.timestep_s;
-  world.Step(static_cast<int>(std::lround(options.open_settle_s / dt_s)));
+// The tracks of the reference points, one sample per physics step since the close
+// command.
+using RawTracks = std::vector<std::vector<Eigen::Vector3d>>;
 
-  // Steps 2-3: the reference points tracked at every physics step.
-  std::vector<std::vector<Eigen::Vector3d>> raw(points.size());
-  auto record = [&] {
-    for (size_t k = 0; k < points.size(); ++k)
-      raw[k].push_back(world.ReferencePointInHand(points[k]));
-  };
-  record();
+// [rad/s] a servo slower than this has stopped (the shaft's no-load speed is 11.9).
+constexpr double kStoppedRadps = 0.05;
 
-  WorldServoBackend backend(world, record);
-  gripper::GripperStateMachine machine(options.gripper, backend);
-  bool contact = false;
+// Whether the drive has finished: both servos stopped and, with the state machine, the
+// gripper holding or closed on nothing.
+bool DriveFinished(const ClosureTrackingOptions& options, const World& world,
+                   const gripper::GripperStateMachine& machine) {
+  bool done = std::abs(world.Servo(gripper::Motor::kFinger).velocity_radps) < kStoppedRadps &&
+              std::abs(world.Servo(gripper::Motor::kScoop).velocity_radps) < kStoppedRadps;
   if (options.drive == ClosingDrive::kStateMachine) {
-    machine.Command(gripper::GripperCommand::kClose);
-  } else {
-    world.SetServoGoal(gripper::Motor::kFinger, options.gripper.finger_closed_rad,
-                       options.gripper.flexing_torque_limit_nm);
+    done = done &&
+           (machine.state() == gripper::GripperState::kReadyToBeExtended ||
+            (machine.state() == gripper::GripperState::kFlexing && machine.fingers_closed_empty()));
   }
+  return done;
+}
 
+// Whether every track moved less than the tolerance over the `window` steps up to n.
+bool TracksStill(const RawTracks& raw, int n, int window, double tolerance_m) {
+  bool still = true;
+  for (const auto& track : raw) {
+    if ((track[n] - track[n - window]).norm() > tolerance_m) still = false;
+  }
+  return still;
+}
+
+[[noreturn]] void ThrowNotSettled(const ClosureTrackingOptions& options,
+                                  const hand::FingerSetting& setting, const World& world,
+                                  const gripper::GripperStateMachine& machine) {
+  std::ostringstream os;
+  os << "closure tracking: the hand did not settle within " << options.timeout_s
+     << " s of closing (theta_L " << setting.theta_left_rad << ", theta_R "
+     << setting.theta_right_rad << " rad; gripper state " << gripper::ToString(machine.state())
+     << ", finger servo at " << world.Servo(gripper::Motor::kFinger).position_rad << " rad, load "
+     << world.Servo(gripper::Motor::kFinger).load_nm
+     << " N*m); raise timeout_s or settle_tolerance_m";
+  throw SimError(os.str());
+}
+
+// Closes the hand with the drive of `options` until it has settled; returns the step of
+// the closed sample. `contact`: whether the state machine took a stall for a contact.
+int CloseUntilSettled(const ClosureTrackingOptions& options, const hand::FingerSetting& setting,
+                      const RawTracks& raw, World* world, WorldServoBackend* backend,
+                      gripper::GripperStateMachine* machine, bool* contact) {
+  const double dt_s = world->spec().physics.timestep_s;
   const int window = std::max(1, static_cast<int>(std::lround(options.settle_window_s / dt_s)));
   const int max_steps = static_cast<int>(std::lround(options.timeout_s / dt_s));
-  // [rad/s] a servo slower than this has stopped (the shaft's no-load speed is 11.9).
-  constexpr double kStoppedRadps = 0.05;
   int done_step = -1;  // first step at which the drive had finished
   int end_step = -1;   // the closed sample
   while (end_step < 0) {
     if (options.drive == ClosingDrive::kStateMachine) {
-      machine.Step(options.control_period_s);
-      contact = contact || machine.state() == gripper::GripperState::kContact ||
-                machine.state() == gripper::GripperState::kReadyToBeExtended;
+      machine->Step(options.control_period_s);
+      *contact = *contact || machine->state() == gripper::GripperState::kContact ||
+                 machine->state() == gripper::GripperState::kReadyToBeExtended;
     } else {
-      backend.Update(options.control_period_s);
+      backend->Update(options.control_period_s);
     }
     const int n = static_cast<int>(raw[0].size()) - 1;  // steps since the close command
-    bool done = std::abs(world.Servo(gripper::Motor::kFinger).velocity_radps) < kStoppedRadps &&
-                std::abs(world.Servo(gripper::Motor::kScoop).velocity_radps) < kStoppedRadps;
-    if (options.drive == ClosingDrive::kStateMachine) {
-      done =
-          done &&
-          (machine.state() == gripper::GripperState::kReadyToBeExtended ||
-           (machine.state() == gripper::GripperState::kFlexing && machine.fingers_closed_empty()));
-    }
+    const bool done = DriveFinished(options, *world, *machine);
     if (done && done_step < 0) done_step = n;
     if (!done) done_step = -1;
-    if (done_step >= 0 && n >= window) {
-      bool still = true;
-      for (const auto& track : raw) {
-        if ((track[n] - track[n - window]).norm() > options.settle_tolerance_m) still = false;
-      }
-      // The hand was already at rest at the start of the window: that is the closed pose.
-      if (still) end_step = std::max(done_step, n - window);
-    }
-    if (end_step < 0 && n >= max_steps) {
-      std::ostringstream os;
-      os << "closure tracking: the hand did not settle within " << options.timeout_s
-         << " s of closing (theta_L " << setting.theta_left_rad << ", theta_R "
-         << setting.theta_right_rad << " rad; gripper state " << gripper::ToString(machine.state())
-         << ", finger servo at " << world.Servo(gripper::Motor::kFinger).position_rad
-         << " rad, load " << world.Servo(gripper::Motor::kFinger).load_nm
-         << " N*m); raise timeout_s or settle_tolerance_m";
-      throw SimError(os.str());
-    }
+    // The hand was already at rest at the start of the window: that is the closed pose.
+    if (done_step >= 0 && n >= window && TracksStill(raw, n, window, options.settle_tolerance_m))
+      end_step = std::max(done_step, n - window);
+    if (end_step < 0 && n >= max_steps) ThrowNotSettled(options, setting, *world, *machine);
   }
+  return end_step;
+}
 
+// The closure up to the closed sample `end_step`, the tracks resampled to
+// options.samples from open to closed.
+SimulatedClosure ClosureOf(const ClosureTrackingOptions& options,
+                           const std::vector<hand::ReferencePoint>& points, const RawTracks& raw,
+                           int end_step, bool contact, const World& world,
+                           const gripper::GripperStateMachine& machine) {
+  const double dt_s = world.spec().physics.timestep_s;
   SimulatedClosure out;
   out.settle_time_s = end_step * dt_s;
   out.final_state = options.drive == ClosingDrive::kStateMachine ? machine.state()
@@ -210,6 +216,43 @@ SimulatedClosure TrackSimulatedClosure(const WorldSpec& spec, const hand::Finger
     }
   }
   return out;
+}
+
+}  // namespace
+
+SimulatedClosure TrackSimulatedClosure(const WorldSpec& spec, const hand::FingerSetting& setting,
+                                       const std::vector<hand::ReferencePoint>& points,
+                                       const ClosureTrackingOptions& options) {
+  CheckOptions(options, spec.physics.timestep_s);
+  if (points.empty()) throw SimError("closure tracking: no reference points to track");
+
+  World world(spec);
+  // Step 1 of section 3.2: the configuration set on the open hand, as by hand on the real
+  // gripper, and left to settle under gravity before the closing starts.
+  world.SetFingerSetting(setting);
+  const double dt_s = spec.physics.timestep_s;
+  world.Step(static_cast<int>(std::lround(options.open_settle_s / dt_s)));
+
+  // Steps 2-3: the reference points tracked at every physics step.
+  RawTracks raw(points.size());
+  auto record = [&] {
+    for (size_t k = 0; k < points.size(); ++k)
+      raw[k].push_back(world.ReferencePointInHand(points[k]));
+  };
+  record();
+
+  WorldServoBackend backend(world, record);
+  gripper::GripperStateMachine machine(options.gripper, backend);
+  if (options.drive == ClosingDrive::kStateMachine) {
+    machine.Command(gripper::GripperCommand::kClose);
+  } else {
+    world.SetServoGoal(gripper::Motor::kFinger, options.gripper.finger_closed_rad,
+                       options.gripper.flexing_torque_limit_nm);
+  }
+  bool contact = false;
+  const int end_step =
+      CloseUntilSettled(options, setting, raw, &world, &backend, &machine, &contact);
+  return ClosureOf(options, points, raw, end_step, contact, world, machine);
 }
 
 SimulatedClosureSignature SimulateClosureSignature(const WorldSpec& spec,
