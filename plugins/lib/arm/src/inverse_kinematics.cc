@@ -18,11 +18,84 @@ Eigen::Vector3d OrientationError(const Eigen::Matrix3d& R_target, const Eigen::M
 InverseKinematics::InverseKinematics(const RobotModel& model, const Eigen::Isometry3d& X_7_tool)
     : model_(model), X_7_tool_(X_7_tool) {}
 
+namespace {
+
+// J's damped pseudo-inverse. Damping only near a singularity (Maciejewski & Klein 1988):
+// λ² grows as the smallest singular value σ of J falls below ε, so that away from
+// singularities the step is the exact Gauss-Newton one and converges to the tolerance.
+Eigen::Matrix<double, kNumJoints, 6> DampedPseudoInverse(const Jacobian& J,
+                                                         const Eigen::Matrix<double, 6, 6>& JJt,
+                                                         double damping) {
+  const double sigma_min = std::sqrt(std::max(
+      0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>>(JJt, Eigen::EigenvaluesOnly)
+               .eigenvalues()
+               .minCoeff()));
+  constexpr double kEpsilon = 0.05;
+  const double lambda2 =
+      sigma_min < kEpsilon ? damping * damping * (1 - std::pow(sigma_min / kEpsilon, 2)) : 0.0;
+  const Eigen::Matrix<double, 6, 6> I6 = Eigen::Matrix<double, 6, 6>::Identity();
+  return J.transpose() *
+         Eigen::LDLT<Eigen::Matrix<double, 6, 6>>(JJt + (lambda2 + 1e-12) * I6).solve(I6);
+}
+
+// Secondary task: towards the preferred posture, and away from the limits along the
+// gradient of Zghal's criterion Σ range² / (4 (u - q)(q - l)), which grows without
+// bound at a limit (clipped per joint); only the `active` joints move.
+JointVector SecondaryTask(const JointVector& q, const JointVector& lo, const JointVector& hi,
+                          const IkOptions& o, const JointVector& active) {
+  const JointVector range = hi - lo;
+  const Eigen::ArrayXd du = (hi - q).array().max(1e-3), dl = (q - lo).array().max(1e-3);
+  const Eigen::ArrayXd grad = range.array().square() * (2 * q.array() - hi.array() - lo.array()) /
+                              (4 * du.square() * dl.square());
+  JointVector z = o.posture_gain * (o.preferred - q);
+  z -= (o.limit_gain * grad).matrix();
+  return z.cwiseMax(-o.max_step_rad).cwiseMin(o.max_step_rad).cwiseProduct(active);
+}
+
+// One step from q for the pose error e: the damped least-squares step plus the secondary
+// task in the null space. Joints held at a limit they are pushed against drop out of
+// the Jacobian and the step is recomputed (the clamping loop of Baerlocher & Boulic
+// 2004): plain clamping would stall the iteration against the limit. `primary`: the
+// primary task's part of the step.
+JointVector IkStep(const Jacobian& J_full, const Eigen::Matrix<double, 6, 1>& e,
+                   const JointVector& q, const JointVector& lo, const JointVector& hi,
+                   const IkOptions& o, JointVector* primary) {
+  JointVector active = JointVector::Ones();
+  JointVector dq;
+  for (int pass = 0; pass < 4; ++pass) {
+    const Jacobian J = J_full * active.asDiagonal();
+    const Eigen::Matrix<double, 6, 6> JJt = J * J.transpose();
+    const Eigen::Matrix<double, kNumJoints, 6> Jpinv = DampedPseudoInverse(J, JJt, o.damping);
+    const JointVector z = SecondaryTask(q, lo, hi, o, active);
+    // The projector uses the (nearly) undamped pseudo-inverse: with the damped one the
+    // secondary task leaks into the primary near singularities and the iteration
+    // settles on an equilibrium short of the target.
+    const Eigen::Matrix<double, 6, 6> I6 = Eigen::Matrix<double, 6, 6>::Identity();
+    const Eigen::Matrix<double, kNumJoints, 6> Jpinv_exact =
+        J.transpose() * Eigen::LDLT<Eigen::Matrix<double, 6, 6>>(JJt + 1e-9 * I6).solve(I6);
+    const Eigen::Matrix<double, kNumJoints, kNumJoints> N =
+        Eigen::Matrix<double, kNumJoints, kNumJoints>(active.asDiagonal()) - Jpinv_exact * J;
+    *primary = Jpinv * e;
+    dq = *primary + N * z;
+    bool changed = false;
+    for (int i = 0; i < kNumJoints; ++i) {
+      if (active[i] == 0) continue;
+      if ((q[i] <= lo[i] && dq[i] < 0) || (q[i] >= hi[i] && dq[i] > 0)) {
+        active[i] = 0;
+        changed = true;
+      }
+    }
+    if (!changed) break;
+  }
+  return dq;
+}
+
+}  // namespace
+
 IkResult InverseKinematics::SolveFrom(const Eigen::Isometry3d& X_target, const JointVector& seed,
                                       const IkOptions& o) const {
   const JointVector lo = model_.lower_limits();
   const JointVector hi = model_.upper_limits();
-  const JointVector range = hi - lo;
   JointVector q = seed.cwiseMax(lo).cwiseMin(hi);
   IkResult r;
   IkResult solved;  // the last iterate within tolerance, while the posture refines
@@ -49,60 +122,9 @@ IkResult InverseKinematics::SolveFrom(const Eigen::Isometry3d& X_target, const J
       if (refine_left-- <= 0) break;
     }
     if (it == o.max_iterations_per_seed) break;
-    const Jacobian J_full = model_.CalcJacobian(q, X_7_tool_);
-    // Joints held at a limit they are pushed against drop out of the Jacobian and the
-    // step is recomputed (the clamping loop of Baerlocher & Boulic 2004): plain clamping
-    // would stall the iteration against the limit.
-    JointVector active = JointVector::Ones();
-    JointVector dq, Jpinv_step_primary;
-    for (int pass = 0; pass < 4; ++pass) {
-      const Jacobian J = J_full * active.asDiagonal();
-      const Eigen::Matrix<double, 6, 6> JJt = J * J.transpose();
-      // Damping only near a singularity (Maciejewski & Klein 1988): λ² grows as the
-      // smallest singular value σ of J falls below ε, so that away from singularities
-      // the step is the exact Gauss-Newton one and converges to the tolerance.
-      const double sigma_min =
-          std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>>(
-                                      JJt, Eigen::EigenvaluesOnly)
-                                      .eigenvalues()
-                                      .minCoeff()));
-      constexpr double kEpsilon = 0.05;
-      const double lambda2 = sigma_min < kEpsilon
-                                 ? o.damping * o.damping * (1 - std::pow(sigma_min / kEpsilon, 2))
-                                 : 0.0;
-      const Eigen::Matrix<double, 6, 6> I6 = Eigen::Matrix<double, 6, 6>::Identity();
-      const Eigen::Matrix<double, kNumJoints, 6> Jpinv =
-          J.transpose() *
-          Eigen::LDLT<Eigen::Matrix<double, 6, 6>>(JJt + (lambda2 + 1e-12) * I6).solve(I6);
-      // Secondary task: towards the preferred posture, and away from the limits along
-      // the gradient of Zghal's criterion Σ range² / (4 (u - q)(q - l)), which grows
-      // without bound at a limit (clipped per joint).
-      const Eigen::ArrayXd du = (hi - q).array().max(1e-3), dl = (q - lo).array().max(1e-3);
-      const Eigen::ArrayXd grad = range.array().square() *
-                                  (2 * q.array() - hi.array() - lo.array()) /
-                                  (4 * du.square() * dl.square());
-      JointVector z = o.posture_gain * (o.preferred - q);
-      z -= (o.limit_gain * grad).matrix();
-      z = z.cwiseMax(-o.max_step_rad).cwiseMin(o.max_step_rad).cwiseProduct(active);
-      // The projector uses the (nearly) undamped pseudo-inverse: with the damped one the
-      // secondary task leaks into the primary near singularities and the iteration
-      // settles on an equilibrium short of the target.
-      const Eigen::Matrix<double, kNumJoints, 6> Jpinv_exact =
-          J.transpose() * Eigen::LDLT<Eigen::Matrix<double, 6, 6>>(JJt + 1e-9 * I6).solve(I6);
-      const Eigen::Matrix<double, kNumJoints, kNumJoints> N =
-          Eigen::Matrix<double, kNumJoints, kNumJoints>(active.asDiagonal()) - Jpinv_exact * J;
-      Jpinv_step_primary = Jpinv * e;
-      dq = Jpinv_step_primary + N * z;
-      bool changed = false;
-      for (int i = 0; i < kNumJoints; ++i) {
-        if (active[i] == 0) continue;
-        if ((q[i] <= lo[i] && dq[i] < 0) || (q[i] >= hi[i] && dq[i] > 0)) {
-          active[i] = 0;
-          changed = true;
-        }
-      }
-      if (!changed) break;
-    }
+    JointVector Jpinv_step_primary;
+    JointVector dq =
+        IkStep(model_.CalcJacobian(q, X_7_tool_), e, q, lo, hi, o, &Jpinv_step_primary);
     if (within && (dq - Jpinv_step_primary).norm() < 1e-4) break;  // posture settled
     const double m = dq.cwiseAbs().maxCoeff();
     if (m > o.max_step_rad) dq *= o.max_step_rad / m;
