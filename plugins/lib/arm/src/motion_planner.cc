@@ -86,9 +86,10 @@ void MotionPlanner::SeedRandomness(uint32_t seed) {
   ompl::RNG::setSeed(seed);
 }
 
-PlanResult MotionPlanner::Plan(const JointVector& start, const JointVector& goal,
-                               const PlannerOptions& o) {
-  const RobotModel& m = impl_->world->model();
+namespace {
+
+void CheckRequest(const RobotModel& m, const JointVector& start, const JointVector& goal,
+                  const PlannerOptions& o) {
   m.ValidateJoints(start, "start");
   m.ValidateJoints(goal, "goal");
   const auto& names = PlannerNames();
@@ -100,6 +101,40 @@ PlanResult MotionPlanner::Plan(const JointVector& start, const JointVector& goal
                    "': expected none, shortcut or ompl_default");
   if (!(o.timeout_s > 0) || !(o.resolution_rad > 0) || !(o.range_rad >= 0))
     throw ArmError("planner options: timeout_s and resolution_rad must be > 0, range_rad >= 0");
+}
+
+// An OMPL planner of type P with the range `range_rad` (0: OMPL's default).
+template <typename P>
+ob::PlannerPtr PlannerWithRange(const ob::SpaceInformationPtr& si, double range_rad) {
+  auto p = std::make_shared<P>(si);
+  if (range_rad > 0) p->setRange(range_rad);
+  return p;
+}
+
+ob::PlannerPtr MakePlanner(const ob::SpaceInformationPtr& si, const PlannerOptions& o) {
+  if (o.planner == "RRTConnect") return PlannerWithRange<og::RRTConnect>(si, o.range_rad);
+  if (o.planner == "RRT") return PlannerWithRange<og::RRT>(si, o.range_rad);
+  if (o.planner == "BiTRRT") return PlannerWithRange<og::BiTRRT>(si, o.range_rad);
+  return PlannerWithRange<og::KPIECE1>(si, o.range_rad);
+}
+
+// Simplifies `path` as `simplify` says: none, shortcut or ompl_default.
+void Simplify(const ob::SpaceInformationPtr& si, const std::string& simplify,
+              og::PathGeometric* path) {
+  og::PathSimplifier simplifier(si);
+  if (simplify == "shortcut") {
+    simplifier.reduceVertices(*path);
+    simplifier.shortcutPath(*path);
+  } else if (simplify == "ompl_default") {
+    simplifier.simplifyMax(*path);
+  }
+}
+
+}  // namespace
+
+PlanResult MotionPlanner::Plan(const JointVector& start, const JointVector& goal,
+                               const PlannerOptions& o) {
+  CheckRequest(impl_->world->model(), start, goal, o);
 
   PlanResult r;
   const uint64_t checks0 = impl_->world->checks();
@@ -137,24 +172,7 @@ PlanResult MotionPlanner::Plan(const JointVector& start, const JointVector& goal
 
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   pdef->setStartAndGoalStates(s, g);
-  ob::PlannerPtr planner;
-  if (o.planner == "RRTConnect") {
-    auto p = std::make_shared<og::RRTConnect>(si);
-    if (o.range_rad > 0) p->setRange(o.range_rad);
-    planner = p;
-  } else if (o.planner == "RRT") {
-    auto p = std::make_shared<og::RRT>(si);
-    if (o.range_rad > 0) p->setRange(o.range_rad);
-    planner = p;
-  } else if (o.planner == "BiTRRT") {
-    auto p = std::make_shared<og::BiTRRT>(si);
-    if (o.range_rad > 0) p->setRange(o.range_rad);
-    planner = p;
-  } else {
-    auto p = std::make_shared<og::KPIECE1>(si);
-    if (o.range_rad > 0) p->setRange(o.range_rad);
-    planner = p;
-  }
+  const ob::PlannerPtr planner = MakePlanner(si, o);
   planner->setProblemDefinition(pdef);
   planner->setup();
   const ob::PlannerStatus status = planner->solve(o.timeout_s);
@@ -164,13 +182,7 @@ PlanResult MotionPlanner::Plan(const JointVector& start, const JointVector& goal
     return finish(r);
   }
   og::PathGeometric path = *pdef->getSolutionPath()->as<og::PathGeometric>();
-  og::PathSimplifier simplifier(si);
-  if (o.simplify == "shortcut") {
-    simplifier.reduceVertices(path);
-    simplifier.shortcutPath(path);
-  } else if (o.simplify == "ompl_default") {
-    simplifier.simplifyMax(path);
-  }
+  Simplify(si, o.simplify, &path);
   for (size_t i = 0; i < path.getStateCount(); ++i) r.path.push_back(ToJoints(path.getState(i)));
   r.success = true;
   return finish(r);
