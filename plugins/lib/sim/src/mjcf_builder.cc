@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -245,8 +246,8 @@ std::string SoftContactXml(const perception::Softness& soft, double invweight) {
   // objects"), the element-wise minimum of the solrefs when one is in the direct
   // (negative) format, which is the soft object's, and the solmix-weighted mean of the
   // solimps, which with 1e9 is the soft object's.
-  return " priority=\"2\" solmix=\"1e9\" solref=\"" + F(-k) + " " + F(-b) + "\" solimp=\"" +
-         F(d) + " " + F(d) + " 0.001\"";
+  return " priority=\"2\" solmix=\"1e9\" solref=\"" + F(-k) + " " + F(-b) + "\" solimp=\"" + F(d) +
+         " " + F(d) + " 0.001\"";
 }
 
 // The bevelled scoop as a convex mesh in the scoop body's frame: a prism across the
@@ -259,7 +260,8 @@ std::string ScoopBevelAsset(const hand::HandGeometry& g, const HandPhysics& p) {
   if (p.scoop_tip_thickness_m > 0) section.push_back({L, -t + p.scoop_tip_thickness_m});
   std::string vertices;
   for (double x : {g.mid_plane_x_m - g.scoop_width_m / 2, g.mid_plane_x_m + g.scoop_width_m / 2})
-    for (const auto& yz : section) vertices += (vertices.empty() ? "" : "  ") + V({x, yz.x(), yz.y()});
+    for (const auto& yz : section)
+      vertices += (vertices.empty() ? "" : "  ") + V({x, yz.x(), yz.y()});
   return "  <asset>\n    <mesh name=\"" + std::string(names::kScoopBevel) + "\" vertex=\"" +
          vertices + "\"/>\n  </asset>\n";
 }
@@ -341,8 +343,8 @@ ScoopInertia ComputeScoopInertia(const hand::HandGeometry& g, const HandPhysics&
     wedge.mass = rho * w * a * b / 2;
     wedge.com = {x, L - lb + a / 3, -t + e + b / 3};
     const double yy = a * a / 18, zz = b * b / 18, yz = -a * b / 36;  // about the centroid
-    wedge.I << wedge.mass * (yy + zz), 0, 0, 0, wedge.mass * (w * w / 12 + zz),
-        -wedge.mass * yz, 0, -wedge.mass * yz, wedge.mass * (w * w / 12 + yy);
+    wedge.I << wedge.mass * (yy + zz), 0, 0, 0, wedge.mass * (w * w / 12 + zz), -wedge.mass * yz, 0,
+        -wedge.mass * yz, wedge.mass * (w * w / 12 + yy);
     parts.push_back(wedge);
   }
   const Inertial all = Merge(parts);
@@ -424,20 +426,9 @@ const arm::LinkInfo& Body7Link(const arm::RobotModel& robot, const std::string& 
                  "' rigidly attached to the last link (the simulator splits the arm there)");
 }
 
-void ValidateSpec(const WorldSpec& spec, const arm::RobotModel& robot) {
-  try {
-    spec.hand.Validate();
-  } catch (const std::exception& e) {
-    throw SimError(e.what());
-  }
-  try {
-    robot.ValidateJoints(spec.q_initial_rad, "world spec: q_initial_rad");
-  } catch (const std::exception& e) {
-    throw SimError(e.what());
-  }
-  RequireFinite("fingers.theta_left_rad", spec.fingers.theta_left_rad);
-  RequireFinite("fingers.theta_right_rad", spec.fingers.theta_right_rad);
-  const PhysicsOptions& o = spec.physics;
+namespace {
+
+void ValidatePhysics(const PhysicsOptions& o) {
   RequirePositive("physics.timestep_s", o.timestep_s, "s");
   if (o.timestep_s > 0.01)
     throw SimError("world spec: physics.timestep_s = " + F(o.timestep_s) +
@@ -448,18 +439,18 @@ void ValidateSpec(const WorldSpec& spec, const arm::RobotModel& robot) {
   RequirePositive("physics.solver_tolerance", o.solver_tolerance, "");
   RequirePositive("physics.contact_timeconst_s", o.contact_timeconst_s, "s");
   RequirePositive("physics.contact_dampratio", o.contact_dampratio, "");
-  for (const auto& [name, s] :
-       {std::pair<std::string, const ServoSpec*>{"finger_servo", &spec.finger_servo},
-        std::pair<std::string, const ServoSpec*>{"scoop_servo", &spec.scoop_servo}}) {
-    RequirePositive(name + ".stall_torque_nm", s->stall_torque_nm, "N*m");
-    RequirePositive(name + ".no_load_speed_radps", s->no_load_speed_radps, "rad/s");
-    RequirePositive(name + ".pulley_radius_m", s->pulley_radius_m, "m");
-    RequirePositive(name + ".position_gain_nm_per_rad", s->position_gain_nm_per_rad, "N*m/rad");
-    RequirePositive(name + ".max_position_rad", s->max_position_rad, "rad");
-    RequirePositive(name + ".rotor_inertia_kgm2", s->rotor_inertia_kgm2, "kg*m^2");
-  }
-  RequireNonNegative("ft_noise_n", spec.ft_noise_n, "N");
-  const HandPhysics& p = spec.hand_physics;
+}
+
+void ValidateServo(const std::string& name, const ServoSpec& s) {
+  RequirePositive(name + ".stall_torque_nm", s.stall_torque_nm, "N*m");
+  RequirePositive(name + ".no_load_speed_radps", s.no_load_speed_radps, "rad/s");
+  RequirePositive(name + ".pulley_radius_m", s.pulley_radius_m, "m");
+  RequirePositive(name + ".position_gain_nm_per_rad", s.position_gain_nm_per_rad, "N*m/rad");
+  RequirePositive(name + ".max_position_rad", s.max_position_rad, "rad");
+  RequirePositive(name + ".rotor_inertia_kgm2", s.rotor_inertia_kgm2, "kg*m^2");
+}
+
+void ValidateHandPhysics(const HandPhysics& p, const hand::HandGeometry& hand) {
   RequirePositive("hand_physics.rigid_density_kgpm3", p.rigid_density_kgpm3, "kg/m^3");
   RequirePositive("hand_physics.flex_density_kgpm3", p.flex_density_kgpm3, "kg/m^3");
   RequirePositive("hand_physics.finger_hinge_stiffness_nm_per_rad",
@@ -473,9 +464,9 @@ void ValidateSpec(const WorldSpec& spec, const arm::RobotModel& robot) {
   Require(p.finger_hinge_min_rad < 0 && p.finger_hinge_max_rad > 0,
           "world spec: hand_physics.finger_hinge_min_rad must be < 0 < finger_hinge_max_rad");
   RequirePositive("hand_physics.tendon_offset_m", p.tendon_offset_m, "m");
-  Require(p.tendon_offset_m < spec.hand.rigid_height_m / 2,
+  Require(p.tendon_offset_m < hand.rigid_height_m / 2,
           "world spec: hand_physics.tendon_offset_m must lie inside the phalanx (< " +
-              F(spec.hand.rigid_height_m / 2) + " m)");
+              F(hand.rigid_height_m / 2) + " m)");
   RequirePositive("hand_physics.scoop_thickness_m", p.scoop_thickness_m, "m");
   RequireNonNegative("hand_physics.scoop_bevel_length_m", p.scoop_bevel_length_m, "m");
   RequireNonNegative("hand_physics.scoop_tip_thickness_m", p.scoop_tip_thickness_m, "m");
@@ -485,9 +476,9 @@ void ValidateSpec(const WorldSpec& spec, const arm::RobotModel& robot) {
   Require(p.finger_tendon_slack_m <= 0.02,
           "world spec: hand_physics.finger_tendon_slack_m = " + F(p.finger_tendon_slack_m) +
               " m: must be at most 0.02 m");
-  Require(p.scoop_bevel_length_m < spec.hand.scoop_length_m,
+  Require(p.scoop_bevel_length_m < hand.scoop_length_m,
           "world spec: hand_physics.scoop_bevel_length_m must be shorter than the scoop (" +
-              F(spec.hand.scoop_length_m) + " m)");
+              F(hand.scoop_length_m) + " m)");
   Require(p.scoop_tip_thickness_m < p.scoop_thickness_m,
           "world spec: hand_physics.scoop_tip_thickness_m must be less than scoop_thickness_m");
   RequirePositive("hand_physics.scoop_hinge_stiffness_nm_per_rad",
@@ -502,80 +493,129 @@ void ValidateSpec(const WorldSpec& spec, const arm::RobotModel& robot) {
           "world spec: hand_physics needs scoop_hinge_min_rad < scoop_rest_rad <= 0 < "
           "scoop_hinge_max_rad");
   RequirePositive("hand_physics.friction", p.friction, "");
+}
+
+void ValidateArmServo(const ArmServoSpec& a) {
   for (int i = 0; i < arm::kNumJoints; ++i) {
-    RequirePositive("arm_servo.kp_nm_per_rad[" + std::to_string(i) + "]",
-                    spec.arm_servo.kp_nm_per_rad[i], "N*m/rad");
-    RequireNonNegative("arm_servo.armature_kgm2[" + std::to_string(i) + "]",
-                       spec.arm_servo.armature_kgm2[i], "kg*m^2");
+    RequirePositive("arm_servo.kp_nm_per_rad[" + std::to_string(i) + "]", a.kp_nm_per_rad[i],
+                    "N*m/rad");
+    RequireNonNegative("arm_servo.armature_kgm2[" + std::to_string(i) + "]", a.armature_kgm2[i],
+                       "kg*m^2");
   }
-  RequireNonNegative("arm_servo.damping_ratio", spec.arm_servo.damping_ratio, "");
-  const perception::TableSpec& t = spec.scene.table;
+  RequireNonNegative("arm_servo.damping_ratio", a.damping_ratio, "");
+}
+
+void ValidateTable(const perception::TableSpec& t) {
   RequireFinite("scene.table.top_z_m", t.top_z_m);
   RequirePositive("scene.table.thickness_m", t.thickness_m, "m");
   RequirePositive("scene.table.size_xy_m.x", t.size_xy_m.x(), "m");
   RequirePositive("scene.table.size_xy_m.y", t.size_xy_m.y(), "m");
+}
+
+// `what` names the part in the messages.
+void ValidateObjectPart(const perception::ObjectPart& part, const std::string& what) {
+  Require(part.shape != perception::Shape::kCompound,
+          "world spec: " + what + " is a compound (parts are primitives)");
+  for (int k = 0; k < 3; ++k) RequirePositive(what + " size_m", part.size_m[k], "m");
+  for (int k = 0; k < 3; ++k) RequireFinite(what + " center_m", part.center_m[k]);
+  Require(part.axis >= 0 && part.axis <= 2, "world spec: " + what + " axis must be 0, 1 or 2");
+  if (part.joint) {
+    for (int k = 0; k < 3; ++k) RequireFinite(what + " joint.anchor_m", part.joint->anchor_m[k]);
+    RequirePositive(what + " joint.stiffness_nm_per_rad", part.joint->stiffness_nm_per_rad,
+                    "N*m/rad");
+    RequireNonNegative(what + " joint.damping_nms_per_rad", part.joint->damping_nms_per_rad,
+                       "N*m*s/rad");
+  }
+}
+
+// `what` names the object in the messages.
+void ValidateObject(const perception::PlacedObject& placed, const perception::ObjectSpec& o,
+                    const std::string& what) {
+  for (int k = 0; k < 3; ++k) RequirePositive(what + " size_m", o.size_m[k], "m");
+  RequirePositive(what + " mass_kg", o.mass_kg, "kg");
+  if (o.friction) RequirePositive(what + " friction", *o.friction, "");
+  RequireFinite(what + " x_m", placed.x_m);
+  RequireFinite(what + " y_m", placed.y_m);
+  RequireFinite(what + " yaw_rad", placed.yaw_rad);
+  RequireNonNegative(what + " lift_m", placed.lift_m, "m");
+  Require(o.axis >= 0 && o.axis <= 2, "world spec: " + what + " axis must be 0, 1 or 2");
+  Require(o.shape != perception::Shape::kCompound || !o.parts.empty(),
+          "world spec: " + what + " is a compound without parts");
+  Require(o.shape == perception::Shape::kCompound || o.parts.empty(),
+          "world spec: " + what + " has parts but is not a compound");
+  Require(o.parts.empty() || !o.parts.front().joint,
+          "world spec: " + what + " part '" + (o.parts.empty() ? "" : o.parts.front().name) +
+              "' is the root (the first part): it has no joint");
+  for (const auto& part : o.parts) ValidateObjectPart(part, what + " part '" + part.name + "'");
+  if (o.soft) {
+    RequirePositive(what + " soft.stiffness_npm", o.soft->stiffness_npm, "N/m");
+    RequirePositive(what + " soft.damping_ratio", o.soft->damping_ratio, "");
+  }
+}
+
+}  // namespace
+
+void ValidateSpec(const WorldSpec& spec, const arm::RobotModel& robot) {
+  try {
+    spec.hand.Validate();
+  } catch (const std::exception& e) {
+    throw SimError(e.what());
+  }
+  try {
+    robot.ValidateJoints(spec.q_initial_rad, "world spec: q_initial_rad");
+  } catch (const std::exception& e) {
+    throw SimError(e.what());
+  }
+  RequireFinite("fingers.theta_left_rad", spec.fingers.theta_left_rad);
+  RequireFinite("fingers.theta_right_rad", spec.fingers.theta_right_rad);
+  ValidatePhysics(spec.physics);
+  ValidateServo("finger_servo", spec.finger_servo);
+  ValidateServo("scoop_servo", spec.scoop_servo);
+  RequireNonNegative("ft_noise_n", spec.ft_noise_n, "N");
+  ValidateHandPhysics(spec.hand_physics, spec.hand);
+  ValidateArmServo(spec.arm_servo);
+  ValidateTable(spec.scene.table);
   const std::vector<std::string> names = ObjectNames(spec);
   for (size_t i = 0; i < spec.scene.objects.size(); ++i) {
     const auto& placed = spec.scene.objects[i];
-    const auto& o = spec.catalog.Get(placed.object);
-    const std::string what = "object '" + names[i] + "'";
-    for (int k = 0; k < 3; ++k) RequirePositive(what + " size_m", o.size_m[k], "m");
-    RequirePositive(what + " mass_kg", o.mass_kg, "kg");
-    if (o.friction) RequirePositive(what + " friction", *o.friction, "");
-    RequireFinite(what + " x_m", placed.x_m);
-    RequireFinite(what + " y_m", placed.y_m);
-    RequireFinite(what + " yaw_rad", placed.yaw_rad);
-    RequireNonNegative(what + " lift_m", placed.lift_m, "m");
-    Require(o.axis >= 0 && o.axis <= 2, "world spec: " + what + " axis must be 0, 1 or 2");
-    Require(o.shape != perception::Shape::kCompound || !o.parts.empty(),
-            "world spec: " + what + " is a compound without parts");
-    Require(o.shape == perception::Shape::kCompound || o.parts.empty(),
-            "world spec: " + what + " has parts but is not a compound");
-    Require(o.parts.empty() || !o.parts.front().joint,
-            "world spec: " + what + " part '" + (o.parts.empty() ? "" : o.parts.front().name) +
-                "' is the root (the first part): it has no joint");
-    for (const auto& part : o.parts) {
-      const std::string pw = what + " part '" + part.name + "'";
-      Require(part.shape != perception::Shape::kCompound,
-              "world spec: " + pw + " is a compound (parts are primitives)");
-      for (int k = 0; k < 3; ++k) RequirePositive(pw + " size_m", part.size_m[k], "m");
-      for (int k = 0; k < 3; ++k) RequireFinite(pw + " center_m", part.center_m[k]);
-      Require(part.axis >= 0 && part.axis <= 2, "world spec: " + pw + " axis must be 0, 1 or 2");
-      if (part.joint) {
-        for (int k = 0; k < 3; ++k) RequireFinite(pw + " joint.anchor_m", part.joint->anchor_m[k]);
-        RequirePositive(pw + " joint.stiffness_nm_per_rad", part.joint->stiffness_nm_per_rad,
-                        "N*m/rad");
-        RequireNonNegative(pw + " joint.damping_nms_per_rad", part.joint->damping_nms_per_rad,
-                           "N*m*s/rad");
-      }
-    }
-    if (o.soft) {
-      RequirePositive(what + " soft.stiffness_npm", o.soft->stiffness_npm, "N/m");
-      RequirePositive(what + " soft.damping_ratio", o.soft->damping_ratio, "");
-    }
+    ValidateObject(placed, spec.catalog.Get(placed.object), "object '" + names[i] + "'");
   }
 }
 
 namespace {
 
-// The MJCF with the arm joints' damping `kd` (computed from the mass matrix, below).
-std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
-                     const arm::JointVector& kd, const std::array<double, 2>& rope_m,
-                     const std::map<std::string, double>& object_invweight = {}) {
-  const hand::HandGeometry& g = spec.hand;
-  const HandPhysics& hp = spec.hand_physics;
-  const hand::HandModel hand_model(g);
+// What the sections of the MJCF share: the models it is generated from and what is
+// derived from them once.
+struct Cell {
+  const WorldSpec& spec;
+  const arm::RobotModel& robot;
+  const hand::HandModel hand_model;
+  const arm::LinkInfo& adapter;
+  const arm::LinkInfo& gripper;
+  const HandMasses masses;
+  // The tool body starts where the adapter is bolted to the sensor's tool side.
+  const Eigen::Isometry3d X_7_S;
+  const Eigen::Isometry3d X_S_H;
+};
+
+Cell MakeCell(const WorldSpec& spec, const arm::RobotModel& robot) {
   const arm::LinkInfo& adapter = Body7Link(robot, "ssg_adapter");
   const arm::LinkInfo& gripper = Body7Link(robot, "ssg_hand");
-  const HandMasses masses = ComputeHandMasses(g, hp, gripper.mass_kg);
-  // The tool body starts where the adapter is bolted to the sensor's tool side.
-  const Eigen::Isometry3d X_7_S = adapter.X_body_link;
-  const Eigen::Isometry3d X_S_H = X_7_S.inverse() * robot.X_7_hand();
-  const PhysicsOptions& o = spec.physics;
+  return Cell{spec,
+              robot,
+              hand::HandModel(spec.hand),
+              adapter,
+              gripper,
+              ComputeHandMasses(spec.hand, spec.hand_physics, gripper.mass_kg),
+              adapter.X_body_link,
+              adapter.X_body_link.inverse() * robot.X_7_hand()};
+}
 
-  std::ostringstream x;
+// The model's header: compiler, physics options, sizes, offscreen buffer.
+void WriteHeader(std::ostream& x, const Cell& c) {
+  const PhysicsOptions& o = c.spec.physics;
   x << "<mujoco model=\"ssg_cell\">\n"
-    << "  <!-- Generated by ssg::sim::BuildMjcf from " << robot.source()
+    << "  <!-- Generated by ssg::sim::BuildMjcf from " << c.robot.source()
     << ", ssg::hand::HandGeometry and the scene; docs/sim.md. The arm joints, the\n"
        "       tendon servos and the gravity compensation are driven by ssg::sim::World:\n"
        "       on its own this model has no controller. -->\n"
@@ -588,11 +628,16 @@ std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
     << "  </option>\n"
     << "  <size njmax=\"1000\" nconmax=\"300\"/>\n"
     << "  <visual><global offwidth=\"1920\" offheight=\"1080\"/>"
-       "<quality shadowsize=\"2048\"/></visual>\n"
-    << "  <default>\n"
+       "<quality shadowsize=\"2048\"/></visual>\n";
+}
+
+// The default contact parameters and the geom classes with their collision bits.
+void WriteDefaults(std::ostream& x, const Cell& c) {
+  const PhysicsOptions& o = c.spec.physics;
+  x << "  <default>\n"
     << "    <geom condim=\"3\" solref=\"" << F(o.contact_timeconst_s) << " "
-    << F(o.contact_dampratio) << "\" solimp=\"0.95 0.99 0.001\" friction=\"" << F(hp.friction)
-    << " 0.005 0.0001\"/>\n"
+    << F(o.contact_dampratio) << "\" solimp=\"0.95 0.99 0.001\" friction=\""
+    << F(c.spec.hand_physics.friction) << " 0.005 0.0001\"/>\n"
     << "    <joint solreflimit=\"0.002 1\" solimplimit=\"0.99 0.999 0.001\"/>\n"
     << "    <site size=\"0.002\" rgba=\"0.9 0.1 0.1 1\" group=\"4\"/>\n"
     // Collision bits: 1 = objects; 8 = the table, which takes every contact type but
@@ -607,16 +652,14 @@ std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
        "rgba=\"0.1 0.1 0.1 1\"/></default>\n"
     << "    <default class=\"object\"><geom contype=\"1\" conaffinity=\"1\" priority=\"1\"/>"
        "</default>\n"
-    << "  </default>\n"
-    << ScoopBevelAsset(g, hp) << "  <worldbody>\n"
-    << "    <light name=\"top\" pos=\"0.6 0 2.5\" dir=\"0 0 -1\" directional=\"true\" "
-       "castshadow=\"true\"/>\n";
+    << "  </default>\n";
+}
 
-  // Table: seen (rays, images) as its box, touched as the plane of its top. MuJoCo's
-  // box-box collider returns phantom contacts a box deep for boxes resting face to face
-  // on a large box (docs/sim.md); its plane colliders are exact. The plane is unbounded:
-  // nothing falls off the table's edges.
-  const perception::TableSpec& t = spec.scene.table;
+// Table: seen (rays, images) as its box, touched as the plane of its top. MuJoCo's
+// box-box collider returns phantom contacts a box deep for boxes resting face to face
+// on a large box (docs/sim.md); its plane colliders are exact. The plane is unbounded:
+// nothing falls off the table's edges.
+void WriteTable(std::ostream& x, const perception::TableSpec& t) {
   x << "    <geom name=\"" << names::kTable << "\" type=\"box\" contype=\"0\" conaffinity=\"0\" "
     << "pos=\"" << F(t.center_xy_m.x()) << " " << F(t.center_xy_m.y()) << " "
     << F(t.top_z_m - t.thickness_m / 2) << "\" size=\"" << F(t.size_xy_m.x() / 2) << " "
@@ -625,11 +668,18 @@ std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
     << "conaffinity=\"23\" group=\"" << kCollisionOnlyGroup << "\" pos=\"" << F(t.center_xy_m.x())
     << " " << F(t.center_xy_m.y()) << " " << F(t.top_z_m) << "\" size=\"" << F(t.size_xy_m.x() / 2)
     << " " << F(t.size_xy_m.y() / 2) << " 0.01\"/>\n";
+}
 
-  // Arm: body 0 welded to the world, bodies 1..7 on the revolute joints.
-  const auto& bodies = robot.bodies();
-  const auto& joints = robot.joints();
-  std::string indent = "    ";
+// The indentation of the arm's body `i` (0..7) in the worldbody; the tool, the hand
+// and the hand's parts nest below body 7.
+std::string ArmBodyIndent(int i) { return std::string(4 + 2 * i, ' '); }
+
+// Arm: body 0 welded to the world, bodies 1..7 on the revolute joints with damping
+// `kd`. The bodies are left open: the tool and the hand nest in body 7.
+void OpenArmBodies(std::ostream& x, const Cell& c, const arm::JointVector& kd) {
+  const auto& bodies = c.robot.bodies();
+  const auto& joints = c.robot.joints();
+  std::string indent = ArmBodyIndent(0);
   x << indent << "<body name=\"" << bodies[0].name << "\">\n";
   {
     std::vector<Inertial> parts;
@@ -640,16 +690,16 @@ std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
       x << indent << "  " << ShapeXml(s, Eigen::Isometry3d::Identity(), "arm") << "\n";
   }
   for (int i = 0; i < arm::kNumJoints; ++i) {
-    indent += "  ";
+    indent = ArmBodyIndent(i + 1);
     const arm::JointInfo& j = joints[i];
     const arm::BodyInfo& b = bodies[i + 1];
     x << indent << "<body name=\"" << b.name << "\" " << Pose(j.X_parent_joint) << ">\n";
     x << indent << "  <joint name=\"" << j.name << "\" type=\"hinge\" axis=\"" << V(j.axis)
       << "\" range=\"" << F(j.lower_rad) << " " << F(j.upper_rad) << "\" armature=\""
-      << F(spec.arm_servo.armature_kgm2[i]) << "\" damping=\"" << F(kd[i]) << "\"/>\n";
+      << F(c.spec.arm_servo.armature_kgm2[i]) << "\" damping=\"" << F(kd[i]) << "\"/>\n";
     std::vector<Inertial> parts;
     for (const auto& l : b.links) {
-      if (l.name == adapter.name || l.name == gripper.name) continue;
+      if (l.name == c.adapter.name || l.name == c.gripper.name) continue;
       parts.push_back(LinkInertial(l, Eigen::Isometry3d::Identity()));
     }
     x << indent << "  " << InertialXml(Merge(parts)) << "\n";
@@ -658,110 +708,116 @@ std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
       // parts (the planner's gripper boxes) are not the URDF's.
       bool urdf_link = false;
       for (const auto& l : b.links) urdf_link |= l.name == s.name;
-      if (!urdf_link || s.name == adapter.name || s.name == gripper.name) continue;
+      if (!urdf_link || s.name == c.adapter.name || s.name == c.gripper.name) continue;
       x << indent << "  " << ShapeXml(s, Eigen::Isometry3d::Identity(), "arm") << "\n";
     }
   }
+}
 
-  // The F/T sensor splits body 7: the tool (adapter + gripper) is a welded child body,
-  // and MuJoCo's force/torque sensors on its site read the interaction with link 7.
-  indent += "  ";
-  x << indent << "<body name=\"" << names::kTool << "\" " << Pose(X_7_S) << ">\n";
-  x << indent << "  " << InertialXml(LinkInertial(adapter, X_7_S.inverse())) << "\n";
+// The F/T sensor splits body 7: the tool (adapter + gripper) is a welded child body,
+// and MuJoCo's force/torque sensors on its site read the interaction with link 7. The
+// body is left open: the hand nests in it.
+void OpenToolBody(std::ostream& x, const Cell& c, const std::string& indent) {
+  x << indent << "<body name=\"" << names::kTool << "\" " << Pose(c.X_7_S) << ">\n";
+  x << indent << "  " << InertialXml(LinkInertial(c.adapter, c.X_7_S.inverse())) << "\n";
   // S is the URDF's sensor frame (link ft_sensor): the sensor reads about its origin.
-  const Eigen::Isometry3d X_tool_S = X_7_S.inverse() * Body7Link(robot, "ft_sensor").X_body_link;
+  const Eigen::Isometry3d X_tool_S =
+      c.X_7_S.inverse() * Body7Link(c.robot, "ft_sensor").X_body_link;
   x << indent << "  <site name=\"" << names::kFtSite << "\" " << Pose(X_tool_S) << "/>\n";
-  for (const auto& s : bodies[arm::kNumJoints].shapes)
-    if (s.name == adapter.name) x << indent << "  " << ShapeXml(s, X_7_S.inverse(), "arm") << "\n";
+  for (const auto& s : c.robot.bodies()[arm::kNumJoints].shapes)
+    if (s.name == c.adapter.name)
+      x << indent << "  " << ShapeXml(s, c.X_7_S.inverse(), "arm") << "\n";
+}
 
-  // The SSG in {H}.
-  indent += "  ";
-  x << indent << "<body name=\"" << names::kHand << "\" " << Pose(X_S_H) << ">\n";
-  const Eigen::Vector3d wrist_size(g.wrist_width_m, g.wrist_depth_m, g.wrist_height_m);
-  const Eigen::Vector3d wrist_centre(g.mid_plane_x_m, -g.wrist_depth_m / 2, g.wrist_height_m / 2);
-  {
-    // The wrist (motors, electronics, housing) takes the URDF's gripper mass less the
-    // moving parts, its CoM placed so that the whole gripper's CoM is the URDF's: the
-    // wrench compensation, which reads the URDF, then models the same tool.
-    Eigen::Vector3d moment = Eigen::Vector3d::Zero();
-    const double finger_kg =
-        g.rigid_modules * masses.rigid_kg + (g.rigid_modules - 1) * masses.flex_kg;
-    for (hand::Side side : {hand::Side::kLeft, hand::Side::kRight}) {
-      // A straight finger's CoM lies on its backbone, dovetail_offset_m off the dovetail
-      // axis: taken at the angles the model is built with (turning a dovetail later moves
-      // the gripper's CoM by at most 2 x 33 g x offset / 0.6 kg, 2 mm at 20 mm).
-      double y_moment = 0, y = 0;
-      for (int k = 0; k < g.rigid_modules; ++k) {
-        y_moment += masses.rigid_kg * (y + g.rigid_length_m / 2);
-        y += g.rigid_length_m;
-        if (k + 1 < g.rigid_modules) {
-          y_moment += masses.flex_kg * (y + g.flex_length_m / 2);
-          y += g.flex_length_m;
-        }
+// The wrist (motors, electronics, housing) takes the URDF's gripper mass less the
+// moving parts, its CoM placed so that the whole gripper's CoM is the URDF's: the
+// wrench compensation, which reads the URDF, then models the same tool.
+Inertial WristInertial(const Cell& c, const Eigen::Vector3d& wrist_size) {
+  const hand::HandGeometry& g = c.spec.hand;
+  const HandPhysics& hp = c.spec.hand_physics;
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+  const double finger_kg =
+      g.rigid_modules * c.masses.rigid_kg + (g.rigid_modules - 1) * c.masses.flex_kg;
+  for (hand::Side side : {hand::Side::kLeft, hand::Side::kRight}) {
+    // A straight finger's CoM lies on its backbone, dovetail_offset_m off the dovetail
+    // axis: taken at the angles the model is built with (turning a dovetail later moves
+    // the gripper's CoM by at most 2 x 33 g x offset / 0.6 kg, 2 mm at 20 mm).
+    double y_moment = 0, y = 0;
+    for (int k = 0; k < g.rigid_modules; ++k) {
+      y_moment += c.masses.rigid_kg * (y + g.rigid_length_m / 2);
+      y += g.rigid_length_m;
+      if (k + 1 < g.rigid_modules) {
+        y_moment += c.masses.flex_kg * (y + g.flex_length_m / 2);
+        y += g.flex_length_m;
       }
-      const double theta = side == hand::Side::kLeft ? spec.fingers.theta_left_rad
-                                                     : spec.fingers.theta_right_rad;
-      moment += finger_kg * hand_model.FingerRoot(side, theta) + Eigen::Vector3d(0, y_moment, 0);
     }
-    const double psi = hp.scoop_rest_rad;
-    const ScoopInertia scoop = ComputeScoopInertia(g, hp);
-    moment += scoop.mass_kg * (Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitX()) * scoop.com);
-    moment += kShaftMassKg * Eigen::Vector3d(g.mid_plane_x_m, kShaftY, g.finger_base_z_m);
-    moment += kShaftMassKg * Eigen::Vector3d(g.mid_plane_x_m, kShaftY, kScoopGuideZ);
-    Inertial w;
-    w.mass = masses.wrist_kg;
-    w.com = (gripper.mass_kg * gripper.p_link_com_m - moment) / masses.wrist_kg;
-    w.I = BoxInertia(masses.wrist_kg, wrist_size);
-    x << indent << "  " << InertialXml(w) << "\n";
+    const double theta =
+        side == hand::Side::kLeft ? c.spec.fingers.theta_left_rad : c.spec.fingers.theta_right_rad;
+    moment += finger_kg * c.hand_model.FingerRoot(side, theta) + Eigen::Vector3d(0, y_moment, 0);
   }
-  x << indent << "  <geom class=\"hand\" name=\"wrist\" type=\"box\" size=\"" << V(wrist_size / 2)
-    << "\" pos=\"" << V(wrist_centre) << "\"/>\n";
+  const double psi = hp.scoop_rest_rad;
+  const ScoopInertia scoop = ComputeScoopInertia(g, hp);
+  moment += scoop.mass_kg * (Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitX()) * scoop.com);
+  moment += kShaftMassKg * Eigen::Vector3d(g.mid_plane_x_m, kShaftY, g.finger_base_z_m);
+  moment += kShaftMassKg * Eigen::Vector3d(g.mid_plane_x_m, kShaftY, kScoopGuideZ);
+  Inertial w;
+  w.mass = c.masses.wrist_kg;
+  w.com = (c.gripper.mass_kg * c.gripper.p_link_com_m - moment) / c.masses.wrist_kg;
+  w.I = BoxInertia(c.masses.wrist_kg, wrist_size);
+  return w;
+}
+
+// The servos' output shafts as slide joints (see tendon_servo.h): the rope ends ride
+// on them, running to guides straight ahead, so the tendon pays in exactly what the
+// shaft winds. The armature is the rotor's inertia reflected through the gear.
+void WriteServoShafts(std::ostream& x, const Cell& c, const std::string& indent) {
+  const hand::HandGeometry& g = c.spec.hand;
   const double mid = g.mid_plane_x_m;
-  // The servos' output shafts as slide joints (see tendon_servo.h): the rope ends ride
-  // on them, running to guides straight ahead, so the tendon pays in exactly what the
-  // shaft winds. The armature is the rotor's inertia reflected through the gear.
-  const double x_left = hand_model.FingerBase(hand::Side::kLeft).x();
-  const double x_right = hand_model.FingerBase(hand::Side::kRight).x();
+  const double x_left = c.hand_model.FingerBase(hand::Side::kLeft).x();
+  const double x_right = c.hand_model.FingerBase(hand::Side::kRight).x();
   const double zb = g.finger_base_z_m;
   for (int k = 0; k < 2; ++k) {
-    const ServoSpec& sv = k == 0 ? spec.finger_servo : spec.scoop_servo;
+    const ServoSpec& sv = k == 0 ? c.spec.finger_servo : c.spec.scoop_servo;
     const double ratio = ShaftRatio(sv, k == 0 ? 2 : 1);
     const std::string name = k == 0 ? names::kFingerShaft : names::kScoopShaft;
-    x << indent << "  <body name=\"" << name << "\">\n";
-    x << indent << "    <joint name=\"" << name << "\" type=\"slide\" axis=\"0 -1 0\" range=\""
+    x << indent << "<body name=\"" << name << "\">\n";
+    x << indent << "  <joint name=\"" << name << "\" type=\"slide\" axis=\"0 -1 0\" range=\""
       << F(-kShaftBacklashRad / ratio) << " "
       << F((sv.max_position_rad + kShaftBacklashRad) / ratio) << "\" armature=\""
       << F(sv.rotor_inertia_kgm2 * ratio * ratio) << "\"/>\n";
-    x << indent << "    <inertial pos=\"" << V({mid, kShaftY, k == 0 ? zb : kScoopGuideZ})
+    x << indent << "  <inertial pos=\"" << V({mid, kShaftY, k == 0 ? zb : kScoopGuideZ})
       << "\" mass=\"" << F(kShaftMassKg) << "\" diaginertia=\"1e-9 1e-9 1e-9\"/>\n";
     if (k == 0) {
-      x << indent << "    <site name=\"finger_shaft_left\" pos=\"" << V({x_left, kShaftY, zb})
+      x << indent << "  <site name=\"finger_shaft_left\" pos=\"" << V({x_left, kShaftY, zb})
         << "\"/>\n";
-      x << indent << "    <site name=\"finger_shaft_right\" pos=\"" << V({x_right, kShaftY, zb})
+      x << indent << "  <site name=\"finger_shaft_right\" pos=\"" << V({x_right, kShaftY, zb})
         << "\"/>\n";
     } else {
-      x << indent << "    <site name=\"scoop_shaft\" pos=\"" << V({mid, kShaftY, kScoopGuideZ})
+      x << indent << "  <site name=\"scoop_shaft\" pos=\"" << V({mid, kShaftY, kScoopGuideZ})
         << "\"/>\n";
     }
-    x << indent << "  </body>\n";
+    x << indent << "</body>\n";
   }
-  x << indent << "  <site name=\"finger_guide_left\" pos=\"" << V({x_left, kGuideY, zb})
+  x << indent << "<site name=\"finger_guide_left\" pos=\"" << V({x_left, kGuideY, zb}) << "\"/>\n";
+  x << indent << "<site name=\"finger_guide_right\" pos=\"" << V({x_right, kGuideY, zb})
     << "\"/>\n";
-  x << indent << "  <site name=\"finger_guide_right\" pos=\"" << V({x_right, kGuideY, zb})
-    << "\"/>\n";
-  x << indent << "  <site name=\"scoop_guide\" pos=\"" << V({mid, kGuideY, kScoopGuideZ})
-    << "\"/>\n";
+  x << indent << "<site name=\"scoop_guide\" pos=\"" << V({mid, kGuideY, kScoopGuideZ}) << "\"/>\n";
+}
 
-  // Scoop: a plate on a passive flexible hinge along x at {H}'s origin.
-  x << indent << "  <body name=\"" << names::kScoop << "\">\n";
+// Scoop: a plate on a passive flexible hinge along x at {H}'s origin.
+void WriteScoop(std::ostream& x, const Cell& c, const std::string& indent) {
+  const hand::HandGeometry& g = c.spec.hand;
+  const HandPhysics& hp = c.spec.hand_physics;
+  const double mid = g.mid_plane_x_m;
+  x << indent << "<body name=\"" << names::kScoop << "\">\n";
   // The flexure is compliant across the plate too: without this the back corners,
   // right under the hinge, meet the table with the whole arm's inertia behind them and
   // the sliding scoop chatters (docs/sim.md).
-  x << indent << "    <joint name=\"" << names::kScoopHeave
+  x << indent << "  <joint name=\"" << names::kScoopHeave
     << "\" type=\"slide\" axis=\"0 0 1\" stiffness=\"" << F(hp.scoop_heave_stiffness_npm)
     << "\" damping=\"" << F(hp.scoop_heave_damping_nspm) << "\" range=\"" << F(-kScoopHeaveRangeM)
     << " " << F(kScoopHeaveRangeM) << "\"/>\n";
-  x << indent << "    <joint name=\"" << names::kScoopHinge
+  x << indent << "  <joint name=\"" << names::kScoopHinge
     << "\" type=\"hinge\" axis=\"1 0 0\" stiffness=\"" << F(hp.scoop_hinge_stiffness_nm_per_rad)
     << "\" springref=\"" << F(ScoopSpringRef(g, hp)) << "\" damping=\""
     << F(hp.scoop_hinge_damping_nms_per_rad) << "\" armature=\"1e-5\" range=\""
@@ -772,105 +828,176 @@ std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
     in.mass = scoop.mass_kg;
     in.com = scoop.com;
     in.I = scoop.I_com;
-    x << indent << "    " << InertialXml(in) << "\n";
+    x << indent << "  " << InertialXml(in) << "\n";
   }
   // With a bevel the scoop is two geoms of one shape: the plate's box touches the table
   // only (box-plane: exact, as without a bevel), the bevelled plate, one convex mesh
   // without internal edges, touches objects and fingers (a plate box and a separate
   // wedge would meet in an edge that catches an object's bottom edge riding up).
   const bool bevel = hp.scoop_bevel_length_m > 0;
-  x << indent << "    <geom class=\"hand\" name=\"scoop_plate\" type=\"box\" size=\""
+  x << indent << "  <geom class=\"hand\" name=\"scoop_plate\" type=\"box\" size=\""
     << V({g.scoop_width_m / 2, g.scoop_length_m / 2, hp.scoop_thickness_m / 2}) << "\" pos=\""
     << V({mid, g.scoop_length_m / 2, -hp.scoop_thickness_m / 2})
-    << (bevel ? "\" contype=\"16\" conaffinity=\"0\" group=\"" +
-                    std::to_string(kCollisionOnlyGroup)
+    << (bevel ? "\" contype=\"16\" conaffinity=\"0\" group=\"" + std::to_string(kCollisionOnlyGroup)
               : std::string())
     << "\" rgba=\"0.35 0.35 0.4 1\"/>\n";
   if (bevel) {
-    x << indent << "    <geom class=\"hand\" name=\"" << names::kScoopBevel
+    x << indent << "  <geom class=\"hand\" name=\"" << names::kScoopBevel
       << "\" type=\"mesh\" mesh=\"" << names::kScoopBevel << "\" contype=\"32\""
       << OwnFrictionXml(hp.scoop_friction) << " rgba=\"0.35 0.35 0.4 1\"/>\n";
   }
-  x << indent << "    <site name=\"scoop_anchor\" pos=\"" << V({mid, g.scoop_length_m / 2, 0})
+  x << indent << "  <site name=\"scoop_anchor\" pos=\"" << V({mid, g.scoop_length_m / 2, 0})
     << "\"/>\n";
-  x << indent << "  </body>\n";
+  x << indent << "</body>\n";
+}
 
-  // Fingers: the dovetail body carries the first phalanx; each flexible module is a
-  // hinge in its middle, its two halves on the neighbouring phalanxes.
+// Phalanx k >= 2 of a finger, opened at `in` and left open: the hinge in the middle
+// of the flexible module before it, the module's distal half, the phalanx, the next
+// module's proximal half and the tendon's sites.
+void OpenPhalanx(std::ostream& x, const Cell& c, hand::Side side, int k, double spring_ref,
+                 const std::string& in) {
+  const hand::HandGeometry& g = c.spec.hand;
+  const HandPhysics& hp = c.spec.hand_physics;
   const double rl = g.rigid_length_m, fl = g.flex_length_m, off = hp.tendon_offset_m;
   const std::string rigid_size = V({g.finger_width_m / 2, rl / 2, g.rigid_height_m / 2});
   const std::string flex_size = V({g.finger_width_m / 2, fl / 4, g.flex_height_m / 2});
-  for (hand::Side side : {hand::Side::kLeft, hand::Side::kRight}) {
-    const double theta =
-        side == hand::Side::kLeft ? spec.fingers.theta_left_rad : spec.fingers.theta_right_rad;
-    const std::vector<double> refs = FingerSpringRefs(g, hp, theta);
-    const std::string base = FingerBody(side, 1);
-    std::string in = indent + "  ";
-    x << in << "<body name=\"" << base << "\" pos=\"" << V(hand_model.FingerBase(side))
-      << "\" quat=\"" << Q(FingerBaseRotation(theta)) << "\">\n";
-    // The backbone runs dovetail_offset_m above the axis in the base's frame (its -z is
-    // the bend direction): turning the dovetail carries the finger around it. The tendon
-    // enters on the axis, so its length still does not depend on the angle.
-    const double dz = g.dovetail_offset_m;
-    x << in << "  <geom class=\"hand\" name=\"" << base << "_phalanx\" type=\"box\" size=\""
-      << rigid_size << "\" pos=\"" << V({0, rl / 2, dz}) << "\" mass=\"" << F(masses.rigid_kg)
-      << "\"" << OwnFrictionXml(hp.finger_friction) << "/>\n";
-    x << in << "  <geom class=\"flex\" name=\"" << base << "_flex\" type=\"box\" size=\""
-      << flex_size << "\" pos=\"" << V({0, rl + fl / 4, dz}) << "\" mass=\"" << F(masses.flex_kg / 2)
-      << "\"/>\n";
-    x << in << "  <site name=\"" << base << "_in\" pos=\"0 0 0\"/>\n";
-    x << in << "  <site name=\"" << base << "_out\" pos=\"" << V({0, rl, dz - off}) << "\"/>\n";
-    for (int k = 2; k <= g.rigid_modules; ++k) {
-      in += "  ";
-      const std::string body = FingerBody(side, k);
-      const double y0 = k == 2 ? rl + fl / 2 : rl + fl;
-      x << in << "<body name=\"" << body << "\" pos=\"" << V({0, y0, k == 2 ? dz : 0.0}) << "\">\n";
-      x << in << "  <joint name=\"" << FingerHinge(side, k - 1)
-        << "\" type=\"hinge\" axis=\"-1 0 0\" stiffness=\""
-        << F(hp.finger_hinge_stiffness_nm_per_rad) << "\" springref=\"" << F(refs[k - 2])
-        << "\" damping=\"" << F(hp.finger_hinge_damping_nms_per_rad) << "\" armature=\""
-        << F(hp.finger_hinge_armature_kgm2) << "\" range=\"" << F(hp.finger_hinge_min_rad) << " "
-        << F(hp.finger_hinge_max_rad) << "\"/>\n";
-      x << in << "  <geom class=\"flex\" name=\"" << body << "_flex_in\" type=\"box\" size=\""
-        << flex_size << "\" pos=\"" << V({0, fl / 4, 0}) << "\" mass=\"" << F(masses.flex_kg / 2)
-        << "\"/>\n";
-      x << in << "  <geom class=\"hand\" name=\"" << body << "_phalanx\" type=\"box\" size=\""
-        << rigid_size << "\" pos=\"" << V({0, fl / 2 + rl / 2, 0}) << "\" mass=\""
-        << F(masses.rigid_kg) << "\"" << OwnFrictionXml(hp.finger_friction) << "/>\n";
-      if (k < g.rigid_modules) {
-        x << in << "  <geom class=\"flex\" name=\"" << body << "_flex\" type=\"box\" size=\""
-          << flex_size << "\" pos=\"" << V({0, fl / 2 + rl + fl / 4, 0}) << "\" mass=\""
-          << F(masses.flex_kg / 2) << "\"/>\n";
-      }
-      x << in << "  <site name=\"" << body << "_in\" pos=\"" << V({0, fl / 2, -off}) << "\"/>\n";
-      x << in << "  <site name=\"" << body << "_out\" pos=\"" << V({0, fl / 2 + rl, -off})
-        << "\"/>\n";
-    }
-    for (int k = g.rigid_modules; k >= 2; --k) {
-      x << in << "</body>\n";
-      in.resize(in.size() - 2);
-    }
-    x << in << "</body>\n";
+  const double dz = g.dovetail_offset_m;
+  const std::string body = FingerBody(side, k);
+  const double y0 = k == 2 ? rl + fl / 2 : rl + fl;
+  x << in << "<body name=\"" << body << "\" pos=\"" << V({0, y0, k == 2 ? dz : 0.0}) << "\">\n";
+  x << in << "  <joint name=\"" << FingerHinge(side, k - 1)
+    << "\" type=\"hinge\" axis=\"-1 0 0\" stiffness=\"" << F(hp.finger_hinge_stiffness_nm_per_rad)
+    << "\" springref=\"" << F(spring_ref) << "\" damping=\""
+    << F(hp.finger_hinge_damping_nms_per_rad) << "\" armature=\""
+    << F(hp.finger_hinge_armature_kgm2) << "\" range=\"" << F(hp.finger_hinge_min_rad) << " "
+    << F(hp.finger_hinge_max_rad) << "\"/>\n";
+  x << in << "  <geom class=\"flex\" name=\"" << body << "_flex_in\" type=\"box\" size=\""
+    << flex_size << "\" pos=\"" << V({0, fl / 4, 0}) << "\" mass=\"" << F(c.masses.flex_kg / 2)
+    << "\"/>\n";
+  x << in << "  <geom class=\"hand\" name=\"" << body << "_phalanx\" type=\"box\" size=\""
+    << rigid_size << "\" pos=\"" << V({0, fl / 2 + rl / 2, 0}) << "\" mass=\""
+    << F(c.masses.rigid_kg) << "\"" << OwnFrictionXml(hp.finger_friction) << "/>\n";
+  if (k < g.rigid_modules) {
+    x << in << "  <geom class=\"flex\" name=\"" << body << "_flex\" type=\"box\" size=\""
+      << flex_size << "\" pos=\"" << V({0, fl / 2 + rl + fl / 4, 0}) << "\" mass=\""
+      << F(c.masses.flex_kg / 2) << "\"/>\n";
   }
-  x << indent << "</body>\n";  // hand
-  indent.resize(indent.size() - 2);
-  x << indent << "</body>\n";  // tool
-  for (int i = arm::kNumJoints; i >= 0; --i) {
-    indent.resize(indent.size() - 2);
-    x << indent << "</body>\n";
-  }
+  x << in << "  <site name=\"" << body << "_in\" pos=\"" << V({0, fl / 2, -off}) << "\"/>\n";
+  x << in << "  <site name=\"" << body << "_out\" pos=\"" << V({0, fl / 2 + rl, -off}) << "\"/>\n";
+}
 
-  // Objects.
+// A finger: the dovetail body carries the first phalanx; each flexible module is a
+// hinge in its middle, its two halves on the neighbouring phalanxes.
+void WriteFinger(std::ostream& x, const Cell& c, hand::Side side, const std::string& indent) {
+  const hand::HandGeometry& g = c.spec.hand;
+  const HandPhysics& hp = c.spec.hand_physics;
+  const double rl = g.rigid_length_m, fl = g.flex_length_m, off = hp.tendon_offset_m;
+  const std::string rigid_size = V({g.finger_width_m / 2, rl / 2, g.rigid_height_m / 2});
+  const std::string flex_size = V({g.finger_width_m / 2, fl / 4, g.flex_height_m / 2});
+  const double theta =
+      side == hand::Side::kLeft ? c.spec.fingers.theta_left_rad : c.spec.fingers.theta_right_rad;
+  const std::vector<double> refs = FingerSpringRefs(g, hp, theta);
+  const std::string base = FingerBody(side, 1);
+  std::string in = indent;
+  x << in << "<body name=\"" << base << "\" pos=\"" << V(c.hand_model.FingerBase(side))
+    << "\" quat=\"" << Q(FingerBaseRotation(theta)) << "\">\n";
+  // The backbone runs dovetail_offset_m above the axis in the base's frame (its -z is
+  // the bend direction): turning the dovetail carries the finger around it. The tendon
+  // enters on the axis, so its length still does not depend on the angle.
+  const double dz = g.dovetail_offset_m;
+  x << in << "  <geom class=\"hand\" name=\"" << base << "_phalanx\" type=\"box\" size=\""
+    << rigid_size << "\" pos=\"" << V({0, rl / 2, dz}) << "\" mass=\"" << F(c.masses.rigid_kg)
+    << "\"" << OwnFrictionXml(hp.finger_friction) << "/>\n";
+  x << in << "  <geom class=\"flex\" name=\"" << base << "_flex\" type=\"box\" size=\"" << flex_size
+    << "\" pos=\"" << V({0, rl + fl / 4, dz}) << "\" mass=\"" << F(c.masses.flex_kg / 2)
+    << "\"/>\n";
+  x << in << "  <site name=\"" << base << "_in\" pos=\"0 0 0\"/>\n";
+  x << in << "  <site name=\"" << base << "_out\" pos=\"" << V({0, rl, dz - off}) << "\"/>\n";
+  for (int k = 2; k <= g.rigid_modules; ++k) {
+    in += "  ";
+    OpenPhalanx(x, c, side, k, refs[k - 2], in);
+  }
+  for (int k = g.rigid_modules; k >= 2; --k) {
+    x << in << "</body>\n";
+    in.resize(in.size() - 2);
+  }
+  x << in << "</body>\n";
+}
+
+// The SSG in {H}: the wrist, the servos' shafts, the scoop and the fingers.
+void WriteHand(std::ostream& x, const Cell& c, const std::string& indent) {
+  const hand::HandGeometry& g = c.spec.hand;
+  x << indent << "<body name=\"" << names::kHand << "\" " << Pose(c.X_S_H) << ">\n";
+  const Eigen::Vector3d wrist_size(g.wrist_width_m, g.wrist_depth_m, g.wrist_height_m);
+  const Eigen::Vector3d wrist_centre(g.mid_plane_x_m, -g.wrist_depth_m / 2, g.wrist_height_m / 2);
+  x << indent << "  " << InertialXml(WristInertial(c, wrist_size)) << "\n";
+  x << indent << "  <geom class=\"hand\" name=\"wrist\" type=\"box\" size=\"" << V(wrist_size / 2)
+    << "\" pos=\"" << V(wrist_centre) << "\"/>\n";
+  WriteServoShafts(x, c, indent + "  ");
+  WriteScoop(x, c, indent + "  ");
+  for (hand::Side side : {hand::Side::kLeft, hand::Side::kRight})
+    WriteFinger(x, c, side, indent + "  ");
+  x << indent << "</body>\n";
+}
+
+// The arm, the tool and the hand on it, as nested bodies.
+void WriteRobot(std::ostream& x, const Cell& c, const arm::JointVector& kd) {
+  OpenArmBodies(x, c, kd);
+  const std::string tool_indent = ArmBodyIndent(arm::kNumJoints + 1);
+  OpenToolBody(x, c, tool_indent);
+  WriteHand(x, c, tool_indent + "  ");
+  x << tool_indent << "</body>\n";  // tool
+  for (int i = arm::kNumJoints; i >= 0; --i) x << ArmBodyIndent(i) << "</body>\n";
+}
+
+// A compound object's parts: the first part on the free body `body`, the others on
+// it, rigidly or on a ball joint with a spring (a plush toy's limbs); the mass spread by
+// volume (uniform density), docs/formats.md. `soft_xml` gives a part's body's soft
+// contact parameters.
+void WriteCompoundParts(std::ostream& x, const perception::ObjectSpec& o, const std::string& body,
+                        const std::string& friction, const std::string& rgba,
+                        const std::function<std::string(const std::string&)>& soft_xml) {
+  std::vector<ObjectGeom> geoms;
+  double volume = 0;
+  for (const auto& part : o.parts) {
+    geoms.push_back(GeomOf(part.shape, part.size_m, part.axis));
+    volume += geoms.back().volume_m3;
+  }
+  for (size_t k = 0; k < o.parts.size(); ++k) {
+    const auto& part = o.parts[k];
+    const std::string name = k == 0 ? body : PartBody(body, part.name);
+    std::string in = "      ";
+    Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+    const std::string b = part.joint ? name : body;
+    if (part.joint) {
+      origin = part.joint->anchor_m;
+      x << in << "<body name=\"" << name << "\" pos=\"" << V(origin) << "\">\n";
+      in += "  ";
+      x << in << "<joint name=\"" << name << "\" type=\"ball\" stiffness=\""
+        << F(part.joint->stiffness_nm_per_rad) << "\" damping=\""
+        << F(part.joint->damping_nms_per_rad) << "\"/>\n";
+    }
+    x << in << "<geom class=\"object\" name=\"" << name << "\" type=\"" << geoms[k].type
+      << "\" size=\"" << geoms[k].size << "\" pos=\"" << V(part.center_m - origin) << "\" quat=\""
+      << Q(geoms[k].q_box_geom) << "\" mass=\"" << F(o.mass_kg * geoms[k].volume_m3 / volume)
+      << "\" friction=\"" << friction << "\"" << soft_xml(b) << " rgba=\"" << rgba << "\"/>\n";
+    if (part.joint) x << "      </body>\n";
+  }
+}
+
+// The scene's objects, each a free body. A soft object's contact parameters on a body
+// come from its inverse weight in `object_invweight` (the first compile, BuildMjcf);
+// before that, from the object's mass.
+void WriteObjects(std::ostream& x, const WorldSpec& spec,
+                  const std::map<std::string, double>& object_invweight) {
   const std::vector<std::string> object_names = ObjectNames(spec);
   for (size_t i = 0; i < spec.scene.objects.size(); ++i) {
     const auto& placed = spec.scene.objects[i];
     const auto& o = spec.catalog.Get(placed.object);
-    const Eigen::Isometry3d X = perception::PlacedObjectPose(placed, o, t);
+    const Eigen::Isometry3d X = perception::PlacedObjectPose(placed, o, spec.scene.table);
     const std::string body = ObjectBody(static_cast<int>(i));
     const std::string friction = F(o.friction.value_or(0.5)) + " 0.005 0.0001";
     const std::string rgba = kObjectColours[i % 6];
-    // A soft object's contact parameters on `b`, from its inverse weight in the first
-    // compile (BuildMjcf); before that, from the object's mass.
     auto soft_xml = [&](const std::string& b) -> std::string {
       if (!o.soft) return {};
       const auto it = object_invweight.find(b);
@@ -886,43 +1013,16 @@ std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
         << F(o.mass_kg) << "\" friction=\"" << friction << "\"" << soft_xml(body) << " rgba=\""
         << rgba << "\"/>\n";
     } else {
-      // A compound: the first part on the free body, the others on it, rigidly or on a
-      // ball joint with a spring (a plush toy's limbs); the mass spread by volume
-      // (uniform density), docs/formats.md.
-      std::vector<ObjectGeom> geoms;
-      double volume = 0;
-      for (const auto& part : o.parts) {
-        geoms.push_back(GeomOf(part.shape, part.size_m, part.axis));
-        volume += geoms.back().volume_m3;
-      }
-      for (size_t k = 0; k < o.parts.size(); ++k) {
-        const auto& part = o.parts[k];
-        const std::string name = k == 0 ? body : PartBody(body, part.name);
-        std::string in = "      ";
-        Eigen::Vector3d origin = Eigen::Vector3d::Zero();
-        const std::string b = part.joint ? name : body;
-        if (part.joint) {
-          origin = part.joint->anchor_m;
-          x << in << "<body name=\"" << name << "\" pos=\"" << V(origin) << "\">\n";
-          in += "  ";
-          x << in << "<joint name=\"" << name << "\" type=\"ball\" stiffness=\""
-            << F(part.joint->stiffness_nm_per_rad) << "\" damping=\""
-            << F(part.joint->damping_nms_per_rad) << "\"/>\n";
-        }
-        x << in << "<geom class=\"object\" name=\"" << name << "\" type=\"" << geoms[k].type
-          << "\" size=\"" << geoms[k].size << "\" pos=\"" << V(part.center_m - origin)
-          << "\" quat=\"" << Q(geoms[k].q_box_geom) << "\" mass=\""
-          << F(o.mass_kg * geoms[k].volume_m3 / volume) << "\" friction=\"" << friction << "\""
-          << soft_xml(b) << " rgba=\"" << rgba << "\"/>\n";
-        if (part.joint) x << "      </body>\n";
-      }
+      WriteCompoundParts(x, o, body, friction, rgba, soft_xml);
     }
     x << "    </body>\n";
   }
-  x << "  </worldbody>\n";
-  // A compound's jointed parts overlap one another where the real object is one piece
-  // (a plush's limbs sewn to its body): their springs, not contacts, keep them apart.
-  // MuJoCo already skips each part against the free body it hangs on.
+}
+
+// A compound's jointed parts overlap one another where the real object is one piece
+// (a plush's limbs sewn to its body): their springs, not contacts, keep them apart.
+// MuJoCo already skips each part against the free body it hangs on.
+void WriteContactExcludes(std::ostream& x, const WorldSpec& spec) {
   std::string excludes;
   for (size_t i = 0; i < spec.scene.objects.size(); ++i) {
     const auto& o = spec.catalog.Get(spec.scene.objects[i].object);
@@ -934,10 +1034,12 @@ std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
         excludes += "    <exclude body1=\"" + jointed[a] + "\" body2=\"" + jointed[b] + "\"/>\n";
   }
   if (!excludes.empty()) x << "  <contact>\n" << excludes << "  </contact>\n";
+}
 
-  // Tendons: one through both fingers with a pulley between the branches (the
-  // differential: one tension in both, a blocked finger lets the other go on), one for
-  // the scoop.
+// Tendons: one through both fingers with a pulley between the branches (the
+// differential: one tension in both, a blocked finger lets the other go on), one for
+// the scoop.
+void WriteTendons(std::ostream& x, const WorldSpec& spec, const std::array<double, 2>& rope_m) {
   // A rope: the length limit is the tendon's length at rest (fingers straight, scoop at
   // rest, shafts at 0), so it only pulls.
   const std::string rope =
@@ -945,14 +1047,13 @@ std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
       "solimplimit=\"0.99 0.999 0.001\" width=\"0.0008\" "
       "rgba=\"0.9 0.9 0.2 1\" range=\"0 ";
   x << "  <tendon>\n    <spatial name=\"" << names::kFingerTendon << rope
-    << F(rope_m[0] + spec.hand_physics.finger_tendon_slack_m)
-    << "\">\n";
+    << F(rope_m[0] + spec.hand_physics.finger_tendon_slack_m) << "\">\n";
   for (hand::Side side : {hand::Side::kLeft, hand::Side::kRight}) {
     const std::string s = SideName(side);
     if (side == hand::Side::kRight) x << "      <pulley divisor=\"1\"/>\n";
     x << "      <site site=\"finger_shaft_" << s << "\"/>\n";
     x << "      <site site=\"finger_guide_" << s << "\"/>\n";
-    for (int k = 1; k <= g.rigid_modules; ++k) {
+    for (int k = 1; k <= spec.hand.rigid_modules; ++k) {
       x << "      <site site=\"" << FingerBody(side, k) << "_in\"/>\n";
       x << "      <site site=\"" << FingerBody(side, k) << "_out\"/>\n";
     }
@@ -961,10 +1062,12 @@ std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
     << "\">\n"
     << "      <site site=\"scoop_shaft\"/>\n      <site site=\"scoop_guide\"/>\n"
     << "      <site site=\"scoop_anchor\"/>\n    </spatial>\n  </tendon>\n";
+}
 
-  // Actuators: the arm's joint torques; the servos' torques on their shafts. The arm's
-  // are not limited here: the servo's D term is the joints' damping, which the actuator
-  // compensates on top of the effort-limited net torque (World's Control()).
+// Actuators: the arm's joint torques; the servos' torques on their shafts. The arm's
+// are not limited here: the servo's D term is the joints' damping, which the actuator
+// compensates on top of the effort-limited net torque (World's Control()).
+void WriteActuators(std::ostream& x, const std::array<arm::JointInfo, arm::kNumJoints>& joints) {
   x << "  <actuator>\n";
   for (int i = 0; i < arm::kNumJoints; ++i) {
     x << "    <motor name=\"" << ArmActuator(i) << "\" joint=\"" << joints[i].name
@@ -975,9 +1078,35 @@ std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
   x << "    <motor name=\"" << names::kScoopMotor << "\" joint=\"" << names::kScoopShaft
     << "\" gear=\"1\"/>\n";
   x << "  </actuator>\n";
+}
+
+// The F/T sensor's force and torque on its site.
+void WriteSensors(std::ostream& x) {
   x << "  <sensor>\n    <force name=\"" << names::kFtForce << "\" site=\"" << names::kFtSite
     << "\"/>\n    <torque name=\"" << names::kFtTorque << "\" site=\"" << names::kFtSite
     << "\"/>\n  </sensor>\n";
+}
+
+// The MJCF with the arm joints' damping `kd` (computed from the mass matrix, below), the
+// ropes' rest lengths `rope_m` (finger, scoop) and the soft objects' inverse weights.
+std::string Generate(const WorldSpec& spec, const arm::RobotModel& robot,
+                     const arm::JointVector& kd, const std::array<double, 2>& rope_m,
+                     const std::map<std::string, double>& object_invweight = {}) {
+  const Cell cell = MakeCell(spec, robot);
+  std::ostringstream x;
+  WriteHeader(x, cell);
+  WriteDefaults(x, cell);
+  x << ScoopBevelAsset(spec.hand, spec.hand_physics) << "  <worldbody>\n"
+    << "    <light name=\"top\" pos=\"0.6 0 2.5\" dir=\"0 0 -1\" directional=\"true\" "
+       "castshadow=\"true\"/>\n";
+  WriteTable(x, spec.scene.table);
+  WriteRobot(x, cell, kd);
+  WriteObjects(x, spec, object_invweight);
+  x << "  </worldbody>\n";
+  WriteContactExcludes(x, spec);
+  WriteTendons(x, spec, rope_m);
+  WriteActuators(x, robot.joints());
+  WriteSensors(x);
   x << "</mujoco>\n";
   return x.str();
 }
