@@ -28,6 +28,7 @@
 #include "ssg/framework/plugin_loader.h"
 #include "ssg/hand/hand_model.h"
 #include "ssg/msgs/types.h"
+#include "ssg/msgs/views.h"
 #include "ssg/perception/object_catalog.h"
 
 namespace {
@@ -152,8 +153,9 @@ class Evaluator final : public ssg::Component {
   }
 
   void OnObjectStates(const ssg_msgs_ObjectStates& m) {
-    if (m.objects._length < 1) return;
-    const auto& p = m.objects._buffer[0].pose;
+    const auto objects = ssg::msgs::View(m.objects);
+    if (objects.empty()) return;
+    const auto& p = objects[0].pose;
     Eigen::Vector3d pos(p.position_m.x, p.position_m.y, p.position_m.z);
     if (!out_->have_object) out_->object_initial = pos;
     out_->have_object = true;
@@ -161,9 +163,9 @@ class Evaluator final : public ssg::Component {
     out_->object_max_lift_m = std::max(out_->object_max_lift_m, pos.z() - out_->object_initial.z());
     out_->object_q =
         Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z);
-    out_->touches_scoop = m.objects._buffer[0].touches_scoop;
-    out_->touches_fingers = m.objects._buffer[0].touches_fingers;
-    out_->touches_table = m.objects._buffer[0].touches_table;
+    out_->touches_scoop = objects[0].touches_scoop;
+    out_->touches_fingers = objects[0].touches_fingers;
+    out_->touches_table = objects[0].touches_table;
   }
 
   void OnGripperStatus(const ssg_msgs_GripperMotorStatus& m) {
@@ -184,10 +186,14 @@ class Evaluator final : public ssg::Component {
   }
 
   void OnJointState(const ssg_msgs_JointState& m) {
-    if (m.position_rad._length != ssg::arm::kNumJoints) return;
-    ssg::arm::JointVector q;
-    for (int i = 0; i < ssg::arm::kNumJoints; ++i) q[i] = m.position_rad._buffer[i];
-    out_->q = q;
+    static const std::vector<std::string> kJointNames = [] {
+      std::vector<std::string> names;
+      for (const auto& j : ssg::arm::RobotModel::LoadDefault().joints()) names.push_back(j.name);
+      return names;
+    }();
+    const auto js = ssg::msgs::DecodeJointState(m, kJointNames);
+    if (!js) return;
+    out_->q = ssg::arm::JointVector(js->position_rad);
     if (stop_at_ns_ > 0 && NowNs() >= stop_at_ns_) {
       stop_at_ns_ = 0;
       RequestShutdown(0, "trial over");
