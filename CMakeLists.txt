@@ -47,6 +47,7 @@ find_package(Threads REQUIRED)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(SsgPlugin)
+include(SsgLibrary)
 
 if(SSG_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -43,10 +43,8 @@ endif()
 
 # Domain commands: `ssg plan`, `ssg ik`, `ssg fk` exec these from build/bin.
 foreach(tool plan ik fk)
-  add_executable(ssg-${tool} tools/ssg_${tool}.cc)
-  target_link_libraries(ssg-${tool} PRIVATE ssg::arm CLI11::CLI11 nlohmann_json::nlohmann_json)
-  target_compile_options(ssg-${tool} PRIVATE -Wall -Wextra)
-  install(TARGETS ssg-${tool} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  ssg_add_tool(${tool} SOURCE tools/ssg_${tool}.cc
+    LIBRARIES ssg::arm CLI11::CLI11 nlohmann_json::nlohmann_json)
 endforeach()
 if(TARGET ssg_hand)
   target_compile_definitions(ssg-plan PRIVATE SSG_ARM_HAVE_HAND)

@@ -4,19 +4,10 @@
 # arm for the controller plugin.
 find_package(Eigen3 REQUIRED NO_MODULE)
 
-add_library(ssg_control STATIC
-  src/force_schedule.cc
-  src/wrench_compensation.cc
-  src/hybrid_force_velocity.cc
-  src/damped_least_squares.cc
-  src/safety_monitor.cc)
-add_library(ssg::control ALIAS ssg_control)
-target_include_directories(ssg_control PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_compile_features(ssg_control PUBLIC cxx_std_17)
-target_compile_options(ssg_control PRIVATE -Wall -Wextra)
-set_target_properties(ssg_control PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(ssg_control PUBLIC Eigen3::Eigen ssg::param_fields)
+ssg_add_library(control
+  SOURCES src/force_schedule.cc src/wrench_compensation.cc src/hybrid_force_velocity.cc
+          src/damped_least_squares.cc src/safety_monitor.cc
+  PUBLIC Eigen3::Eigen ssg::param_fields)
 
 # ssg::control_arm: the arm controller's phase machine (trajectories and the grasp of
 # section 3.3.3) on the iiwa's model, the trajectory follower and the F/T sensor's tool
@@ -25,25 +16,16 @@ target_link_libraries(ssg_control PUBLIC Eigen3::Eigen ssg::param_fields)
 # why it is not an injected kinematics interface). Still no DDS: the plugin
 # ssg.controller.hybrid_force_velocity wires it to the bus.
 find_package(urdfdom REQUIRED)
-add_library(ssg_control_arm STATIC
-  src/arm_controller.cc
-  src/trajectory_follower.cc
-  src/sensor_tool.cc)
-add_library(ssg::control_arm ALIAS ssg_control_arm)
-target_compile_features(ssg_control_arm PUBLIC cxx_std_17)
-target_compile_options(ssg_control_arm PRIVATE -Wall -Wextra)
-set_target_properties(ssg_control_arm PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(ssg_control_arm PUBLIC ssg::control ssg::arm
+ssg_add_library(control_arm
+  SOURCES src/arm_controller.cc src/trajectory_follower.cc src/sensor_tool.cc
+  PUBLIC ssg::control ssg::arm
   PRIVATE fmt::fmt urdfdom::urdfdom_model)
 
 if(SSG_BUILD_TESTS)
-  foreach(t force_schedule wrench_compensation hybrid_force_velocity damped_least_squares
-            safety_monitor)
-    add_executable(control_${t}_test test/${t}_test.cc)
-    target_link_libraries(control_${t}_test PRIVATE ssg::control GTest::gtest_main)
-    target_compile_options(control_${t}_test PRIVATE -Wall -Wextra)
-    gtest_discover_tests(control_${t}_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
-  endforeach()
+  ssg_add_gtests(control
+    TESTS force_schedule wrench_compensation hybrid_force_velocity damped_least_squares
+          safety_monitor
+    LIBRARIES ssg::control)
 
   # The phase machine, the follower and the sensor's tool, without DDS: a fake arm in
   # plain C++ (test/fake_arm_plant.h, also the plugin test's arm).
@@ -51,13 +33,8 @@ if(SSG_BUILD_TESTS)
   add_library(ssg::control_fake_arm ALIAS ssg_control_fake_arm)
   target_include_directories(ssg_control_fake_arm INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/test)
   target_link_libraries(ssg_control_fake_arm INTERFACE ssg::control_arm)
-  foreach(t arm_controller trajectory_follower sensor_tool)
-    add_executable(control_${t}_test test/${t}_test.cc)
-    target_link_libraries(control_${t}_test PRIVATE ssg::control_arm ssg::control_fake_arm
-      fmt::fmt GTest::gtest_main)
-    target_compile_options(control_${t}_test PRIVATE -Wall -Wextra)
-    target_compile_definitions(control_${t}_test PRIVATE
-      SSG_CONTROL_TEST_URDF="${PROJECT_SOURCE_DIR}/plugins/lib/arm/urdf/iiwa7_ssg.urdf")
-    gtest_discover_tests(control_${t}_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
-  endforeach()
+  ssg_add_gtests(control
+    TESTS arm_controller trajectory_follower sensor_tool
+    LIBRARIES ssg::control_arm ssg::control_fake_arm fmt::fmt
+    DEFINITIONS SSG_CONTROL_TEST_URDF="${PROJECT_SOURCE_DIR}/plugins/lib/arm/urdf/iiwa7_ssg.urdf")
 endif()

@@ -4,35 +4,22 @@
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
 
-add_library(ssg_hand STATIC
-  src/hand_model.cc
-  src/closure_signature.cc
-  src/ceres_fits.cc
-  src/grasp_matrix.cc
-  src/grasp_analysis.cc
-  src/config_selector.cc)
-add_library(ssg::hand ALIAS ssg_hand)
-target_include_directories(ssg_hand PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_compile_features(ssg_hand PUBLIC cxx_std_17)
-target_compile_options(ssg_hand PRIVATE -Wall -Wextra)
-target_link_libraries(ssg_hand PUBLIC Eigen3::Eigen ssg::param_fields PRIVATE Ceres::ceres)
+ssg_add_library(hand
+  SOURCES src/hand_model.cc src/closure_signature.cc src/ceres_fits.cc src/grasp_matrix.cc
+          src/grasp_analysis.cc src/config_selector.cc
+  PUBLIC Eigen3::Eigen ssg::param_fields
+  PRIVATE Ceres::ceres)
 
 # Domain commands: `ssg cs`, `ssg gii`, `ssg select` exec these from build/bin.
 foreach(tool cs gii select)
-  add_executable(ssg-${tool} tools/ssg_${tool}.cc)
-  target_link_libraries(ssg-${tool} PRIVATE ssg::hand CLI11::CLI11 nlohmann_json::nlohmann_json)
-  target_compile_options(ssg-${tool} PRIVATE -Wall -Wextra)
-  install(TARGETS ssg-${tool} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  ssg_add_tool(${tool} SOURCE tools/ssg_${tool}.cc
+    LIBRARIES ssg::hand CLI11::CLI11 nlohmann_json::nlohmann_json)
 endforeach()
 
 if(SSG_BUILD_TESTS)
-  foreach(t hand_model closure_signature grasp_matrix grasp_analysis config_selector)
-    add_executable(hand_${t}_test test/${t}_test.cc)
-    target_link_libraries(hand_${t}_test PRIVATE ssg::hand GTest::gtest_main)
-    target_compile_options(hand_${t}_test PRIVATE -Wall -Wextra)
-    gtest_discover_tests(hand_${t}_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
-  endforeach()
+  ssg_add_gtests(hand
+    TESTS hand_model closure_signature grasp_matrix grasp_analysis config_selector
+    LIBRARIES ssg::hand)
   # The CLIs' refusals of bad input are part of their contract.
   add_test(NAME hand_cli_rejects_w_greater_than_l
     COMMAND ssg-select --box 0.2,0.1,0.1)

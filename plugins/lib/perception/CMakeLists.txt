@@ -1,23 +1,11 @@
 # ssg::perception: the perception math shared by the sensor and segmenter plugins, the
 # CLI and the benchmark. Plain C++ (Eigen, yaml-cpp), no transport, no PCL.
-add_library(ssg_perception STATIC
-  src/object_catalog.cc
-  src/ray_caster.cc
-  src/depth_camera.cc
-  src/box_frame.cc
-  src/self_filter.cc
-  src/pcd_io.cc
-  src/tabletop_segmenter.cc)
-add_library(ssg::perception ALIAS ssg_perception)
 find_package(Eigen3 REQUIRED NO_MODULE)
-target_include_directories(ssg_perception PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(ssg_perception PUBLIC Eigen3::Eigen ssg::param_fields PRIVATE yaml-cpp)
-target_compile_features(ssg_perception PUBLIC cxx_std_17)
-target_compile_options(ssg_perception PRIVATE -Wall -Wextra)
-# Linked into plugin .so files.
-set_target_properties(ssg_perception PROPERTIES POSITION_INDEPENDENT_CODE ON)
+ssg_add_library(perception
+  SOURCES src/object_catalog.cc src/ray_caster.cc src/depth_camera.cc src/box_frame.cc
+          src/self_filter.cc src/pcd_io.cc src/tabletop_segmenter.cc
+  PUBLIC Eigen3::Eigen ssg::param_fields
+  PRIVATE yaml-cpp)
 
 # Domain CLI: `ssg scene ...` and `ssg segment ...` dispatch to these.
 add_executable(ssg-scene tools/ssg_scene.cc)

@@ -19,16 +19,9 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/render.cc AND EXISTS ${CMAKE_CURRENT_S
   list(APPEND _ssg_sim_sources src/render.cc src/png.cc)
 endif()
 
-add_library(ssg_sim STATIC ${_ssg_sim_sources})
-add_library(ssg::sim ALIAS ssg_sim)
-target_include_directories(ssg_sim PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_compile_features(ssg_sim PUBLIC cxx_std_17)
-target_compile_options(ssg_sim PRIVATE -Wall -Wextra)
-target_link_libraries(ssg_sim
+ssg_add_library(sim SOURCES ${_ssg_sim_sources}
   PUBLIC Eigen3::Eigen ssg::arm ssg::hand ssg::perception ssg::gripper
   PRIVATE mujoco::mujoco)
-set_target_properties(ssg_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(_ssg_sim_render)
   find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
   find_package(PNG REQUIRED)

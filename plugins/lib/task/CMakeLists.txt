@@ -1,20 +1,10 @@
 # ssg::task: the scoop grasp procedure of thesis chapter 1 (steps 1-5) as an explicit
 # state machine (section 5.2's future work), events in and actions out. Plain C++: no
 # DDS; the plugin ssg.task.scoop_grasp wires it to the bus.
-add_library(ssg_task STATIC src/scoop_grasp_task.cc)
-add_library(ssg::task ALIAS ssg_task)
-target_include_directories(ssg_task PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_compile_features(ssg_task PUBLIC cxx_std_17)
-target_compile_options(ssg_task PRIVATE -Wall -Wextra)
-target_link_libraries(ssg_task PUBLIC ssg::arm ssg::param_fields)
-set_target_properties(ssg_task PROPERTIES POSITION_INDEPENDENT_CODE ON)
+ssg_add_library(task SOURCES src/scoop_grasp_task.cc PUBLIC ssg::arm ssg::param_fields)
 
 if(SSG_BUILD_TESTS)
-  add_executable(task_scoop_grasp_task_test test/scoop_grasp_task_test.cc)
-  target_link_libraries(task_scoop_grasp_task_test PRIVATE ssg::task GTest::gtest_main)
-  target_compile_options(task_scoop_grasp_task_test PRIVATE -Wall -Wextra)
-  gtest_discover_tests(task_scoop_grasp_task_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
+  ssg_add_gtests(task TESTS scoop_grasp_task LIBRARIES ssg::task)
 endif()
 
 # `ssg grasp`: one trial in simulation (git-style: ssg dispatches to ssg-grasp). It runs

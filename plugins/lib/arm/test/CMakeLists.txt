@@ -1,12 +1,8 @@
-foreach(t robot_model inverse_kinematics pre_grasp collision_world motion_planner grasp_planning
-          time_parameterization)
-  add_executable(arm_${t}_test ${t}_test.cc)
-  target_link_libraries(arm_${t}_test PRIVATE ssg::arm GTest::gtest_main)
-  target_compile_options(arm_${t}_test PRIVATE -Wall -Wextra)
-  target_compile_definitions(arm_${t}_test PRIVATE
-    SSG_ARM_TEST_URDF="${PROJECT_SOURCE_DIR}/plugins/lib/arm/urdf/iiwa7_ssg.urdf")
-  gtest_discover_tests(arm_${t}_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
-endforeach()
+ssg_add_gtests(arm DIR .
+  TESTS robot_model inverse_kinematics pre_grasp collision_world motion_planner grasp_planning
+        time_parameterization
+  LIBRARIES ssg::arm
+  DEFINITIONS SSG_ARM_TEST_URDF="${PROJECT_SOURCE_DIR}/plugins/lib/arm/urdf/iiwa7_ssg.urdf")
 
 # The CLIs' refusals of bad input are part of their contract.
 add_test(NAME arm_cli_fk_rejects_nan COMMAND ssg-fk --joints 0,0,nan,0,0,0,0)
