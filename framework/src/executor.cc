@@ -1,5 +1,6 @@
 #include "ssg/framework/executor.h"
 
+#include <fmt/format.h>
 #include <malloc.h>
 
 #include <algorithm>
@@ -7,8 +8,6 @@
 #include <cstring>
 #include <limits>
 #include <mutex>
-
-#include <fmt/format.h>
 
 #include "ssg/core.h"
 
@@ -33,17 +32,28 @@ constexpr dds_attach_t kMatchArgBase = dds_attach_t{1} << 48;
 
 const char* PolicyName(uint32_t id) {
   switch (id) {
-    case DDS_RELIABILITY_QOS_POLICY_ID: return "reliability";
-    case DDS_DURABILITY_QOS_POLICY_ID: return "durability";
-    case DDS_DEADLINE_QOS_POLICY_ID: return "deadline";
-    case DDS_HISTORY_QOS_POLICY_ID: return "history";
-    case DDS_LIVELINESS_QOS_POLICY_ID: return "liveliness";
-    case DDS_OWNERSHIP_QOS_POLICY_ID: return "ownership";
-    case DDS_PRESENTATION_QOS_POLICY_ID: return "presentation";
-    case DDS_DESTINATIONORDER_QOS_POLICY_ID: return "destination order";
-    case DDS_LATENCYBUDGET_QOS_POLICY_ID: return "latency budget";
-    case DDS_DATA_REPRESENTATION_QOS_POLICY_ID: return "data representation";
-    default: return "another policy";
+    case DDS_RELIABILITY_QOS_POLICY_ID:
+      return "reliability";
+    case DDS_DURABILITY_QOS_POLICY_ID:
+      return "durability";
+    case DDS_DEADLINE_QOS_POLICY_ID:
+      return "deadline";
+    case DDS_HISTORY_QOS_POLICY_ID:
+      return "history";
+    case DDS_LIVELINESS_QOS_POLICY_ID:
+      return "liveliness";
+    case DDS_OWNERSHIP_QOS_POLICY_ID:
+      return "ownership";
+    case DDS_PRESENTATION_QOS_POLICY_ID:
+      return "presentation";
+    case DDS_DESTINATIONORDER_QOS_POLICY_ID:
+      return "destination order";
+    case DDS_LATENCYBUDGET_QOS_POLICY_ID:
+      return "latency budget";
+    case DDS_DATA_REPRESENTATION_QOS_POLICY_ID:
+      return "data representation";
+    default:
+      return "another policy";
   }
 }
 
@@ -149,7 +159,8 @@ uint64_t Executor::MissedDeadlines(const Component& who) const {
 std::vector<Executor::ComponentStats> Executor::stats() const {
   std::vector<ComponentStats> out;
   for (const auto& e : entries_) {
-    out.push_back(ComponentStats{e->name, e->plugin_id, e->failed, e->failure, e->missed_deadlines});
+    out.push_back(
+        ComponentStats{e->name, e->plugin_id, e->failed, e->failure, e->missed_deadlines});
   }
   return out;
 }
@@ -201,8 +212,7 @@ void OnRequestedDeadlineMissed(dds_entity_t, const dds_requested_deadline_missed
   // First miss and then every 100th: a stale stream should be visible, not flood the log.
   if (status.total_count == 1 || status.total_count % 100 == 0) {
     auto* ctx = static_cast<const std::string*>(arg);
-    LogWarn(*ctx, "no sample within the requested deadline ({} misses so far)",
-            status.total_count);
+    LogWarn(*ctx, "no sample within the requested deadline ({} misses so far)", status.total_count);
   }
 }
 
@@ -221,9 +231,9 @@ void Executor::CreatePorts(Entry& e) {
     }
     const bool is_input = port->direction() == PortDirection::kInput;
     // The listener's argument must outlive the endpoint: it lives in the entry.
-    e.contexts.push_back(std::make_unique<std::string>(
-        fmt::format("{}.{} (topic '{}', {})", e.name, port->name(), port->topic(),
-                    is_input ? "input" : "output")));
+    e.contexts.push_back(
+        std::make_unique<std::string>(fmt::format("{}.{} (topic '{}', {})", e.name, port->name(),
+                                                  port->topic(), is_input ? "input" : "output")));
     const std::string& ctx = *e.contexts.back();
     dds_listener_t* l = dds_create_listener(const_cast<std::string*>(&ctx));
     e.listeners.push_back(l);
@@ -239,8 +249,9 @@ void Executor::CreatePorts(Entry& e) {
       dds_entity_t cond = dds_create_readcondition(r.get(), DDS_ANY_STATE);
       dds::Check(cond, "creating a read condition for " + ctx);
       slot->condition = dds::Entity(cond);
-      dds::Check(dds_waitset_attach(waitset_.get(), cond, static_cast<dds_attach_t>(inputs_.size())),
-                 "attaching " + ctx + " to the waitset");
+      dds::Check(
+          dds_waitset_attach(waitset_.get(), cond, static_cast<dds_attach_t>(inputs_.size())),
+          "attaching " + ctx + " to the waitset");
       inputs_.push_back(std::move(slot));
       e.endpoints.push_back(std::move(r));
     } else {
@@ -251,9 +262,10 @@ void Executor::CreatePorts(Entry& e) {
       if (out->on_matched_changed()) {
         dds::Check(dds_set_status_mask(w.get(), DDS_PUBLICATION_MATCHED_STATUS),
                    "watching the matched readers of " + ctx);
-        dds::Check(dds_waitset_attach(waitset_.get(), w.get(),
-                                      kMatchArgBase + static_cast<dds_attach_t>(match_slots_.size())),
-                   "attaching " + ctx + " to the waitset");
+        dds::Check(
+            dds_waitset_attach(waitset_.get(), w.get(),
+                               kMatchArgBase + static_cast<dds_attach_t>(match_slots_.size())),
+            "attaching " + ctx + " to the waitset");
         match_slots_.push_back(std::make_unique<MatchSlot>(MatchSlot{&e, out, w.get()}));
       }
       e.endpoints.push_back(std::move(w));
@@ -319,9 +331,8 @@ void Executor::OnMatchChanged(MatchSlot& slot) {
   if (dds_get_publication_matched_status(slot.writer, &st) < 0) return;
   Entry& e = *slot.entry;
   if (e.failed || !e.active) return;
-  Guarded(e, "matched-readers callback", [&] {
-    slot.port->on_matched_changed()(static_cast<int>(st.current_count));
-  });
+  Guarded(e, "matched-readers callback",
+          [&] { slot.port->on_matched_changed()(static_cast<int>(st.current_count)); });
 }
 
 void Executor::DrainInputSentBefore(InputSlot& slot, int64_t before_ns) {
@@ -391,9 +402,11 @@ bool Executor::AckReaderMatched() {
   dds_instance_handle_t subs[64];
   const dds_return_t n = dds_get_matched_subscriptions(ack_writer_.get(), subs, 64);
   for (dds_return_t i = 0; i < std::min<dds_return_t>(n, 64); ++i) {
-    dds_builtintopic_endpoint_t* sub = dds_get_matched_subscription_data(ack_writer_.get(), subs[i]);
+    dds_builtintopic_endpoint_t* sub =
+        dds_get_matched_subscription_data(ack_writer_.get(), subs[i]);
     if (sub == nullptr) continue;
-    const bool same = std::memcmp(&sub->participant_key, &clock_participant, sizeof(dds_guid_t)) == 0;
+    const bool same =
+        std::memcmp(&sub->participant_key, &clock_participant, sizeof(dds_guid_t)) == 0;
     dds_builtintopic_free_endpoint(sub);
     if (same) {
       ack_matched_for_ = clock_writer_;
@@ -456,7 +469,7 @@ void Executor::FireTimers() {
   }
 }
 
-int Executor::Run() {
+void Executor::OpenEndpoints() {
   // Samples of several MB (point clouds) are deserialised into fresh buffers on take and
   // serialised into fresh ones on write. With glibc's dynamic thresholds a component that
   // publishes from its callback, while the loaned input is still alive, makes the heap
@@ -484,7 +497,9 @@ int Executor::Run() {
     ack_topic_ = dds::CreateTopic(*participant_, &ssg_core_ClockAck_desc, "clock_ack");
     ack_writer_ = dds::CreateWriter(*participant_, ack_topic_.get(), Qos::Reliable(100));
   }
+}
 
+void Executor::StartComponents() {
   for (auto& e : entries_) {
     e->configured = Guarded(*e, "OnConfigure", [&] { e->component->Configure(); });
     if (!e->configured) e->failure = "configure: " + e->failure;
@@ -501,82 +516,94 @@ int Executor::Run() {
       }
     }
   }
-  const int64_t start_ns = clock_.NowNs();
+}
 
-  std::vector<dds_attach_t> triggered(inputs_.size() + match_slots_.size() + 2);
-  while (!stop_.load()) {
-    if (int sig = g_signal.load()) {
-      Stop(0, fmt::format("received {}", sig == SIGINT ? "SIGINT" : "SIGTERM"));
-      break;
-    }
-    int64_t now = clock_.NowNs();
-    if (options_.run_for_s > 0 && now - start_ns >= static_cast<int64_t>(options_.run_for_s * 1e9)) {
-      Stop(0, fmt::format("ran for {} s", options_.run_for_s));
-      break;
-    }
-    // Deadlines on the simulation clock are met when clock samples arrive, so the wait
-    // is only bounded by the signal poll there.
-    dds_time_t wake = Clock::WallNowNs() + (ack_pending_ ? kAckRetryNs : kMaxWaitNs);
-    if (clock_.source() == Clock::Source::kWall) {
-      int64_t next = NextTimerNs();
-      if (next < wake) wake = next;
-    }
-    dds_return_t n = dds_waitset_wait_until(waitset_.get(), triggered.data(),
-                                            triggered.size(), wake);
-    if (n < 0) {
-      LogError(options_.process_name, "waitset wait failed: {}", dds_strretcode(n));
-      Stop(1, "waitset failure");
-      break;
-    }
-    const bool step_dispatch = options_.step_dispatch && clock_.source() == Clock::Source::kSim;
-    for (dds_return_t i = 0; i < n && !stop_.load(); ++i) {
-      dds_attach_t a = triggered[i];
-      if (a == kGuardArg) {
-        dds_set_guardcondition(guard_.get(), false);
-      } else if (a == kClockArg) {
-        DrainClock();
-      } else if (a < inputs_.size()) {
-        InputSlot& slot = *inputs_[a];
-        if (!step_dispatch || slot.port->topic() == "clock_ack") {
-          DrainInput(slot);
-        } else if (slot.condition && !slot.deferred) {
-          // Until the next step start: detached, or its waiting samples would wake the
-          // loop again and again.
-          dds_waitset_detach(waitset_.get(), slot.condition.get());
-          slot.deferred = true;
-        }
-      } else if (a >= kMatchArgBase && a - kMatchArgBase < match_slots_.size()) {
-        OnMatchChanged(*match_slots_[a - kMatchArgBase]);
+void Executor::DispatchTriggered(const std::vector<dds_attach_t>& triggered, dds_return_t n,
+                                 bool step_dispatch) {
+  for (dds_return_t i = 0; i < n && !stop_.load(); ++i) {
+    dds_attach_t a = triggered[i];
+    if (a == kGuardArg) {
+      dds_set_guardcondition(guard_.get(), false);
+    } else if (a == kClockArg) {
+      DrainClock();
+    } else if (a < inputs_.size()) {
+      InputSlot& slot = *inputs_[a];
+      if (!step_dispatch || slot.port->topic() == "clock_ack") {
+        DrainInput(slot);
+      } else if (slot.condition && !slot.deferred) {
+        // Until the next step start: detached, or its waiting samples would wake the
+        // loop again and again.
+        dds_waitset_detach(waitset_.get(), slot.condition.get());
+        slot.deferred = true;
       }
-    }
-    if (step_dispatch && clock_advanced_ && !stop_.load()) {
-      for (size_t k = 0; k < inputs_.size() && !stop_.load(); ++k) {
-        InputSlot& slot = *inputs_[k];
-        if (slot.port->topic() == "clock_ack") continue;
-        DrainInputSentBefore(slot, clock_source_ns_);
-        if (slot.deferred && slot.condition) {
-          dds_waitset_attach(waitset_.get(), slot.condition.get(), static_cast<dds_attach_t>(k));
-          slot.deferred = false;
-        }
-      }
-    }
-    FireTimers();
-    if (clock_advanced_ && !stop_.load()) {
-      clock_advanced_ = false;
-      if (!ack_pending_) ack_pending_since_ns_ = Clock::MonotonicNowNs();
-      ack_pending_ = true;  // the latest step replaces one still waiting
-    }
-    if (ack_pending_ && !stop_.load()) WritePendingAck();
-    // A component disabled by its policy gives back its endpoints now.
-    for (auto& e : entries_) {
-      if (e->failed && e->active) {
-        e->active = false;
-        Guarded(*e, "OnDeactivate", [&] { e->component->OnDeactivate(); });
-        ReleasePorts(*e);
-      }
+    } else if (a >= kMatchArgBase && a - kMatchArgBase < match_slots_.size()) {
+      OnMatchChanged(*match_slots_[a - kMatchArgBase]);
     }
   }
+}
 
+void Executor::DispatchStepStart() {
+  for (size_t k = 0; k < inputs_.size() && !stop_.load(); ++k) {
+    InputSlot& slot = *inputs_[k];
+    if (slot.port->topic() == "clock_ack") continue;
+    DrainInputSentBefore(slot, clock_source_ns_);
+    if (slot.deferred && slot.condition) {
+      dds_waitset_attach(waitset_.get(), slot.condition.get(), static_cast<dds_attach_t>(k));
+      slot.deferred = false;
+    }
+  }
+}
+
+// A component disabled by its policy gives back its endpoints now.
+void Executor::ReleaseFailedComponents() {
+  for (auto& e : entries_) {
+    if (e->failed && e->active) {
+      e->active = false;
+      Guarded(*e, "OnDeactivate", [&] { e->component->OnDeactivate(); });
+      ReleasePorts(*e);
+    }
+  }
+}
+
+bool Executor::WaitAndDispatch(int64_t start_ns, std::vector<dds_attach_t>* triggered) {
+  if (int sig = g_signal.load()) {
+    Stop(0, fmt::format("received {}", sig == SIGINT ? "SIGINT" : "SIGTERM"));
+    return false;
+  }
+  int64_t now = clock_.NowNs();
+  if (options_.run_for_s > 0 && now - start_ns >= static_cast<int64_t>(options_.run_for_s * 1e9)) {
+    Stop(0, fmt::format("ran for {} s", options_.run_for_s));
+    return false;
+  }
+  // Deadlines on the simulation clock are met when clock samples arrive, so the wait
+  // is only bounded by the signal poll there.
+  dds_time_t wake = Clock::WallNowNs() + (ack_pending_ ? kAckRetryNs : kMaxWaitNs);
+  if (clock_.source() == Clock::Source::kWall) {
+    int64_t next = NextTimerNs();
+    if (next < wake) wake = next;
+  }
+  dds_return_t n =
+      dds_waitset_wait_until(waitset_.get(), triggered->data(), triggered->size(), wake);
+  if (n < 0) {
+    LogError(options_.process_name, "waitset wait failed: {}", dds_strretcode(n));
+    Stop(1, "waitset failure");
+    return false;
+  }
+  const bool step_dispatch = options_.step_dispatch && clock_.source() == Clock::Source::kSim;
+  DispatchTriggered(*triggered, n, step_dispatch);
+  if (step_dispatch && clock_advanced_ && !stop_.load()) DispatchStepStart();
+  FireTimers();
+  if (clock_advanced_ && !stop_.load()) {
+    clock_advanced_ = false;
+    if (!ack_pending_) ack_pending_since_ns_ = Clock::MonotonicNowNs();
+    ack_pending_ = true;  // the latest step replaces one still waiting
+  }
+  if (ack_pending_ && !stop_.load()) WritePendingAck();
+  ReleaseFailedComponents();
+  return true;
+}
+
+void Executor::StopComponents() {
   for (auto it = entries_.rbegin(); it != entries_.rend(); ++it) {
     Entry& e = **it;
     if (e.active) {
@@ -589,6 +616,9 @@ int Executor::Run() {
     Entry& e = **it;
     if (e.configured) Guarded(e, "OnShutdown", [&] { e.component->OnShutdown(); });
   }
+}
+
+void Executor::CloseEndpoints() {
   timers_.clear();
   inputs_.clear();
   match_slots_.clear();
@@ -601,6 +631,18 @@ int Executor::Run() {
   guard_.reset();
   waitset_.reset();
   participant_.reset();
+}
+
+int Executor::Run() {
+  OpenEndpoints();
+  StartComponents();
+  const int64_t start_ns = clock_.NowNs();
+  std::vector<dds_attach_t> triggered(inputs_.size() + match_slots_.size() + 2);
+  while (!stop_.load()) {
+    if (!WaitAndDispatch(start_ns, &triggered)) break;
+  }
+  StopComponents();
+  CloseEndpoints();
 
   std::lock_guard<std::mutex> lock(stop_mu_);
   LogInfo(options_.process_name, "stopped: {} (exit code {})", stop_reason_, exit_code_);

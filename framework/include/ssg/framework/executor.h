@@ -102,6 +102,19 @@ class Executor final : public ComponentHost {
   bool AckReaderMatched();
   void FireTimers();
   int64_t NextTimerNs() const;
+  // The steps of Run.
+  void OpenEndpoints();
+  void StartComponents();
+  /// One wait on the waitset and the dispatch of what it returned; false when the loop
+  /// is to end (a signal, --run-for elapsed, a waitset failure).
+  bool WaitAndDispatch(int64_t start_ns, std::vector<dds_attach_t>* triggered);
+  void DispatchTriggered(const std::vector<dds_attach_t>& triggered, dds_return_t n,
+                         bool step_dispatch);
+  /// Step dispatch: at a step start, the deferred inputs' samples sent before it.
+  void DispatchStepStart();
+  void ReleaseFailedComponents();
+  void StopComponents();
+  void CloseEndpoints();
 
   Options options_;
   Clock clock_;
