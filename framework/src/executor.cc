@@ -19,6 +19,22 @@ std::atomic<int> g_signal{0};
 void OnSignal(int sig) { g_signal.store(sig); }
 
 constexpr int kTakeBatch = 16;
+
+// Reads batches of up to kTakeBatch samples from `reader` with `get` (dds_take or
+// dds_read) and hands each to `batch(samples, infos, n)`, until a batch is empty or
+// `batch` returns false. `batch` returns the loan or takes the samples again itself.
+template <typename Get, typename Batch>
+void ForEachBatch(dds_entity_t reader, Get get, Batch&& batch) {
+  void* samples[kTakeBatch];
+  dds_sample_info_t infos[kTakeBatch];
+  for (;;) {
+    samples[0] = nullptr;
+    const dds_return_t n = get(reader, samples, infos, kTakeBatch, kTakeBatch);
+    if (n <= 0) break;
+    if (!batch(samples, infos, n)) break;
+  }
+}
+
 // Longest a waitset wait may last, so that a signal is seen promptly.
 constexpr int64_t kMaxWaitNs = 50'000'000;
 // While a clock acknowledgement waits for its reader to match: how often to look again.
@@ -298,15 +314,11 @@ void Executor::ReleasePorts(Entry& e) {
 void Executor::DrainInput(InputSlot& slot) {
   Entry& e = *slot.entry;
   if (e.failed || !e.active || slot.reader == 0) return;
-  void* samples[kTakeBatch];
-  dds_sample_info_t infos[kTakeBatch];
-  for (;;) {
-    samples[0] = nullptr;
-    dds_return_t n = dds_take(slot.reader, samples, infos, kTakeBatch, kTakeBatch);
-    if (n <= 0) break;
-    const bool ok = DispatchTaken(slot, samples, infos, n);
-    if (!ok || n < kTakeBatch || stop_.load()) break;
-  }
+  ForEachBatch(slot.reader, dds_take,
+               [&](void** samples, dds_sample_info_t* infos, dds_return_t n) {
+                 const bool ok = DispatchTaken(slot, samples, infos, n);
+                 return ok && n >= kTakeBatch && !stop_.load();
+               });
 }
 
 bool Executor::DispatchTaken(InputSlot& slot, void** samples, const dds_sample_info_t* infos,
@@ -338,24 +350,21 @@ void Executor::OnMatchChanged(MatchSlot& slot) {
 void Executor::DrainInputSentBefore(InputSlot& slot, int64_t before_ns) {
   Entry& e = *slot.entry;
   if (e.failed || !e.active || slot.reader == 0) return;
-  void* samples[kTakeBatch];
-  dds_sample_info_t infos[kTakeBatch];
-  for (;;) {
-    // Samples sit in arrival order; those sent before the clock come first (each was
-    // sent before its writer's acknowledgement, the clock after every one).
-    samples[0] = nullptr;
-    dds_return_t n = dds_read(slot.reader, samples, infos, kTakeBatch, kTakeBatch);
-    if (n <= 0) break;
-    int32_t due = 0;
-    while (due < n && infos[due].source_timestamp <= before_ns) ++due;
-    dds_return_loan(slot.reader, samples, n);
-    if (due == 0) break;
-    samples[0] = nullptr;
-    n = dds_take(slot.reader, samples, infos, static_cast<size_t>(due), static_cast<uint32_t>(due));
-    if (n <= 0) break;
-    const bool ok = DispatchTaken(slot, samples, infos, n);
-    if (!ok || due < kTakeBatch || stop_.load()) break;
-  }
+  // Samples sit in arrival order; those sent before the clock come first (each was
+  // sent before its writer's acknowledgement, the clock after every one).
+  ForEachBatch(slot.reader, dds_read,
+               [&](void** samples, dds_sample_info_t* infos, dds_return_t n) {
+                 int32_t due = 0;
+                 while (due < n && infos[due].source_timestamp <= before_ns) ++due;
+                 dds_return_loan(slot.reader, samples, n);
+                 if (due == 0) return false;
+                 samples[0] = nullptr;
+                 n = dds_take(slot.reader, samples, infos, static_cast<size_t>(due),
+                              static_cast<uint32_t>(due));
+                 if (n <= 0) return false;
+                 const bool ok = DispatchTaken(slot, samples, infos, n);
+                 return ok && due >= kTakeBatch && !stop_.load();
+               });
 }
 
 void Executor::DrainClock() {
