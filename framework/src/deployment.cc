@@ -699,131 +699,160 @@ void CheckCell(const Deployment& d, const std::map<std::string, std::vector<Cell
 
 }  // namespace
 
-std::vector<ValidationIssue> Validate(const Deployment& d, PluginLoader& loader) {
-  std::vector<ValidationIssue> issues;
-  SourceLocation file_loc{d.file, 0};
+namespace {
 
+// One port of a component as Validate sees it.
+struct Endpoint {
+  std::string component;
+  std::string port;
+  std::string type;
+  Qos qos;
+  SourceLocation where;
+  bool optional = false;
+};
+
+// What the components of a deployment declare: their ports by topic and their cell
+// quantities by name.
+struct Declared {
+  std::map<std::string, std::vector<Endpoint>> writers, readers;
+  std::map<std::string, std::vector<CellUse>> cell_uses;
+};
+
+void CheckHostsAndNetwork(const Deployment& d, std::vector<ValidationIssue>* issues) {
   std::set<std::string> host_names;
   for (const auto& h : d.hosts) {
-    if (!host_names.insert(h.name).second) issues.push_back({h.where, fmt::format("host name '{}' is used twice", h.name)});
-  }
-  auto check_net = [&](const dds::NetworkConfig& net, const SourceLocation& where, bool local) {
-    if (!local) return;  // another machine's interfaces cannot be checked from here
-    try {
-      dds::CheckNetworkConfig(net, where.ToString());
-    } catch (const Error& e) {
-      std::string msg = e.what();
-      std::string prefix = where.ToString() + ": ";
-      if (msg.rfind(prefix, 0) == 0) msg = msg.substr(prefix.size());
-      issues.push_back({where, msg});
-    }
-  };
-  if (d.hosts.empty()) check_net(d.network, file_loc, true);
-
-  struct Endpoint {
-    std::string component;
-    std::string port;
-    std::string type;
-    Qos qos;
-    SourceLocation where;
-    bool optional = false;
-  };
-  std::map<std::string, std::vector<Endpoint>> writers, readers;
-  std::set<std::string> proc_names, comp_names;
-  std::map<std::string, std::vector<CellUse>> cell_uses;
-
-  for (const auto& p : d.processes) {
-    if (!proc_names.insert(p.name).second) issues.push_back({p.where, fmt::format("process name '{}' is used twice", p.name)});
-    if (!d.hosts.empty() && p.host.empty()) {
-      issues.push_back({p.where, fmt::format("process '{}' names no host, but the file lists hosts: add 'host: <one of them>'", p.name)});
-    }
-    if (!p.host.empty() && d.FindHost(p.host) == nullptr) {
-      std::string known;
-      for (const auto& h : d.hosts) known += (known.empty() ? "" : ", ") + h.name;
-      issues.push_back({p.where, fmt::format("process '{}' runs on unknown host '{}'; hosts: {}", p.name, p.host,
-                                             known.empty() ? "(none declared)" : known)});
-    }
-    for (const auto& cs : p.components) {
-      if (!comp_names.insert(cs.name).second) {
-        issues.push_back({cs.where, fmt::format("component name '{}' is used twice (names are unique in a deployment)", cs.name)});
-      }
-      const PluginDescriptor* desc = nullptr;
-      try {
-        desc = &loader.Find(cs.plugin);
-      } catch (const PluginError& e) {
-        issues.push_back({cs.where, fmt::format("component '{}': {}", cs.name, e.what())});
-        continue;
-      }
-      std::unique_ptr<Component> c;
-      try {
-        c = desc->factory();
-      } catch (const std::exception& e) {
-        issues.push_back({cs.where, fmt::format("component '{}' ({}) failed in its constructor: {}", cs.name, cs.plugin, e.what())});
-        continue;
-      }
-      Configure(d, cs, *c, issues);
-      for (const std::string& name : c->parameters().names()) {
-        if (!c->parameters().spec(name).cell) continue;
-        const auto here = cs.parameters.find(name);
-        const bool set_here = here != cs.parameters.end();
-        cell_uses[name].push_back({cs.name, c->parameters().value(name), set_here ? here->second.where : cs.where,
-                                   set_here ? "its parameters" : d.cell.count(name) ? "the cell" : "its default"});
-      }
-      for (const auto& port : c->ports()) {
-        Endpoint ep{cs.name, port->name(), port->type_name(), port->qos(), cs.where, port->optional()};
-        if (auto it = cs.remap_where.find(port->name()); it != cs.remap_where.end()) ep.where = it->second;
-        std::string why = dds::CheckTopicName(port->topic());
-        if (!why.empty()) issues.push_back({ep.where, why});
-        (port->direction() == PortDirection::kOutput ? writers : readers)[port->topic()].push_back(ep);
-      }
-    }
+    if (!host_names.insert(h.name).second) issues->push_back({h.where, fmt::format("host name '{}' is used twice", h.name)});
   }
   // With hosts, interfaces are another machine's: 'ssg run --host' checks them there.
-  CheckCell(d, cell_uses, loader, &issues);
+  if (!d.hosts.empty()) return;
+  const SourceLocation where{d.file, 0};
+  try {
+    dds::CheckNetworkConfig(d.network, where.ToString());
+  } catch (const Error& e) {
+    std::string msg = e.what();
+    const std::string prefix = where.ToString() + ": ";
+    if (msg.rfind(prefix, 0) == 0) msg = msg.substr(prefix.size());
+    issues->push_back({where, msg});
+  }
+}
 
-  // Topic types must agree among all endpoints of a topic.
+void CheckProcess(const Deployment& d, const ProcessSpec& p, std::set<std::string>* names,
+                  std::vector<ValidationIssue>* issues) {
+  if (!names->insert(p.name).second) issues->push_back({p.where, fmt::format("process name '{}' is used twice", p.name)});
+  if (!d.hosts.empty() && p.host.empty()) {
+    issues->push_back({p.where, fmt::format("process '{}' names no host, but the file lists hosts: add 'host: <one of them>'", p.name)});
+  }
+  if (!p.host.empty() && d.FindHost(p.host) == nullptr) {
+    std::string known;
+    for (const auto& h : d.hosts) known += (known.empty() ? "" : ", ") + h.name;
+    issues->push_back({p.where, fmt::format("process '{}' runs on unknown host '{}'; hosts: {}", p.name, p.host,
+                                            known.empty() ? "(none declared)" : known)});
+  }
+}
+
+// Instantiates the component of `cs`, configures it and records what it declares.
+void CheckComponent(const Deployment& d, const ComponentSpec& cs, PluginLoader& loader, Declared* declared,
+                    std::vector<ValidationIssue>* issues) {
+  const PluginDescriptor* desc = nullptr;
+  try {
+    desc = &loader.Find(cs.plugin);
+  } catch (const PluginError& e) {
+    issues->push_back({cs.where, fmt::format("component '{}': {}", cs.name, e.what())});
+    return;
+  }
+  std::unique_ptr<Component> c;
+  try {
+    c = desc->factory();
+  } catch (const std::exception& e) {
+    issues->push_back({cs.where, fmt::format("component '{}' ({}) failed in its constructor: {}", cs.name, cs.plugin, e.what())});
+    return;
+  }
+  Configure(d, cs, *c, *issues);
+  for (const std::string& name : c->parameters().names()) {
+    if (!c->parameters().spec(name).cell) continue;
+    const auto here = cs.parameters.find(name);
+    const bool set_here = here != cs.parameters.end();
+    declared->cell_uses[name].push_back({cs.name, c->parameters().value(name), set_here ? here->second.where : cs.where,
+                                         set_here ? "its parameters" : d.cell.count(name) ? "the cell" : "its default"});
+  }
+  for (const auto& port : c->ports()) {
+    Endpoint ep{cs.name, port->name(), port->type_name(), port->qos(), cs.where, port->optional()};
+    if (auto it = cs.remap_where.find(port->name()); it != cs.remap_where.end()) ep.where = it->second;
+    std::string why = dds::CheckTopicName(port->topic());
+    if (!why.empty()) issues->push_back({ep.where, why});
+    (port->direction() == PortDirection::kOutput ? declared->writers : declared->readers)[port->topic()].push_back(ep);
+  }
+}
+
+// Topic types must agree among all endpoints of a topic.
+void CheckTopicTypes(Declared& declared, std::vector<ValidationIssue>* issues) {
   std::set<std::string> topics;
-  for (const auto& [t, v] : writers) topics.insert(t);
-  for (const auto& [t, v] : readers) topics.insert(t);
+  for (const auto& [t, v] : declared.writers) topics.insert(t);
+  for (const auto& [t, v] : declared.readers) topics.insert(t);
   for (const auto& t : topics) {
     std::vector<const Endpoint*> all;
-    for (const auto& e : writers[t]) all.push_back(&e);
-    for (const auto& e : readers[t]) all.push_back(&e);
+    for (const auto& e : declared.writers[t]) all.push_back(&e);
+    for (const auto& e : declared.readers[t]) all.push_back(&e);
     const Endpoint* first = all.front();
     for (const Endpoint* e : all) {
       if (e->type != first->type) {
-        issues.push_back({e->where, fmt::format("topic '{}' has two types: {}.{} uses {}, {}.{} uses {}", t,
-                                                first->component, first->port, first->type, e->component,
-                                                e->port, e->type)});
+        issues->push_back({e->where, fmt::format("topic '{}' has two types: {}.{} uses {}, {}.{} uses {}", t,
+                                                 first->component, first->port, first->type, e->component,
+                                                 e->port, e->type)});
       }
     }
   }
-  for (const auto& [t, rs] : readers) {
-    const auto& ws = writers[t];
+}
+
+// Every input has a producer (unless optional), with compatible QoS.
+void CheckProducers(Declared& declared, std::vector<ValidationIssue>* issues) {
+  for (const auto& [t, rs] : declared.readers) {
+    const auto& ws = declared.writers[t];
     for (const auto& r : rs) {
       if (ws.empty() && r.optional) continue;
       if (ws.empty()) {
         // Suggest outputs of the same type: the usual cause is a missing remap.
         std::string same;
-        for (const auto& [wt, wv] : writers) {
+        for (const auto& [wt, wv] : declared.writers) {
           for (const auto& w : wv) {
             if (w.type == r.type) same += fmt::format("{}{}.{} (topic '{}')", same.empty() ? "" : ", ", w.component, w.port, wt);
           }
         }
-        issues.push_back({r.where, fmt::format("input {}.{} (topic '{}', type {}) has no producer in this deployment{}",
-                                               r.component, r.port, t, r.type,
-                                               same.empty() ? "" : "; outputs of that type: " + same + " (remap one of them)")});
+        issues->push_back({r.where, fmt::format("input {}.{} (topic '{}', type {}) has no producer in this deployment{}",
+                                                r.component, r.port, t, r.type,
+                                                same.empty() ? "" : "; outputs of that type: " + same + " (remap one of them)")});
         continue;
       }
       for (const auto& w : ws) {
         if (w.type != r.type) continue;
         for (const auto& why : QosIncompatibilities(w.qos, r.qos)) {
-          issues.push_back({r.where, fmt::format("QoS of input {}.{} is incompatible with output {}.{} on topic '{}': {}",
-                                                 r.component, r.port, w.component, w.port, t, why)});
+          issues->push_back({r.where, fmt::format("QoS of input {}.{} is incompatible with output {}.{} on topic '{}': {}",
+                                                  r.component, r.port, w.component, w.port, t, why)});
         }
       }
     }
   }
+}
+
+}  // namespace
+
+std::vector<ValidationIssue> Validate(const Deployment& d, PluginLoader& loader) {
+  std::vector<ValidationIssue> issues;
+  CheckHostsAndNetwork(d, &issues);
+  Declared declared;
+  std::set<std::string> proc_names, comp_names;
+  for (const auto& p : d.processes) {
+    CheckProcess(d, p, &proc_names, &issues);
+    for (const auto& cs : p.components) {
+      if (!comp_names.insert(cs.name).second) {
+        issues.push_back({cs.where, fmt::format("component name '{}' is used twice (names are unique in a deployment)", cs.name)});
+      }
+      CheckComponent(d, cs, loader, &declared, &issues);
+    }
+  }
+  CheckCell(d, declared.cell_uses, loader, &issues);
+  CheckTopicTypes(declared, &issues);
+  CheckProducers(declared, &issues);
   std::stable_sort(issues.begin(), issues.end(), [](const ValidationIssue& a, const ValidationIssue& b) {
     return a.where.line < b.where.line;
   });
