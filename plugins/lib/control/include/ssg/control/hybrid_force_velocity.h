@@ -204,7 +204,24 @@ class HybridForceVelocityController {
   const Params& params() const { return params_; }
 
  private:
+  // The velocities a phase's law asks for, before the clamps and ramps.
+  struct Targets {
+    double v_normal_mps = 0.0;
+    double v_slide_mps = 0.0;
+    double w_tilt_radps = 0.0;
+  };
+
   void Enter(Phase phase);
+  // Low-passes the force along n and against a; returns the debounced table contact.
+  bool FilterForces(double dt_s, const Input& in);
+  // kDescend: the force schedule's set point f(h) until the table is found.
+  Targets DescendTargets(const Input& in, bool table, double* force_setpoint_n);
+  // kSlide and kPostContactSlide: F_n held at slide_force_n, tilt by eq. 3.3.9.
+  Targets SlideTargets(double dt_s, const Input& in);
+  // kSlide's object detection against the friction baseline; false once the slide
+  // has failed (then nothing more is asked of the arm).
+  bool WatchForObject(double dt_s, const Input& in);
+  void RampTo(double dt_s, const Targets& target);
 
   Params params_;
   ForceSchedule schedule_;
