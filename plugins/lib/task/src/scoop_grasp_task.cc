@@ -568,130 +568,158 @@ std::vector<arm::TrajectoryPoint> ScoopGraspTask::StraightMove(const Eigen::Isom
 std::vector<Action> ScoopGraspTask::Step(double now_s) {
   const double elapsed = now_s - stage_start_s_;
   const bool timed_out = stage_timeout_s_ > 0 && elapsed > stage_timeout_s_;
-  char buf[160];
   switch (stage_) {
-    case Stage::kDetecting:
-      if (timed_out) {
-        std::snprintf(buf, sizeof buf, "no object on the table in %.1f s",
-                      params_.detection_timeout_s);
-        Fail(now_s, Failure::kNoObject, buf);
-      }
-      break;
-    case Stage::kSelecting:
-      if (timed_out) Fail(now_s, Failure::kNoConfiguration, "no configuration for the target");
-      break;
     case Stage::kSettingFingers:
-      if (params_.operator_sets_fingers) {
-        if (timed_out) {
-          Fail(now_s, Failure::kOperatorTimeout, "the operator did not confirm the finger setting");
-        }
-      } else if (elapsed >= params_.finger_settle_s) {  // 0 s: at once
-        Enter(now_s, Stage::kPlanning, "planning to the pre-grasp (" + config_name_ + ")");
-        Emit(Action::Kind::kRequestPlan);
-      }
-      break;
-    case Stage::kPlanning:
-      if (timed_out) Fail(now_s, Failure::kPlanningFailed, "no answer from the planner");
+      StepSettingFingers(now_s, elapsed, timed_out);
       break;
     case Stage::kClosing:
-      if (gripper_ == GripperPhase::kReadyToBeExtended ||
-          (timed_out && gripper_ == GripperPhase::kContact)) {
-        auto lift = LiftTrajectory(params_.lift_height_m, params_.lift_speed_mps);
-        if (lift.empty()) {
-          Fail(now_s, Failure::kTimeout, "no straight lift from here (inverse kinematics)");
-          break;
-        }
-        Enter(now_s, Stage::kLifting, "lifting");
-        FollowMove(now_s, std::move(lift));
-      } else if (gripper_ == GripperPhase::kFault) {
-        Fail(now_s, Failure::kControllerAbort, "gripper fault");
-      } else if (timed_out) {
-        Fail(now_s, Failure::kNothingGrasped,
-             gripper_seen_ ? "the fingers closed without a contact" : "no gripper status");
-      }
+      StepClosing(now_s, timed_out);
       break;
-    case Stage::kRecovering: {
-      if (stopped_) {
-        // Stopped for lost perception: recover once the arm is at rest (measured) and
-        // perception is back, or has not come back in its time.
-        const double held_s = now_s - stop_s_;
-        if (!AtRestSince(now_s, stop_s_)) {
-          if (held_s > params_.motion_timeout_margin_s) {
-            std::snprintf(buf, sizeof buf, " (the arm was not at rest %.1f s after the stop)",
-                          held_s);
-            GiveUp(now_s, last_failure_detail_ + buf);
-          }
-          break;
-        }
-        if (perception_down_ && held_s < params_.perception_restore_timeout_s) break;
-        stopped_ = false;
-        std::snprintf(buf, sizeof buf, "arm at rest, held %.3f s; %s: recovering", held_s,
-                      perception_down_ ? "perception still lost (perception_restore_timeout_s)"
-                                       : "perception back");
-        EmitStatus(buf);
-        Emit(Action::Kind::kOpenGripper);
-        release_until_s_ = now_s + params_.recovery_release_s;
-        stage_timeout_s_ = 0.0;
-        recover_step_ = 0;
-      }
-      if (now_s < release_until_s_) break;  // the hand lets go first
-      if (!reset_emitted_) {
-        // Only now: a RESET while the fingers still squeeze the object against the table
-        // trips the force limit again at once (91.9 N after a 74.4 N abort, measured).
-        Emit(Action::Kind::kResetController);
-        reset_emitted_ = true;
-      }
-      // Step 0: lift if the hand is low; step 1: joint move home; step 2: done.
-      if (stage_timeout_s_ > 0 && timed_out) {
-        GiveUp(now_s, last_failure_detail_ + " (recovery motion timed out)");
-        break;
-      }
-      if (stage_timeout_s_ > 0) break;  // a recovery motion is running
-      std::vector<arm::TrajectoryPoint> move;
-      if (recover_step_ == 0) {
-        if (q_ && params_.recovery_lift_m > 0 &&
-            model_.CalcHandPose(*q_).translation().z() < params_.table_top_z_m + 0.2) {
-          move = LiftTrajectory(params_.recovery_lift_m, params_.lift_speed_mps);
-        }
-        if (move.empty()) recover_step_ = 1;
-      }
-      if (recover_step_ == 1) {
-        move = JointMove(params_.q_home_rad);
-        if (move.empty()) recover_step_ = 2;
-      }
-      if (recover_step_ >= 2) {
-        if (attempt_ < params_.max_attempts) {
-          ++attempt_;
-          outcome_.attempts = attempt_;
-          target_.reset();
-          Enter(now_s, Stage::kDetecting,
-                "attempt " + std::to_string(attempt_) + ": looking for objects");
-        } else {
-          GiveUp(now_s, last_failure_detail_);
-        }
-        break;
-      }
-      FollowMove(now_s, std::move(move));
+    case Stage::kRecovering:
+      StepRecovering(now_s, timed_out);
       break;
-    }
-    case Stage::kApproaching:
-    case Stage::kScooping:
-    case Stage::kLifting:
-    case Stage::kReturning:
-      if (timed_out) {
-        std::snprintf(buf, sizeof buf, "%s took longer than %.1f s", ToString(stage_),
-                      stage_timeout_s_);
-        Fail(now_s, Failure::kTimeout, buf);
-      }
+    default:
+      if (timed_out) FailStageTimeout(now_s);
       break;
-    case Stage::kVerifying:
-      if (timed_out) Fail(now_s, Failure::kTimeout, "no detection to verify the grasp");
-      break;
-    default: break;
   }
   std::vector<Action> out;
   out.swap(pending_);
   return out;
+}
+
+void ScoopGraspTask::FailStageTimeout(double now_s) {
+  char buf[160];
+  switch (stage_) {
+    case Stage::kDetecting:
+      std::snprintf(buf, sizeof buf, "no object on the table in %.1f s",
+                    params_.detection_timeout_s);
+      Fail(now_s, Failure::kNoObject, buf);
+      break;
+    case Stage::kSelecting:
+      Fail(now_s, Failure::kNoConfiguration, "no configuration for the target");
+      break;
+    case Stage::kPlanning:
+      Fail(now_s, Failure::kPlanningFailed, "no answer from the planner");
+      break;
+    case Stage::kApproaching:
+    case Stage::kScooping:
+    case Stage::kLifting:
+    case Stage::kReturning:
+      std::snprintf(buf, sizeof buf, "%s took longer than %.1f s", ToString(stage_),
+                    stage_timeout_s_);
+      Fail(now_s, Failure::kTimeout, buf);
+      break;
+    case Stage::kVerifying:
+      Fail(now_s, Failure::kTimeout, "no detection to verify the grasp");
+      break;
+    default:
+      break;
+  }
+}
+
+void ScoopGraspTask::StepSettingFingers(double now_s, double elapsed_s, bool timed_out) {
+  if (params_.operator_sets_fingers) {
+    if (timed_out) {
+      Fail(now_s, Failure::kOperatorTimeout, "the operator did not confirm the finger setting");
+    }
+  } else if (elapsed_s >= params_.finger_settle_s) {  // 0 s: at once
+    Enter(now_s, Stage::kPlanning, "planning to the pre-grasp (" + config_name_ + ")");
+    Emit(Action::Kind::kRequestPlan);
+  }
+}
+
+void ScoopGraspTask::StepClosing(double now_s, bool timed_out) {
+  if (gripper_ == GripperPhase::kReadyToBeExtended ||
+      (timed_out && gripper_ == GripperPhase::kContact)) {
+    auto lift = LiftTrajectory(params_.lift_height_m, params_.lift_speed_mps);
+    if (lift.empty()) {
+      Fail(now_s, Failure::kTimeout, "no straight lift from here (inverse kinematics)");
+      return;
+    }
+    Enter(now_s, Stage::kLifting, "lifting");
+    FollowMove(now_s, std::move(lift));
+  } else if (gripper_ == GripperPhase::kFault) {
+    Fail(now_s, Failure::kControllerAbort, "gripper fault");
+  } else if (timed_out) {
+    Fail(now_s, Failure::kNothingGrasped,
+         gripper_seen_ ? "the fingers closed without a contact" : "no gripper status");
+  }
+}
+
+void ScoopGraspTask::StepRecovering(double now_s, bool timed_out) {
+  if (stopped_ && !ResumeAfterStop(now_s)) return;
+  if (now_s < release_until_s_) return;  // the hand lets go first
+  if (!reset_emitted_) {
+    // Only now: a RESET while the fingers still squeeze the object against the table
+    // trips the force limit again at once (91.9 N after a 74.4 N abort, measured).
+    Emit(Action::Kind::kResetController);
+    reset_emitted_ = true;
+  }
+  if (stage_timeout_s_ > 0 && timed_out) {
+    GiveUp(now_s, last_failure_detail_ + " (recovery motion timed out)");
+    return;
+  }
+  if (stage_timeout_s_ > 0) return;  // a recovery motion is running
+  std::vector<arm::TrajectoryPoint> move = NextRecoveryMove();
+  if (recover_step_ >= 2) {
+    EndRecovery(now_s);
+    return;
+  }
+  FollowMove(now_s, std::move(move));
+}
+
+bool ScoopGraspTask::ResumeAfterStop(double now_s) {
+  // Stopped for lost perception: recover once the arm is at rest (measured) and
+  // perception is back, or has not come back in its time.
+  char buf[160];
+  const double held_s = now_s - stop_s_;
+  if (!AtRestSince(now_s, stop_s_)) {
+    if (held_s > params_.motion_timeout_margin_s) {
+      std::snprintf(buf, sizeof buf, " (the arm was not at rest %.1f s after the stop)", held_s);
+      GiveUp(now_s, last_failure_detail_ + buf);
+    }
+    return false;
+  }
+  if (perception_down_ && held_s < params_.perception_restore_timeout_s) return false;
+  stopped_ = false;
+  std::snprintf(buf, sizeof buf, "arm at rest, held %.3f s; %s: recovering", held_s,
+                perception_down_ ? "perception still lost (perception_restore_timeout_s)"
+                                 : "perception back");
+  EmitStatus(buf);
+  Emit(Action::Kind::kOpenGripper);
+  release_until_s_ = now_s + params_.recovery_release_s;
+  stage_timeout_s_ = 0.0;
+  recover_step_ = 0;
+  return true;
+}
+
+std::vector<arm::TrajectoryPoint> ScoopGraspTask::NextRecoveryMove() {
+  // Step 0: lift if the hand is low; step 1: joint move home; step 2: done.
+  std::vector<arm::TrajectoryPoint> move;
+  if (recover_step_ == 0) {
+    if (q_ && params_.recovery_lift_m > 0 &&
+        model_.CalcHandPose(*q_).translation().z() < params_.table_top_z_m + 0.2) {
+      move = LiftTrajectory(params_.recovery_lift_m, params_.lift_speed_mps);
+    }
+    if (move.empty()) recover_step_ = 1;
+  }
+  if (recover_step_ == 1) {
+    move = JointMove(params_.q_home_rad);
+    if (move.empty()) recover_step_ = 2;
+  }
+  return move;
+}
+
+void ScoopGraspTask::EndRecovery(double now_s) {
+  if (attempt_ < params_.max_attempts) {
+    ++attempt_;
+    outcome_.attempts = attempt_;
+    target_.reset();
+    Enter(now_s, Stage::kDetecting,
+          "attempt " + std::to_string(attempt_) + ": looking for objects");
+  } else {
+    GiveUp(now_s, last_failure_detail_);
+  }
 }
 
 bool ScoopGraspTask::OnPerceptionLost(double now_s, const std::string& detail) {

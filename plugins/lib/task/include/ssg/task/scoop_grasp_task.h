@@ -333,6 +333,18 @@ class ScoopGraspTask {
   /// Whether every joint has been slower than rest_speed_radps since `since_s` minus
   /// rest_settle_s, i.e. for rest_settle_s after `since_s` at least.
   bool AtRestSince(double now_s, double since_s) const;
+  // Step's handling of the current stage.
+  void FailStageTimeout(double now_s);
+  void StepSettingFingers(double now_s, double elapsed_s, bool timed_out);
+  void StepClosing(double now_s, bool timed_out);
+  void StepRecovering(double now_s, bool timed_out);
+  // After a stop for lost perception: whether the recovery may go on now.
+  bool ResumeAfterStop(double now_s);
+  // The next move of the recovery, advancing recover_step_ past moves that cannot be
+  // made; empty once recover_step_ reaches 2.
+  std::vector<arm::TrajectoryPoint> NextRecoveryMove();
+  // The recovery is over: the next attempt, or none left.
+  void EndRecovery(double now_s);
 
   Params params_;
   const arm::RobotModel& model_;
