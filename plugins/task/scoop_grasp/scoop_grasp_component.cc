@@ -268,42 +268,23 @@ void ScoopGraspComponent::PublishOutcome() {
 }
 
 void ScoopGraspComponent::Apply(const Action& a) {
-  auto config_msg = [&](const Config& c) {
-    ssg_msgs_GraspConfiguration m{};
-    dds::Borrow(m.header.frame_id, p_.frame_id);
-    m.header.stamp_ns = c.stamp_ns;
-    m.object_id = c.object_id;
-    dds::Borrow(m.name, c.name);
-    m.theta_left_rad = c.theta_left_rad;
-    m.theta_right_rad = c.theta_right_rad;
-    m.closure_direction = c.closure_direction;
-    m.closure_point_m = c.closure_point_m;
-    m.approach_axis = c.approach_axis;
-    m.alignment_angle_rad = c.alignment_angle_rad;
-    return m;
-  };
   switch (a.kind) {
     case Action::Kind::kStatus:
       PublishStatus(a.stage, a.attempt, a.detail);
       break;
     case Action::Kind::kResetController:
-      if (controller_aborted_) {
-        // Leave the abort so the recovery can move the arm.
-        PublishControllerCommand(ssg_msgs_CONTROLLER_CMD_RESET, "task recovery");
-        controller_aborted_ = false;
-        reset_sent_ = true;
-      }
+      ResetController();
       break;
     case Action::Kind::kSetFingers: {
       if (!chosen_) break;
-      auto m = config_msg(*chosen_);
+      auto m = ConfigMessage(*chosen_);
       finger_setting_->Publish(m);
       break;
     }
     case Action::Kind::kRequestPlan: {
       if (!chosen_) break;
       planned_.clear();
-      auto m = config_msg(*chosen_);
+      auto m = ConfigMessage(*chosen_);
       plan_request_->Publish(m);
       break;
     }
@@ -311,63 +292,94 @@ void ScoopGraspComponent::Apply(const Action& a) {
       PublishTrajectory(planned_);
       break;
     case Action::Kind::kFollowTrajectory:
-      if (reset_sent_) {
-        // After a RESET the controller refuses trajectories until it has left ABORTED,
-        // and across processes the RESET and the trajectory may arrive in either order:
-        // the trajectory goes with the first status that is out of ABORTED.
-        trajectory_after_reset_ = a.trajectory;
-        break;
-      }
-      PublishTrajectory(a.trajectory);
+      FollowTrajectory(a.trajectory);
       break;
-    case Action::Kind::kStartGrasp: {
-      if (!chosen_) break;
-      auto m = config_msg(*chosen_);
-      if (!planned_.empty()) {
-        // The pre-grasp may be on the object's other side (the planner's fallback).
-        const Eigen::Vector3d axis =
-            ApproachAxisAtPreGrasp(*model_, planned_.back().q, msgs::ToEigen(m.approach_axis));
-        m.approach_axis = msgs::ToMsg(axis);
-        // And at the planner's standoff (the thesis's, or clear_fingers_standoff_m's):
-        // the controller's contact by distance counts from the scoop edge there.
-        if (task_->target()) {
-          const double d = ScoopEdgeToNearFace(*model_, planned_.back().q, axis, *task_->target());
-          if (d < 0) {
-            Warn(
-                "the scoop edge at the planned pre-grasp is {:.4f} m past the target's near "
-                "face: the grasp goal's object_distance_m is 0",
-                -d);
-          }
-          m.has_object_distance = true;
-          m.object_distance_m = std::max(d, 0.0);
-        }
-      }
-      m.header.stamp_ns = NowNs();
-      awaited_stamp_ns_ = m.header.stamp_ns;
-      awaiting_ = Awaiting::kGrasp;
-      grasp_goal_->Publish(m);
+    case Action::Kind::kStartGrasp:
+      if (chosen_) PublishGraspGoal(*chosen_);
       break;
-    }
     case Action::Kind::kCloseGripper:
-    case Action::Kind::kOpenGripper: {
-      ssg_msgs_GripperCommand m{};
-      dds::Borrow(m.header.frame_id, p_.frame_id);
-      m.command =
-          a.kind == Action::Kind::kOpenGripper ? ssg_msgs_GRIPPER_OPEN : ssg_msgs_GRIPPER_CLOSE;
-      gripper_command_->Publish(m);
+    case Action::Kind::kOpenGripper:
+      PublishGripperCommand(a.kind == Action::Kind::kOpenGripper ? ssg_msgs_GRIPPER_OPEN
+                                                                 : ssg_msgs_GRIPPER_CLOSE);
       break;
-    }
     case Action::Kind::kRequestReturnPlan:
       planned_.clear();
       break;  // the kReturning status (TASK_RETURNING) is the request
-    case Action::Kind::kStopArm: {
+    case Action::Kind::kStopArm:
       PublishControllerCommand(ssg_msgs_CONTROLLER_CMD_HOLD, "task: perception lost");
       // The HOLD status that follows still names the interrupted command: it is not
       // that command's end.
       awaiting_ = Awaiting::kNothing;
       break;
+  }
+}
+
+ssg_msgs_GraspConfiguration ScoopGraspComponent::ConfigMessage(const Config& c) const {
+  ssg_msgs_GraspConfiguration m{};
+  dds::Borrow(m.header.frame_id, p_.frame_id);
+  m.header.stamp_ns = c.stamp_ns;
+  m.object_id = c.object_id;
+  dds::Borrow(m.name, c.name);
+  m.theta_left_rad = c.theta_left_rad;
+  m.theta_right_rad = c.theta_right_rad;
+  m.closure_direction = c.closure_direction;
+  m.closure_point_m = c.closure_point_m;
+  m.approach_axis = c.approach_axis;
+  m.alignment_angle_rad = c.alignment_angle_rad;
+  return m;
+}
+
+void ScoopGraspComponent::ResetController() {
+  if (!controller_aborted_) return;
+  // Leave the abort so the recovery can move the arm.
+  PublishControllerCommand(ssg_msgs_CONTROLLER_CMD_RESET, "task recovery");
+  controller_aborted_ = false;
+  reset_sent_ = true;
+}
+
+void ScoopGraspComponent::FollowTrajectory(const std::vector<arm::TrajectoryPoint>& points) {
+  if (reset_sent_) {
+    // After a RESET the controller refuses trajectories until it has left ABORTED,
+    // and across processes the RESET and the trajectory may arrive in either order:
+    // the trajectory goes with the first status that is out of ABORTED.
+    trajectory_after_reset_ = points;
+    return;
+  }
+  PublishTrajectory(points);
+}
+
+void ScoopGraspComponent::PublishGraspGoal(const Config& c) {
+  auto m = ConfigMessage(c);
+  if (!planned_.empty()) {
+    // The pre-grasp may be on the object's other side (the planner's fallback).
+    const Eigen::Vector3d axis =
+        ApproachAxisAtPreGrasp(*model_, planned_.back().q, msgs::ToEigen(m.approach_axis));
+    m.approach_axis = msgs::ToMsg(axis);
+    // And at the planner's standoff (the thesis's, or clear_fingers_standoff_m's):
+    // the controller's contact by distance counts from the scoop edge there.
+    if (task_->target()) {
+      const double d = ScoopEdgeToNearFace(*model_, planned_.back().q, axis, *task_->target());
+      if (d < 0) {
+        Warn(
+            "the scoop edge at the planned pre-grasp is {:.4f} m past the target's near "
+            "face: the grasp goal's object_distance_m is 0",
+            -d);
+      }
+      m.has_object_distance = true;
+      m.object_distance_m = std::max(d, 0.0);
     }
   }
+  m.header.stamp_ns = NowNs();
+  awaited_stamp_ns_ = m.header.stamp_ns;
+  awaiting_ = Awaiting::kGrasp;
+  grasp_goal_->Publish(m);
+}
+
+void ScoopGraspComponent::PublishGripperCommand(ssg_msgs_GripperCommandType command) {
+  ssg_msgs_GripperCommand m{};
+  dds::Borrow(m.header.frame_id, p_.frame_id);
+  m.command = command;
+  gripper_command_->Publish(m);
 }
 
 void ScoopGraspComponent::PublishControllerCommand(ssg_msgs_ControllerCommandType command,

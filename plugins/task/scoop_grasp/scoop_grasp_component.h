@@ -52,6 +52,10 @@ class ScoopGraspComponent final : public Component {
   double Now() const { return NowNs() * 1e-9; }
   void Run();
   void Apply(const Action& a);
+  void ResetController();
+  /// Sends `points` now, or with the first status out of ABORTED after a RESET.
+  void FollowTrajectory(const std::vector<arm::TrajectoryPoint>& points);
+  void PublishGripperCommand(ssg_msgs_GripperCommandType command);
   void OnObjects(const ssg_msgs_DetectedObjects& msg);
   void OnConfig(const ssg_msgs_GraspConfiguration& msg);
   void OnPlannedTrajectory(const ssg_msgs_JointTrajectory& msg);
@@ -107,6 +111,9 @@ class ScoopGraspComponent final : public Component {
   };
   std::optional<Config> chosen_;
   void ApplyConfig(const Config& c);
+  ssg_msgs_GraspConfiguration ConfigMessage(const Config& c) const;
+  /// `c` with the approach axis and object distance at the planned pre-grasp.
+  void PublishGraspGoal(const Config& c);
   // Configurations that came while the task was not selecting (the newest few).
   static constexpr size_t kEarlyConfigs = 8;
   std::vector<Config> early_configs_;
