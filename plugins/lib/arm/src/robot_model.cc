@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "ssg/arm/arm_error.h"
+#include "ssg/arm/urdf_pose.h"
 
 namespace ssg::arm {
 namespace {
@@ -16,15 +17,6 @@ namespace {
 constexpr const char* kBaseLink = "iiwa_link_0";
 constexpr const char* kFlangeLink = "iiwa_link_ee";
 constexpr const char* kHandLink = "ssg_hand";
-
-Eigen::Isometry3d ToIsometry(const urdf::Pose& p) {
-  double x, y, z, w;
-  p.rotation.getQuaternion(x, y, z, w);
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
-  X.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
-  return X;
-}
 
 // URDF has no capsule; the file writes one as a cylinder with a sphere of the same
 // radius on each end. Fusing them back gives FCL its fast capsule tests.
@@ -62,7 +54,7 @@ void AppendLinkShapes(const urdf::Link& link, const Eigen::Isometry3d& X_body_li
     if (!c || !c->geometry) continue;
     Shape s;
     s.name = link.name;
-    s.X_body_shape = X_body_link * ToIsometry(c->origin);
+    s.X_body_shape = X_body_link * UrdfPoseToIsometry(c->origin);
     switch (c->geometry->type) {
       case urdf::Geometry::BOX: {
         const auto& d = static_cast<const urdf::Box&>(*c->geometry).dim;
@@ -95,7 +87,7 @@ void AppendLinkShapes(const urdf::Link& link, const Eigen::Isometry3d& X_body_li
     const urdf::Inertial& in = *link.inertial;
     body->mass_kg += in.mass;
     info.mass_kg = in.mass;
-    const Eigen::Isometry3d X_link_inertial = ToIsometry(in.origin);
+    const Eigen::Isometry3d X_link_inertial = UrdfPoseToIsometry(in.origin);
     info.p_link_com_m = X_link_inertial.translation();
     Eigen::Matrix3d I;
     I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
@@ -124,7 +116,7 @@ void MergeFixedSubtree(const urdf::ModelInterface& model, const urdf::Link& link
     if (j->type != urdf::Joint::FIXED) continue;
     auto child = model.getLink(j->child_link_name);
     if (!child) continue;
-    MergeFixedSubtree(model, *child, X_body_link * ToIsometry(j->parent_to_joint_origin_transform),
+    MergeFixedSubtree(model, *child, X_body_link * UrdfPoseToIsometry(j->parent_to_joint_origin_transform),
                       body, X_body_flange, X_body_hand, found);
   }
 }
@@ -169,7 +161,7 @@ RobotModel RobotModel::FromUrdfString(const std::string& xml, const std::string&
       throw ArmError("URDF '" + source_name + "': joint '" + next->name + "' has no <limit>");
     JointInfo& ji = m.joints_[i];
     ji.name = next->name;
-    ji.X_parent_joint = ToIsometry(next->parent_to_joint_origin_transform);
+    ji.X_parent_joint = UrdfPoseToIsometry(next->parent_to_joint_origin_transform);
     ji.axis = Eigen::Vector3d(next->axis.x, next->axis.y, next->axis.z).normalized();
     ji.lower_rad = next->limits->lower;
     ji.upper_rad = next->limits->upper;

@@ -6,17 +6,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "ssg/arm/urdf_pose.h"
+
 namespace ssg::control {
 namespace {
-
-Eigen::Isometry3d ToIsometry(const urdf::Pose& p) {
-  double x, y, z, w;
-  p.rotation.getQuaternion(x, y, z, w);
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
-  X.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
-  return X;
-}
 
 // Depth-first over the fixed joints below `link`: the pose of `target` relative to
 // `link`, if it is rigidly attached below it.
@@ -31,7 +24,7 @@ bool FindBelow(const urdf::ModelInterface& model, const urdf::Link& link, const 
     auto child = model.getLink(j->child_link_name);
     if (child &&
         FindBelow(model, *child, target,
-                  X_root_link * ToIsometry(j->parent_to_joint_origin_transform), X_root_target))
+                  X_root_link * arm::UrdfPoseToIsometry(j->parent_to_joint_origin_transform), X_root_target))
       return true;
   }
   return false;
@@ -55,10 +48,10 @@ void CollectBelow(const urdf::ModelInterface& model, const urdf::Link& link,
     }
     auto child = model.getLink(j->child_link_name);
     if (!child) continue;
-    const Eigen::Isometry3d X_S_child = X_S_link * ToIsometry(j->parent_to_joint_origin_transform);
+    const Eigen::Isometry3d X_S_child = X_S_link * arm::UrdfPoseToIsometry(j->parent_to_joint_origin_transform);
     if (child->inertial && child->inertial->mass > 0) {
       const urdf::Inertial& in = *child->inertial;
-      const Eigen::Isometry3d X_S_com = X_S_child * ToIsometry(in.origin);
+      const Eigen::Isometry3d X_S_com = X_S_child * arm::UrdfPoseToIsometry(in.origin);
       Eigen::Matrix3d I;
       I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
       const Eigen::Matrix3d R = X_S_com.linear();
