@@ -1,19 +1,20 @@
 #pragma once
 
-// Test components shared by the selector plugins' tests: a source of DetectedObjects
-// and a sink of GraspConfiguration, run with the plugin in one ssg::Executor.
+// What the selector plugins' tests share: RunInHarness feeds detections to the plugin
+// in a ComponentHarness (no transport); RunSelector runs it over DDS between a source of
+// DetectedObjects and a sink of GraspConfiguration in one ssg::Executor.
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
-#include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "ssg/framework/dds.h"
 #include "ssg/framework/executor.h"
-#include "ssg/test_support/plugin_test.h"
-#include "ssg/framework/plugin_loader.h"
 #include "ssg/msgs/types.h"
+#include "ssg/test_support/component_harness.h"
+#include "ssg/test_support/plugin_test.h"
 
 namespace ssg::selector::testing {
 
@@ -29,6 +30,40 @@ inline ssg_msgs_OrientedBox Box(uint32_t id, double w, double l, double h) {
   b.l_m = l;
   b.h_m = h;
   return b;
+}
+
+struct Received {
+  uint32_t object_id;
+  std::string name;
+  std::string frame_id;
+  double theta_left_rad, theta_right_rad, alpha_rad;
+  ssg_msgs_Vector3 approach_axis, closure_direction;
+};
+
+inline Received ToReceived(const ssg_msgs_GraspConfiguration& m) {
+  return {m.object_id,      m.name ? m.name : "", m.header.frame_id ? m.header.frame_id : "",
+          m.theta_left_rad, m.theta_right_rad,    m.alignment_angle_rad,
+          m.approach_axis,  m.closure_direction};
+}
+
+/// Starts `h` (its parameters set by now) and feeds it each of `detections` in turn,
+/// in frame "base" as ObjectsSource publishes them; returns every configuration it
+/// published.
+inline std::vector<Received> RunInHarness(
+    test_support::ComponentHarness& h, std::vector<std::vector<ssg_msgs_OrientedBox>> detections) {
+  // Shared, as the harness keeps the callback after this returns.
+  auto got = std::make_shared<std::vector<Received>>();
+  h.OnOutput<ssg_msgs_GraspConfiguration>(
+      "config", [got](const ssg_msgs_GraspConfiguration& m) { got->push_back(ToReceived(m)); });
+  h.Start();
+  const std::string frame = "base";
+  for (auto& objects : detections) {
+    ssg_msgs_DetectedObjects msg{};
+    dds::Borrow(msg.header.frame_id, frame);
+    dds::Borrow(msg.objects, objects);
+    h.Feed("objects", msg);
+  }
+  return *got;
 }
 
 // Publishes each of `detections` once its reader is matched, one per tick.
@@ -55,24 +90,13 @@ class ObjectsSource final : public Component {
   std::string frame_ = "base";
 };
 
-struct Received {
-  uint32_t object_id;
-  std::string name;
-  std::string frame_id;
-  double theta_left_rad, theta_right_rad, alpha_rad;
-  ssg_msgs_Vector3 approach_axis, closure_direction;
-};
-
 // Collects configurations; stops the process once `expect` arrived.
 class ConfigSink final : public Component {
  public:
   explicit ConfigSink(size_t expect) : expect_(expect) {
     DeclareInput<ssg_msgs_GraspConfiguration>(
         "in", Qos::Reliable(10), [this](const ssg_msgs_GraspConfiguration& m, const SampleInfo&) {
-          got.push_back({m.object_id, m.name ? m.name : "",
-                         m.header.frame_id ? m.header.frame_id : "", m.theta_left_rad,
-                         m.theta_right_rad, m.alignment_angle_rad, m.approach_axis,
-                         m.closure_direction});
+          got.push_back(ToReceived(m));
           if (got.size() >= expect_) RequestShutdown(0, "all configurations received");
         });
   }

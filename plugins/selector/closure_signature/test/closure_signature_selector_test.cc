@@ -9,21 +9,14 @@ namespace {
 
 using testing::Box;
 
-PluginLoader& Loader() {
-  static PluginLoader* loader = [] {
-    auto* l = new PluginLoader(std::vector<std::string>{});
-    l->Load(SSG_SELECTOR_PLUGIN);
-    return l;
-  }();
-  return *loader;
-}
+constexpr char kId[] = "ssg.selector.closure_signature";
 
-std::unique_ptr<Component> Make() {
-  return Loader().Find("ssg.selector.closure_signature").factory();
-}
+PluginLoader& Loader() { return test_support::LoaderFor(SSG_SELECTOR_PLUGIN); }
+
+std::unique_ptr<Component> Make() { return test_support::MakePlugin(SSG_SELECTOR_PLUGIN, kId); }
 
 TEST(ClosureSignatureSelectorPluginTest, IsAConfigSelectorWithAGrid) {
-  EXPECT_EQ(Loader().Find("ssg.selector.closure_signature").kind, PluginKind::kConfigSelector);
+  EXPECT_EQ(Loader().Find(kId).kind, PluginKind::kConfigSelector);
   auto c = Make();
   EXPECT_EQ(c->parameters().GetInt("grid_left_steps"), 13);
   EXPECT_THROW(c->mutable_parameters().Set("grid_left_steps", int64_t{0}), ParameterError);
@@ -33,7 +26,7 @@ TEST(ClosureSignatureSelectorPluginTest, IsAConfigSelectorWithAGrid) {
 // x), a narrow tall one from the side (along y); a box no setting can grasp, a NaN
 // box and an empty detection are logged and skipped.
 TEST(ClosureSignatureSelectorPluginTest, PublishesFeasibleSettingsAndSkipsTheRest) {
-  const auto got = testing::RunSelector(Make(), "ssg.selector.closure_signature",
+  const auto got = testing::RunSelector(Make(), kId,
                                         {{},
                                          {Box(1, 0.05, 0.15, 0.03), Box(2, 0.6, 0.6, 0.6),
                                           Box(3, std::nan(""), 0.1, 0.1), Box(4, 0.03, 0.03, 0.2)}},

@@ -7,21 +7,17 @@
 namespace ssg::selector {
 namespace {
 
+using ::ssg::test_support::ComponentHarness;
 using testing::Box;
 
-PluginLoader& Loader() {
-  static PluginLoader* loader = [] {
-    auto* l = new PluginLoader(std::vector<std::string>{});
-    l->Load(SSG_SELECTOR_PLUGIN);
-    return l;
-  }();
-  return *loader;
-}
+constexpr char kId[] = "ssg.selector.thesis";
 
-std::unique_ptr<Component> Make() { return Loader().Find("ssg.selector.thesis").factory(); }
+PluginLoader& Loader() { return test_support::LoaderFor(SSG_SELECTOR_PLUGIN); }
+
+std::unique_ptr<Component> Make() { return test_support::MakePlugin(SSG_SELECTOR_PLUGIN, kId); }
 
 TEST(ThesisSelectorPluginTest, IsAConfigSelectorWithDocumentedParameters) {
-  const auto& d = Loader().Find("ssg.selector.thesis");
+  const auto& d = Loader().Find(kId);
   EXPECT_EQ(d.kind, PluginKind::kConfigSelector);
   auto c = Make();
   EXPECT_DOUBLE_EQ(c->parameters().GetDouble("h_thold_m"), 0.097);
@@ -35,11 +31,10 @@ TEST(ThesisSelectorPluginTest, IsAConfigSelectorWithDocumentedParameters) {
 // Tests section 5.1's swap: with force_config C2 the Red Box (C3 by the rule) and the
 // Apple (C1) both get C2, approached along their y as C2 is.
 TEST(ThesisSelectorPluginTest, ForcedConfigurationGoesToEveryObject) {
-  auto c = Make();
-  c->mutable_parameters().Set("force_config", std::string("C2"));
-  const auto got = testing::RunSelector(
-      std::move(c), "ssg.selector.thesis",
-      {{Box(1, 0.075, 0.075, 0.063), Box(3, 0.057, 0.126, 0.159)}}, 2);
+  ComponentHarness h(SSG_SELECTOR_PLUGIN, kId);
+  h.parameters().Set("force_config", std::string("C2"));
+  const auto got =
+      testing::RunInHarness(h, {{Box(1, 0.075, 0.075, 0.063), Box(3, 0.057, 0.126, 0.159)}});
   ASSERT_EQ(got.size(), 2u);
   for (const auto& g : got) {
     EXPECT_EQ(g.name, "C2") << g.object_id;
@@ -54,7 +49,7 @@ TEST(ThesisSelectorPluginTest, ForcedConfigurationGoesToEveryObject) {
 // logged and skipped without stopping the process.
 TEST(ThesisSelectorPluginTest, PublishesTheThesisConfigurationsAndSkipsBadObjects) {
   const auto got =
-      testing::RunSelector(Make(), "ssg.selector.thesis",
+      testing::RunSelector(Make(), kId,
                            {{},
                             {Box(1, 0.075, 0.075, 0.063), Box(2, std::nan(""), 0.1, 0.1),
                              Box(3, 0.057, 0.126, 0.159), Box(4, 0.2, 0.1, 0.1)}},
@@ -75,12 +70,11 @@ TEST(ThesisSelectorPluginTest, PublishesTheThesisConfigurationsAndSkipsBadObject
 }
 
 TEST(ThesisSelectorPluginTest, DerivedThresholdsComeFromTheHandModel) {
-  auto c = Make();
-  c->mutable_parameters().Set("thresholds", std::string("derived"));
+  ComponentHarness h(SSG_SELECTOR_PLUGIN, kId);
+  h.parameters().Set("thresholds", std::string("derived"));
   // h = 0.09 m is below the thesis's 9.7 cm (C1) but above the model's derived 6.8 cm
   // (docs/hand.md), so the derived thresholds send it to a side configuration.
-  const auto got =
-      testing::RunSelector(std::move(c), "ssg.selector.thesis", {{Box(7, 0.05, 0.2, 0.09)}}, 1);
+  const auto got = testing::RunInHarness(h, {{Box(7, 0.05, 0.2, 0.09)}});
   ASSERT_EQ(got.size(), 1u);
   EXPECT_NE(got[0].name, "C1");
 }
