@@ -1,5 +1,10 @@
+// The plugin loaded from its real .so. All but one test run it in a ComponentHarness
+// (no DDS, no executor thread, a clock the test owns); TopicsBackendDrivesServosOnTheBus
+// runs it in an executor on the test's DDS domain, with every port on the bus.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -8,16 +13,133 @@
 #include "ssg/framework/plugin_loader.h"
 #include "ssg/gripper/ideal_servo_backend.h"
 #include "ssg/msgs/types.h"
+#include "ssg/test_support/component_harness.h"
 #include "ssg/test_support/plugin_test.h"
 
 namespace ssg::gripper {
 namespace {
 
+using ::ssg::test_support::ComponentHarness;
 using ::ssg::test_support::MakePlugin;
 using ::ssg::test_support::TestDomain;
 using ::ssg::test_support::UniqueTopic;
 
-std::unique_ptr<Component> Make() { return MakePlugin(SSG_GRIPPER_PLUGIN, "ssg.gripper.ssg"); }
+constexpr int64_t kMs = 1'000'000;
+
+struct Status {
+  ssg_msgs_GripperState state;
+  double finger_rad, finger_nm, scoop_rad, scoop_nm;
+};
+
+Status ToStatus(const ssg_msgs_GripperMotorStatus& m) {
+  return {m.state, m.finger_position_rad, m.finger_torque_nm, m.scoop_position_rad,
+          m.scoop_torque_nm};
+}
+
+ssg_msgs_GripperCommand Command(int command) {
+  ssg_msgs_GripperCommand m{};
+  m.command = static_cast<ssg_msgs_GripperCommandType>(command);
+  return m;
+}
+
+// Whether `got` shows a closing (READY_TO_BE_EXTENDED) and then, last, FULL_EXTENDED
+// with both motors back at 0: the end of a close-then-open.
+bool ClosedAndOpenedAgain(const std::vector<Status>& got) {
+  const auto ready = std::find_if(got.begin(), got.end(), [](const Status& s) {
+    return s.state == ssg_msgs_GRIPPER_READY_TO_BE_EXTENDED;
+  });
+  if (ready == got.end()) return false;
+  const Status& last = got.back();
+  return last.state == ssg_msgs_GRIPPER_FULL_EXTENDED && last.finger_rad < 0.05 &&
+         last.scoop_rad < 0.05;
+}
+
+// The distinct states in the order they were published.
+std::vector<ssg_msgs_GripperState> States(const std::vector<Status>& got) {
+  std::vector<ssg_msgs_GripperState> seq;
+  for (const auto& st : got)
+    if (seq.empty() || seq.back() != st.state) seq.push_back(st.state);
+  return seq;
+}
+
+const std::vector<ssg_msgs_GripperState> kCloseOnObjectThenOpen = {
+    ssg_msgs_GRIPPER_FULL_EXTENDED, ssg_msgs_GRIPPER_FLEXING, ssg_msgs_GRIPPER_CONTACT,
+    ssg_msgs_GRIPPER_READY_TO_BE_EXTENDED, ssg_msgs_GRIPPER_FULL_EXTENDED};
+
+TEST(SsgGripperPluginTest, IsAGripperWithDocumentedParameters) {
+  const auto& d = test_support::LoaderFor(SSG_GRIPPER_PLUGIN).Find("ssg.gripper.ssg");
+  EXPECT_EQ(d.kind, PluginKind::kGripper);
+  ComponentHarness h(SSG_GRIPPER_PLUGIN, "ssg.gripper.ssg");
+  EXPECT_DOUBLE_EQ(h.parameters().GetDouble("contact_torque_nm"), 1.4);
+  EXPECT_EQ(h.parameters().GetString("backend"), "ideal");
+  EXPECT_THROW(h.parameters().Set("backend", std::string("dynamixel")), ParameterError);
+  EXPECT_THROW(h.parameters().Set("max_torque_nm", 5.0), ParameterError);
+  ASSERT_NE(h.component().FindPort("command"), nullptr);
+  ASSERT_NE(h.component().FindPort("status"), nullptr);
+}
+
+TEST(SsgGripperPluginTest, InconsistentThresholdsFailConfigureWithAClearMessage) {
+  ComponentHarness h(SSG_GRIPPER_PLUGIN, "ssg.gripper.ssg");
+  h.parameters().Set("contact_torque_nm", 2.5);  // above the flexing limit 2.0
+  try {
+    h.Start();
+    FAIL() << "configured with contact above the flexing torque limit";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("contact_torque_nm"), std::string::npos) << e.what();
+  }
+}
+
+// Tests that an enumerator the plugin does not know (a newer writer's) is logged and
+// ignored, and that a known one still works after it. Never over DDS: a Cyclone writer
+// refuses to serialise an out-of-range enum ("Bad Parameter").
+TEST(SsgGripperPluginTest, UnknownCommandIsIgnoredWithoutCrashing) {
+  ComponentHarness h(SSG_GRIPPER_PLUGIN, "ssg.gripper.ssg");
+  std::vector<Status> got;
+  h.OnOutput<ssg_msgs_GripperMotorStatus>(
+      "status", [&](const ssg_msgs_GripperMotorStatus& m) { got.push_back(ToStatus(m)); });
+  h.Start();
+  EXPECT_NO_THROW(h.Feed("command", Command(42)));
+  h.AdvanceTo(100 * kMs);
+  ASSERT_FALSE(got.empty());
+  EXPECT_EQ(got.back().state, ssg_msgs_GRIPPER_FULL_EXTENDED);
+  EXPECT_NO_THROW(h.Feed("command", Command(ssg_msgs_GRIPPER_CLOSE)));
+  h.AdvanceTo(200 * kMs);
+  EXPECT_EQ(got.back().state, ssg_msgs_GRIPPER_FLEXING);
+  EXPECT_EQ(static_cast<const InputBase*>(h.component().FindPort("command"))->received(), 2u);
+}
+
+// Tests the hand control on the ideal backend with an object at 1.5 rad: CLOSE at 0.1 s,
+// OPEN at 2.5 s, status at 100 Hz, until closed and opened again (at most 10 s). The status
+// goes FULL_EXTENDED -> FLEXING -> CONTACT -> READY_TO_BE_EXTENDED -> FULL_EXTENDED.
+TEST(SsgGripperPluginTest, ClosesOnAnObjectAndOpens) {
+  ComponentHarness h(SSG_GRIPPER_PLUGIN, "ssg.gripper.ssg");
+  h.parameters().Set("ideal_obstacle_rad", 1.5);
+  h.parameters().Set("status_rate_hz", 100.0);
+  std::vector<Status> got;
+  h.OnOutput<ssg_msgs_GripperMotorStatus>(
+      "status", [&](const ssg_msgs_GripperMotorStatus& m) { got.push_back(ToStatus(m)); });
+  h.Start();
+  h.AdvanceTo(100 * kMs);
+  h.Feed("command", Command(ssg_msgs_GRIPPER_CLOSE));
+  h.AdvanceTo(2500 * kMs);
+  h.Feed("command", Command(ssg_msgs_GRIPPER_OPEN));
+  while (!ClosedAndOpenedAgain(got) && h.NowNs() < 10'000 * kMs) h.AdvanceTo(h.NowNs() + 10 * kMs);
+  ASSERT_TRUE(ClosedAndOpenedAgain(got))
+      << "not back at FULL_EXTENDED with both motors below 0.05 rad by 10 s";
+
+  EXPECT_EQ(States(got), kCloseOnObjectThenOpen);
+  double max_finger_nm = 0, max_scoop_rad = 0;
+  for (const auto& st : got) {
+    max_finger_nm = std::max(max_finger_nm, st.finger_nm);
+    max_scoop_rad = std::max(max_scoop_rad, st.scoop_rad);
+    if (st.state == ssg_msgs_GRIPPER_CONTACT) EXPECT_GT(st.finger_nm, 1.4);
+  }
+  // 0.02: one status period of the 2 N*m/s torque ramp; ~1 degree of the scoop.
+  EXPECT_NEAR(max_finger_nm, 2.6, 0.02);  // closed on the maximum torque
+  EXPECT_NEAR(max_scoop_rad, 2.5, 0.02);  // the scoop wound before the OPEN at 2.5 s
+}
+
+// Over DDS: the plugin in an executor, as a deployment runs it.
 
 // Publishes `commands[i]` at `times_s[i]` after its reader matched.
 class CommandSource final : public Component {
@@ -49,132 +171,46 @@ class CommandSource final : public Component {
   std::string frame_;
 };
 
-struct Status {
-  ssg_msgs_GripperState state;
-  double finger_rad, finger_nm, scoop_rad, scoop_nm;
-};
-
-// Collects statuses; stops the process once READY_TO_BE_EXTENDED was seen and then
-// FULL_EXTENDED with both motors back at 0.
+// Collects statuses; stops the process once closed and opened again.
 class StatusSink final : public Component {
  public:
   StatusSink() {
     DeclareInput<ssg_msgs_GripperMotorStatus>(
         "in", Qos::Reliable(10), [this](const ssg_msgs_GripperMotorStatus& m, const SampleInfo&) {
-          got.push_back({m.state, m.finger_position_rad, m.finger_torque_nm, m.scoop_position_rad,
-                         m.scoop_torque_nm});
-          if (m.state == ssg_msgs_GRIPPER_READY_TO_BE_EXTENDED) ready_seen_ = true;
-          if (ready_seen_ && m.state == ssg_msgs_GRIPPER_FULL_EXTENDED &&
-              m.finger_position_rad < 0.05 && m.scoop_position_rad < 0.05) {
-            RequestShutdown(0, "closed and opened again");
-          }
+          got.push_back(ToStatus(m));
+          if (ClosedAndOpenedAgain(got)) RequestShutdown(0, "closed and opened again");
         });
   }
   std::vector<Status> got;
-
- private:
-  bool ready_seen_ = false;
 };
 
-TEST(SsgGripperPluginTest, IsAGripperWithDocumentedParameters) {
-  const auto& d = test_support::LoaderFor(SSG_GRIPPER_PLUGIN).Find("ssg.gripper.ssg");
-  EXPECT_EQ(d.kind, PluginKind::kGripper);
-  auto c = Make();
-  EXPECT_DOUBLE_EQ(c->parameters().GetDouble("contact_torque_nm"), 1.4);
-  EXPECT_EQ(c->parameters().GetString("backend"), "ideal");
-  EXPECT_THROW(c->mutable_parameters().Set("backend", std::string("dynamixel")), ParameterError);
-  EXPECT_THROW(c->mutable_parameters().Set("max_torque_nm", 5.0), ParameterError);
-  ASSERT_NE(c->FindPort("command"), nullptr);
-  ASSERT_NE(c->FindPort("status"), nullptr);
-}
-
-TEST(SsgGripperPluginTest, InconsistentThresholdsFailConfigureWithAClearMessage) {
-  auto c = Make();
-  c->mutable_parameters().Set("contact_torque_nm", 2.5);  // above the flexing limit 2.0
-  try {
-    c->Configure();
-    FAIL() << "configured with contact above the flexing torque limit";
-  } catch (const ParameterError& e) {
-    EXPECT_NE(std::string(e.what()).find("contact_torque_nm"), std::string::npos) << e.what();
-  }
-}
-
-// Tests the bad-command path without transport: an enumerator the plugin does not know
-// (a newer writer's) is logged and ignored; a known one still works after it. Not over
-// DDS: a Cyclone writer refuses to serialise an out-of-range enum ("Bad Parameter"),
-// so the sample is handed to the port as the executor would hand it.
-TEST(SsgGripperPluginTest, UnknownCommandIsIgnoredWithoutCrashing) {
-  auto c = Make();
-  c->Configure();
-  auto* in = dynamic_cast<InputBase*>(c->FindPort("command"));
-  ASSERT_NE(in, nullptr);
-  ssg_msgs_GripperCommand m{};
-  m.command = static_cast<ssg_msgs_GripperCommandType>(42);
-  EXPECT_NO_THROW(in->Dispatch(&m, SampleInfo{0, 0}));
-  m.command = ssg_msgs_GRIPPER_CLOSE;
-  EXPECT_NO_THROW(in->Dispatch(&m, SampleInfo{0, 0}));
-  EXPECT_EQ(in->received(), 2u);
-}
-
-// Runs `plugin` (its command and status ports on `tag`-ed topics) in an executor as a
-// deployment runs it, with a source sending CLOSE at 0.1 s and OPEN at 2.5 s, and
-// `extra` (a stand-in peer, may be null); returns the statuses the sink collected.
-std::vector<Status> RunCloseThenOpen(std::unique_ptr<Component> plugin, const std::string& tag,
-                                     std::unique_ptr<Component> extra = nullptr) {
+// Runs `plugin` and `servos` in an executor on the test's domain as a deployment runs
+// them, with a source sending CLOSE at 0.1 s and OPEN at 2.5 s (after it matched) and a
+// sink; returns the statuses the sink collected.
+std::vector<Status> RunCloseThenOpenOverDds(std::unique_ptr<Component> plugin,
+                                            std::unique_ptr<Component> servos) {
   Executor::Options o;
   o.process_name = "test";
   o.domain_id = TestDomain();
   o.run_for_s = 10.0;
   Executor ex(o);
   plugin->mutable_parameters().Set("status_rate_hz", 100.0);
-  plugin->FindPort("command")->set_topic(UniqueTopic("cmd_gripper" + tag));
-  plugin->FindPort("status")->set_topic(UniqueTopic("motor_status" + tag));
+  plugin->FindPort("command")->set_topic(UniqueTopic("cmd_gripper"));
+  plugin->FindPort("status")->set_topic(UniqueTopic("motor_status"));
   auto src = std::make_unique<CommandSource>(
       std::vector<double>{0.1, 2.5},
       std::vector<int>{ssg_msgs_GRIPPER_CLOSE, ssg_msgs_GRIPPER_OPEN});
-  src->FindPort("out")->set_topic(UniqueTopic("cmd_gripper" + tag));
+  src->FindPort("out")->set_topic(UniqueTopic("cmd_gripper"));
   auto sink = std::make_unique<StatusSink>();
-  sink->FindPort("in")->set_topic(UniqueTopic("motor_status" + tag));
+  sink->FindPort("in")->set_topic(UniqueTopic("motor_status"));
   StatusSink* s = sink.get();
-  if (extra) ex.Add(std::move(extra), "peer", "test.peer");
+  ex.Add(std::move(servos), "servos", "test.bus_servos");
   ex.Add(std::move(src), "source", "test.command_source");
   ex.Add(std::move(plugin), "gripper", "ssg.gripper.ssg");
   ex.Add(std::move(sink), "sink", "test.status_sink");
   EXPECT_EQ(ex.Run(), 0);
   for (const auto& st : ex.stats()) EXPECT_FALSE(st.failed) << st.name << ": " << st.failure;
   return s->got;
-}
-
-// The distinct states in the order they were published.
-std::vector<ssg_msgs_GripperState> States(const std::vector<Status>& got) {
-  std::vector<ssg_msgs_GripperState> seq;
-  for (const auto& st : got)
-    if (seq.empty() || seq.back() != st.state) seq.push_back(st.state);
-  return seq;
-}
-
-const std::vector<ssg_msgs_GripperState> kCloseOnObjectThenOpen = {
-    ssg_msgs_GRIPPER_FULL_EXTENDED, ssg_msgs_GRIPPER_FLEXING, ssg_msgs_GRIPPER_CONTACT,
-    ssg_msgs_GRIPPER_READY_TO_BE_EXTENDED, ssg_msgs_GRIPPER_FULL_EXTENDED};
-
-// Tests the plugin over DDS, in an executor as a deployment runs it: CLOSE on an object (ideal
-// backend with an obstacle), then OPEN. The status goes FULL_EXTENDED -> FLEXING -> CONTACT ->
-// READY_TO_BE_EXTENDED -> FULL_EXTENDED.
-TEST(SsgGripperPluginTest, ClosesOnAnObjectAndOpensOverDds) {
-  auto plugin = Make();
-  plugin->mutable_parameters().Set("ideal_obstacle_rad", 1.5);
-  const std::vector<Status> got = RunCloseThenOpen(std::move(plugin), "");
-  EXPECT_EQ(States(got), kCloseOnObjectThenOpen);
-  double max_finger_nm = 0, max_scoop_rad = 0;
-  for (const auto& st : got) {
-    max_finger_nm = std::max(max_finger_nm, st.finger_nm);
-    max_scoop_rad = std::max(max_scoop_rad, st.scoop_rad);
-    if (st.state == ssg_msgs_GRIPPER_CONTACT) EXPECT_GT(st.finger_nm, 1.4);
-  }
-  EXPECT_NEAR(max_finger_nm, 2.6, 0.06);  // closed on the maximum torque
-  EXPECT_NEAR(max_scoop_rad, 2.5, 0.06);  // the scoop wound before the OPEN at 2.5 s
-  ASSERT_FALSE(got.empty());
-  EXPECT_LT(got.back().finger_rad, 0.05);
 }
 
 // Servos on the bus: reads ServoCommand, runs an IdealServoBackend with an object at
@@ -211,17 +247,19 @@ class BusServos final : public Component {
   std::string frame_;
 };
 
-// The `topics` backend: the same close-on-an-object sequence with the servos on the bus.
+// Tests the plugin over DDS, every port on the bus: the `topics` backend drives servos
+// on the bus through the same close-on-an-object sequence as ClosesOnAnObjectAndOpens,
+// commanded and watched over the bus.
 TEST(SsgGripperPluginTest, TopicsBackendDrivesServosOnTheBus) {
-  auto plugin = Make();
+  auto plugin = MakePlugin(SSG_GRIPPER_PLUGIN, "ssg.gripper.ssg");
   plugin->mutable_parameters().Set("backend", std::string("topics"));
-  plugin->FindPort("servo_command")->set_topic(UniqueTopic("servo_command_t"));
-  plugin->FindPort("servo_status")->set_topic(UniqueTopic("servo_status_t"));
+  plugin->FindPort("servo_command")->set_topic(UniqueTopic("servo_command"));
+  plugin->FindPort("servo_status")->set_topic(UniqueTopic("servo_status"));
   int commands = 0;
   auto servos = std::make_unique<BusServos>(&commands);
-  servos->FindPort("command")->set_topic(UniqueTopic("servo_command_t"));
-  servos->FindPort("status")->set_topic(UniqueTopic("servo_status_t"));
-  const std::vector<Status> got = RunCloseThenOpen(std::move(plugin), "_t", std::move(servos));
+  servos->FindPort("command")->set_topic(UniqueTopic("servo_command"));
+  servos->FindPort("status")->set_topic(UniqueTopic("servo_status"));
+  const std::vector<Status> got = RunCloseThenOpenOverDds(std::move(plugin), std::move(servos));
   EXPECT_EQ(States(got), kCloseOnObjectThenOpen);
   EXPECT_GT(commands, 100);  // one per control cycle
   double max_finger_nm = 0;
