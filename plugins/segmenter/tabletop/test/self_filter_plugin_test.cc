@@ -1,6 +1,8 @@
 // The self-filter at the arm's joint state, through the plugin: a simulated frame in
 // which the arm (ssg::arm's links and gripper at an IK solution with the scoop flat
-// just above the table) is rendered next to two catalog objects.
+// just above the table) is rendered next to two catalog objects. All but one test feed
+// the plugin in a ComponentHarness (no DDS domain, no executor thread, a test clock);
+// WithJointStateTheArmIsRemovedAndTheObjectsRemain runs it over DDS.
 
 #include <gtest/gtest.h>
 
@@ -8,9 +10,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "arm_robot_shapes.h"
 #include "detections_collector.h"
@@ -24,6 +28,7 @@
 #include "ssg/perception/object_catalog.h"
 #include "ssg/perception/ray_caster.h"
 #include "ssg/perception/tabletop_segmenter.h"
+#include "ssg/test_support/component_harness.h"
 #include "ssg/test_support/plugin_test.h"
 
 namespace ssg {
@@ -128,19 +133,74 @@ Eigen::Vector3d GripperCentre() {
 
 using tabletop_test::Box;
 using tabletop_test::Collector;
+using tabletop_test::ToBoxes;
 
-// What SceneSource sends as a joint state before a cloud.
+// What is sent as a joint state before a cloud.
 struct JointStateSample {
   std::vector<double> q;
   std::vector<std::string> names;  ///< empty = positional
-  int64_t stamp_ns = 0;            ///< 0 = stamped by Publish
+  int64_t stamp_ns = 0;            ///< 0 = stamped by Publish, or taken on receipt
 };
+// Makes the joint state sent before the cloud at `now_ns` (none if it returns nullopt).
+using JointStateMaker = std::function<std::optional<JointStateSample>(int64_t now_ns)>;
+
+// A JointState message viewing `sample`, its names in `names` (both outlive it).
+ssg_msgs_JointState ToMsg(const JointStateSample& sample, std::vector<char*>* names) {
+  names->clear();
+  for (const std::string& n : sample.names) names->push_back(const_cast<char*>(n.c_str()));
+  ssg_msgs_JointState js{};
+  js.header.stamp_ns = sample.stamp_ns;
+  dds::Borrow(js.position_rad, const_cast<double*>(sample.q.data()), sample.q.size());
+  dds::Borrow(js.name, *names);
+  return js;
+}
+
+// A PointCloud message viewing Frame().
+ssg_msgs_PointCloud FrameMsg() {
+  const sp::OrganizedCloud& f = Frame();
+  ssg_msgs_PointCloud m{};
+  m.width = f.width;
+  m.height = f.height;
+  dds::Borrow(m.xyz_m, const_cast<float*>(f.xyz_m.data()), f.xyz_m.size());
+  return m;
+}
+
+// Frames segmented per test: the last one's detection is checked.
+constexpr int kFrames = 4;
+
+// Feeds the segmenter, in a ComponentHarness, kFrames frames at 5 Hz, each after the
+// joint state made by `make_joint_state` (none if it is empty); returns the last
+// detection.
+std::vector<Box> Segment(const JointStateMaker& make_joint_state) {
+  test_support::ComponentHarness h(SSG_TABLETOP_PLUGIN, "ssg.segmenter.tabletop");
+  std::vector<std::vector<Box>> messages;
+  h.OnOutput<ssg_msgs_DetectedObjects>(
+      "objects", [&](const ssg_msgs_DetectedObjects& m) { messages.push_back(ToBoxes(m)); });
+  constexpr int64_t kT0Ns = 10'000'000'000;  // so that a stamp 1 s back is still > 0
+  h.Start(kT0Ns);
+  for (int i = 0; i < kFrames; ++i) {
+    h.AdvanceTo(kT0Ns + i * 200'000'000);
+    if (make_joint_state) {
+      if (std::optional<JointStateSample> j = make_joint_state(h.NowNs())) {
+        std::vector<char*> names;
+        h.Feed("joint_states", ToMsg(*j, &names));
+      }
+    }
+    h.Feed("cloud", FrameMsg());
+  }
+  if (messages.size() != static_cast<size_t>(kFrames)) {
+    ADD_FAILURE() << messages.size() << " detections for " << kFrames << " frames";
+    return {};
+  }
+  for (const Box& b : messages.back())
+    std::printf("  box at %.3f %+.3f %.3f, h %.3f, %u points\n", b.x, b.y, b.z, b.h, b.points);
+  return messages.back();
+}
 
 // Publishes Frame() at 5 Hz once the segmenter listens, each time after the joint
 // state made by `make_joint_state` (none if it is empty or returns nullopt).
 class SceneSource final : public Component {
  public:
-  using JointStateMaker = std::function<std::optional<JointStateSample>(int64_t now_ns)>;
   explicit SceneSource(JointStateMaker make_joint_state) : make_(std::move(make_joint_state)) {
     cloud_ = &DeclareOutput<ssg_msgs_PointCloud>("cloud", Qos::Reliable(2));
     joints_ = &DeclareOutput<ssg_msgs_JointState>("joint_states", Qos::Sensor());
@@ -153,20 +213,11 @@ class SceneSource final : public Component {
     if (make_) {
       if (std::optional<JointStateSample> j = make_(NowNs())) {
         sample_ = std::move(*j);
-        names_.clear();
-        for (const std::string& n : sample_.names) names_.push_back(const_cast<char*>(n.c_str()));
-        ssg_msgs_JointState js{};
-        js.header.stamp_ns = sample_.stamp_ns;
-        dds::Borrow(js.position_rad, sample_.q);
-        dds::Borrow(js.name, names_);
+        ssg_msgs_JointState js = ToMsg(sample_, &names_);
         joints_->Publish(js);
       }
     }
-    const sp::OrganizedCloud& f = Frame();
-    ssg_msgs_PointCloud m{};
-    m.width = f.width;
-    m.height = f.height;
-    dds::Borrow(m.xyz_m, const_cast<float*>(f.xyz_m.data()), f.xyz_m.size());
+    ssg_msgs_PointCloud m = FrameMsg();
     cloud_->Publish(m);
   }
   JointStateMaker make_;
@@ -176,13 +227,14 @@ class SceneSource final : public Component {
   std::vector<char*> names_;
 };
 
-// Runs source -> segmenter -> collector until 4 detections arrived; returns the last.
-std::vector<Box> Segment(SceneSource::JointStateMaker make_joint_state) {
+// As Segment, over DDS: source -> segmenter -> collector in an executor on the test's
+// domain, every port on the bus, until kFrames detections arrived; returns the last.
+std::vector<Box> SegmentOverDds(JointStateMaker make_joint_state) {
   Executor::Options o;
   o.domain_id = TestDomain();
   o.run_for_s = 30;
   Executor ex(o);
-  auto col = std::make_unique<Collector>(4);
+  auto col = std::make_unique<Collector>(kFrames);
   col->FindPort("objects")->set_topic(UniqueTopic("objects"));
   Collector* c = col.get();
   auto seg = test_support::MakePlugin(SSG_TABLETOP_PLUGIN, "ssg.segmenter.tabletop");
@@ -198,7 +250,7 @@ std::vector<Box> Segment(SceneSource::JointStateMaker make_joint_state) {
   ex.Add(std::move(src), "source", "test.source");
   EXPECT_EQ(ex.Run(), 0);
   for (const auto& st : ex.stats()) EXPECT_FALSE(st.failed) << st.name << ": " << st.failure;
-  if (c->messages.size() < 4u) {
+  if (c->messages.size() < static_cast<size_t>(kFrames)) {
     ADD_FAILURE() << "only " << c->messages.size() << " detections";
     return {};
   }
@@ -242,10 +294,13 @@ TEST(TabletopSelfFilterTest, WithoutJointStateTheGripperIsAnObject) {
 // Tests the self-filter: with the arm's joint state the gripper and every link
 // are removed, and the two real objects are still found, each once, with their heights
 // and every one of their points (as many as the plain segmenter finds without a robot
-// in the shapes: the padded arm takes none of them).
+// in the shapes: the padded arm takes none of them). Over DDS: the joint state and the
+// cloud reach the segmenter on the bus.
 TEST(TabletopSelfFilterTest, WithJointStateTheArmIsRemovedAndTheObjectsRemain) {
   const std::vector<double> q = ToStd(GripperNearTableQ());
-  const std::vector<Box> boxes = Segment([q](int64_t) { return JointStateSample{q, {}, 0}; });
+  const std::vector<Box> boxes = SegmentOverDds([q](int64_t) {
+    return JointStateSample{q, {}, 0};
+  });
   ExpectRealObjectsFound(boxes);
   EXPECT_EQ(boxes.size(), 2u);
   sp::TabletopSegmenter plain;

@@ -1,20 +1,26 @@
+// The segmenter loaded from its real .so. All but one test run it in a ComponentHarness
+// (no DDS domain, no executor thread); SegmentsTheSimulatedSceneIntoBoxesInTheBaseFrame
+// runs the simulated camera and the segmenter over DDS, every port on the bus.
+
 #include <gtest/gtest.h>
 
-#include "ssg/test_support/plugin_test.h"
-#include <unistd.h>
-
+#include <cmath>
 #include <limits>
+#include <string>
+#include <vector>
 
+#include "detections_collector.h"
 #include "ssg/framework/executor.h"
 #include "ssg/framework/plugin_loader.h"
 #include "ssg/msgs/types.h"
-#include "detections_collector.h"
+#include "ssg/test_support/component_harness.h"
+#include "ssg/test_support/plugin_test.h"
 
 namespace ssg {
 namespace {
 
+using test_support::ComponentHarness;
 using test_support::TestDomain;
-
 using test_support::UniqueTopic;
 
 std::unique_ptr<Component> Make(const std::string& id) {
@@ -38,8 +44,9 @@ std::unique_ptr<Component> MakeSegmenter() {
 
 using tabletop_test::Box;
 using tabletop_test::Collector;
+using tabletop_test::ToBoxes;
 
-// Tests the pipeline camera -> segmenter: the three objects of the scene arrive as
+// Tests the pipeline camera -> segmenter over DDS: the three objects of the scene arrive as
 // boxes in the base frame with their catalog heights.
 TEST(TabletopPluginTest, SegmentsTheSimulatedSceneIntoBoxesInTheBaseFrame) {
   Executor::Options o;
@@ -82,73 +89,50 @@ TEST(TabletopPluginTest, SegmentsTheSimulatedSceneIntoBoxesInTheBaseFrame) {
   }
 }
 
-// Publishes one malformed cloud (size mismatch), one empty cloud and one all-NaN
-// cloud once the segmenter listens.
-class BadSource final : public Component {
- public:
-  BadSource() {
-    out_ = &DeclareOutput<ssg_msgs_PointCloud>("cloud", Qos::Reliable(10));
-    DeclarePeriodic("tick", 20.0, [this] { Tick(); });
-    nan_.assign(3 * 64 * 48, std::numeric_limits<float>::quiet_NaN());
+// The three bad clouds of BadCloudsAreLoggedAndSkipped, in the order fed.
+struct BadClouds {
+  BadClouds() : nan(3 * 64 * 48, std::numeric_limits<float>::quiet_NaN()) {
+    malformed.width = 64;  // width * height * 3 != length
+    malformed.height = 48;
+    dds::Borrow(malformed.xyz_m, nan.data(), 100);
+    all_nan.width = 64;
+    all_nan.height = 48;
+    dds::Borrow(all_nan.xyz_m, nan);
   }
-
- private:
-  void Tick() {
-    if (out_->matched_readers() == 0 || step_ > 2) return;
-    ssg_msgs_PointCloud m{};
-    if (step_ == 0) {  // width * height * 3 != length
-      m.width = 64;
-      m.height = 48;
-      dds::Borrow(m.xyz_m, nan_.data(), 100);
-    } else if (step_ == 1) {  // empty
-      m.width = 0;
-      m.height = 0;
-    } else {  // all NaN
-      m.width = 64;
-      m.height = 48;
-      dds::Borrow(m.xyz_m, nan_);
-    }
-    out_->Publish(m);
-    ++step_;
-  }
-  Output<ssg_msgs_PointCloud>* out_;
-  std::vector<float> nan_;
-  int step_ = 0;
+  std::vector<float> nan;
+  ssg_msgs_PointCloud malformed{};
+  ssg_msgs_PointCloud empty{};
+  ssg_msgs_PointCloud all_nan{};
 };
 
-// Tests that bad clouds on the bus neither crash the segmenter nor produce boxes: the
-// malformed and empty ones are skipped, the all-NaN one yields an empty detection.
+// Tests that bad clouds neither crash the segmenter nor produce boxes: the malformed
+// and empty ones are skipped (nothing published), the all-NaN one yields one empty
+// detection.
 TEST(TabletopPluginTest, BadCloudsAreLoggedAndSkipped) {
-  Executor::Options o;
-  o.domain_id = TestDomain();
-  o.run_for_s = 10;
-  Executor ex(o);
-  auto col = std::make_unique<Collector>(1);
-  col->FindPort("objects")->set_topic(UniqueTopic("objects"));
-  Collector* c = col.get();
-  auto seg = MakeSegmenter();
-  auto bad = std::make_unique<BadSource>();
-  bad->FindPort("cloud")->set_topic(UniqueTopic("cloud"));
-  ex.Add(std::move(col), "collector", "test.collector");
-  ex.Add(std::move(seg), "segmenter", "ssg.segmenter.tabletop");
-  ex.Add(std::move(bad), "bad", "test.bad");
-  EXPECT_EQ(ex.Run(), 0);
-  for (const auto& st : ex.stats()) EXPECT_FALSE(st.failed) << st.name << ": " << st.failure;
-  ASSERT_EQ(c->messages.size(), 1u);
-  EXPECT_TRUE(c->messages[0].empty());
+  ComponentHarness h(SSG_TABLETOP_PLUGIN, "ssg.segmenter.tabletop");
+  std::vector<std::vector<Box>> messages;
+  h.OnOutput<ssg_msgs_DetectedObjects>(
+      "objects", [&](const ssg_msgs_DetectedObjects& m) { messages.push_back(ToBoxes(m)); });
+  h.Start();
+  const BadClouds bad;
+  EXPECT_NO_THROW(h.Feed("cloud", bad.malformed));
+  EXPECT_NO_THROW(h.Feed("cloud", bad.empty));
+  EXPECT_TRUE(messages.empty());
+  EXPECT_NO_THROW(h.Feed("cloud", bad.all_nan));
+  ASSERT_EQ(messages.size(), 1u);
+  EXPECT_TRUE(messages[0].empty());
+  EXPECT_FALSE(h.shutdown_requested());
 }
 
 TEST(TabletopPluginTest, BadSelfFilterListIsRefusedAtConfigure) {
-  Executor::Options o;
-  o.domain_id = TestDomain();
-  o.run_for_s = 2;
-  Executor ex(o);
-  auto seg = MakeSegmenter();
-  seg->mutable_parameters().Set("self_filter_capsules", std::vector<double>{1, 2, 3});
-  ex.Add(std::move(seg), "segmenter", "ssg.segmenter.tabletop");
-  EXPECT_EQ(ex.Run(), 1);
-  EXPECT_NE(ex.stats()[0].failure.find("multiple of 7"), std::string::npos)
-      << ex.stats()[0].failure;
+  ComponentHarness h(SSG_TABLETOP_PLUGIN, "ssg.segmenter.tabletop");
+  h.parameters().Set("self_filter_capsules", std::vector<double>{1, 2, 3});
+  try {
+    h.Start();
+    FAIL() << "configured with 3 capsule numbers";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("multiple of 7"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
