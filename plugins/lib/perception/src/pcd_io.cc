@@ -230,7 +230,7 @@ OrganizedCloud ReadPcd(const std::string& path) {
 }
 
 void WritePcd(const std::string& path, const OrganizedCloud& cloud, PcdEncoding encoding) {
-  if (cloud.xyz_m.size() != 3 * cloud.size()) {
+  if (cloud.xyz_m.size() % 3 != 0 || cloud.xyz_m.size() / 3 != cloud.size()) {
     throw std::invalid_argument("WritePcd: cloud has " + std::to_string(cloud.xyz_m.size()) +
                                 " floats, expected 3 * width * height");
   }

@@ -198,11 +198,14 @@ struct BoxScratch {
 
 // Why the buffer is not an organized cloud of width x height points, or "".
 std::string CloudError(const float* xyz, size_t num_floats, uint32_t width, uint32_t height) {
+  // width * height fits in 64 bits; 3 * width * height may not (a sample from the bus
+  // can say anything), so the float count is divided, never the point count multiplied.
   const size_t n = static_cast<size_t>(width) * height;
   if (n == 0) return "empty cloud (width or height is 0)";
-  if (num_floats != 3 * n || xyz == nullptr) {
+  if (num_floats % 3 != 0 || num_floats / 3 != n || xyz == nullptr) {
     return "malformed cloud: " + std::to_string(num_floats) + " floats, expected 3 * " +
-           std::to_string(width) + " * " + std::to_string(height) + " = " + std::to_string(3 * n);
+           std::to_string(width) + " * " + std::to_string(height) + " = 3 * " +
+           std::to_string(n);
   }
   return {};
 }

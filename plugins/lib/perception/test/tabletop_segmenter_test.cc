@@ -155,7 +155,24 @@ TEST(TabletopSegmenterTest, WrongSizeAndEmptyCloudsAreRejectedWithTheReason) {
   cloud.xyz_m.assign(10, 0.f);
   const SegmentationResult r = segmenter.Segment(cloud, ThesisCameraPose());
   EXPECT_TRUE(r.objects.empty());
-  EXPECT_NE(r.status.find("expected 3 * 4 * 4 = 48"), std::string::npos) << r.status;
+  EXPECT_NE(r.status.find("expected 3 * 4 * 4 = 3 * 16"), std::string::npos) << r.status;
+}
+
+// A width and height whose 3 * w * h wraps around 2^64 to the float count sent: the size
+// check must not be fooled into reading far past the buffer (it once was: SIGSEGV).
+TEST(TabletopSegmenterTest, SizesWhoseProductOverflowsAreRejected) {
+  TabletopSegmenter segmenter;
+  OrganizedCloud cloud;
+  cloud.width = 3738743655u;
+  cloud.height = 1644647309u;
+  const uint64_t wrapped = 3 * (static_cast<uint64_t>(cloud.width) * cloud.height);
+  ASSERT_LT(wrapped, 1'000'000u) << "the example no longer wraps";
+  cloud.xyz_m.assign(static_cast<size_t>(wrapped), 0.5f);
+  const SegmentationResult r = segmenter.Segment(cloud, ThesisCameraPose());
+  EXPECT_TRUE(r.objects.empty());
+  EXPECT_NE(r.status.find("malformed cloud: " + std::to_string(wrapped) + " floats"),
+            std::string::npos)
+      << r.status;
 }
 
 // Tests that a cloud without a plane (random points in a volume) reports no table.
