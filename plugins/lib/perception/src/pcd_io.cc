@@ -1,5 +1,7 @@
 #include "ssg/perception/pcd_io.h"
 
+#include <climits>
+
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -115,10 +117,52 @@ void CheckHeader(const std::string& path, PcdHeader* h) {
   if (h->counts.size() != h->fields.size()) Fail(path, "FIELDS and COUNT have different lengths");
   if (h->width < 0) Fail(path, "no WIDTH in the header");
   if (h->height < 0) h->height = 1;
-  if (h->points < 0) h->points = h->width * h->height;
-  if (h->points != h->width * h->height) {
+  // An organized cloud's sides are 32-bit (OrganizedCloud); then WIDTH * HEIGHT cannot
+  // overflow 64 bits, whatever the file says.
+  constexpr long long kMaxSide = std::numeric_limits<uint32_t>::max();
+  if (h->width > kMaxSide || h->height > kMaxSide) {
+    Fail(path, "WIDTH " + std::to_string(h->width) + " or HEIGHT " + std::to_string(h->height) +
+                   " is larger than " + std::to_string(kMaxSide));
+  }
+  const unsigned long long product =
+      static_cast<unsigned long long>(h->width) * static_cast<unsigned long long>(h->height);
+  if (product > static_cast<unsigned long long>(LLONG_MAX)) {
+    Fail(path, "WIDTH * HEIGHT = " + std::to_string(product) + " points: more than any file holds");
+  }
+  if (h->points < 0) h->points = static_cast<long long>(product);
+  if (h->points < 0 || static_cast<unsigned long long>(h->points) != product) {
     Fail(path, "POINTS " + std::to_string(h->points) + " != WIDTH * HEIGHT " +
-                   std::to_string(h->width * h->height));
+                   std::to_string(product));
+  }
+}
+
+// The bytes left in `in` after the header.
+unsigned long long BytesLeft(std::istream& in) {
+  const std::streampos here = in.tellg();
+  in.seekg(0, std::ios::end);
+  const std::streampos end = in.tellg();
+  in.seekg(here);
+  return here < 0 || end < here ? 0 : static_cast<unsigned long long>(end - here);
+}
+
+// Refuses a header that promises more points than the data after it can hold, before
+// anything is allocated for them: a short file must not cost memory for its claim.
+void CheckDataSize(const std::string& path, const PcdHeader& h, size_t record_bytes,
+                   size_t values_per_point, unsigned long long bytes_left) {
+  const unsigned long long n = static_cast<unsigned long long>(h.points);
+  if (h.data == "binary") {
+    if (n > bytes_left / record_bytes) {
+      Fail(path, "truncated: the header promises " + std::to_string(n) + " points of " +
+                     std::to_string(record_bytes) + " bytes, the file holds " +
+                     std::to_string(bytes_left) + " bytes of binary data");
+    }
+  } else if (h.data == "ascii") {
+    // Every value takes a character and a separator at the least.
+    if (n > (bytes_left + 1) / (2 * values_per_point)) {
+      Fail(path, "truncated: the header promises " + std::to_string(n) + " points of " +
+                     std::to_string(values_per_point) + " values, the file holds only " +
+                     std::to_string(bytes_left) + " bytes of ASCII data");
+    }
   }
 }
 
@@ -139,9 +183,14 @@ RecordLayout LayOutFields(const std::string& path, PcdHeader* h) {
     if (f.type != 'F' && f.type != 'I' && f.type != 'U') {
       Fail(path, "field '" + f.name + "': TYPE must be F, I or U");
     }
+    // COUNT is bounded so that a record's size cannot overflow (PCL's own fields have
+    // COUNT up to 308: a VFH histogram).
+    constexpr int kMaxCount = 1 << 20;
     if (!(f.size == 1 || f.size == 2 || f.size == 4 || f.size == 8) ||
-        (f.type == 'F' && f.size != 4 && f.size != 8) || f.count < 1) {
-      Fail(path, "field '" + f.name + "': unsupported SIZE/COUNT");
+        (f.type == 'F' && f.size != 4 && f.size != 8) || f.count < 1 || f.count > kMaxCount) {
+      Fail(path, "field '" + f.name + "': unsupported SIZE " + std::to_string(f.size) +
+                     " / COUNT " + std::to_string(f.count) + " (SIZE 1, 2, 4 or 8, F 4 or 8; COUNT 1 to " +
+                     std::to_string(kMaxCount) + ")");
     }
     f.offset = layout.bytes;
     layout.bytes += static_cast<size_t>(f.size) * f.count;
@@ -213,6 +262,9 @@ OrganizedCloud ReadPcd(const std::string& path) {
   OrganizedCloud cloud;
   cloud.width = static_cast<uint32_t>(h.width);
   cloud.height = static_cast<uint32_t>(h.height);
+  size_t values_per_point = 0;
+  for (const Field& f : h.fields) values_per_point += static_cast<size_t>(f.count);
+  CheckDataSize(path, h, layout.bytes, values_per_point, BytesLeft(in));
   const size_t n = static_cast<size_t>(h.points);
   cloud.xyz_m.resize(3 * n);
   if (h.data == "ascii") {

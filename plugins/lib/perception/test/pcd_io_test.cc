@@ -113,5 +113,31 @@ TEST(PcdIoTest, MissingTruncatedAndMalformedFilesAreClearErrors) {
   ExpectFormatError(count, "POINTS 3 != WIDTH * HEIGHT 4");
 }
 
+// Headers that promise more than the file holds are refused from the header and the
+// file's size alone: nothing is allocated for the points they claim.
+TEST(PcdIoTest, HeadersPromisingMoreThanTheFileHoldsAreRefusedBeforeAllocating) {
+  const std::string header = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n";
+  const std::string huge = TempPath("huge.pcd");
+  std::ofstream(huge) << header << "WIDTH 170000000\nHEIGHT 1\nPOINTS 170000000\nDATA binary\n"
+                      << std::string(24, '\0');
+  ExpectFormatError(huge,
+                    "the header promises 170000000 points of 12 bytes, the file holds 24 bytes");
+  const std::string huge_ascii = TempPath("huge_ascii.pcd");
+  std::ofstream(huge_ascii) << header << "WIDTH 170000000\nPOINTS 170000000\nDATA ascii\n1 2 3\n";
+  ExpectFormatError(huge_ascii, "the header promises 170000000 points of 3 values");
+  // WIDTH * HEIGHT = 2^64 + 4: it wrapped to POINTS 4.
+  const std::string wraps = TempPath("wraps.pcd");
+  std::ofstream(wraps) << header << "WIDTH 4611686018427387905\nHEIGHT 4\nPOINTS 4\nDATA ascii\n"
+                       << "1 2 3\n1 2 3\n1 2 3\n1 2 3\n";
+  ExpectFormatError(wraps, "WIDTH 4611686018427387905 or HEIGHT 4 is larger than 4294967295");
+  const std::string sides = TempPath("sides.pcd");
+  std::ofstream(sides) << header << "WIDTH 4294967295\nHEIGHT 4294967295\nDATA binary\n";
+  ExpectFormatError(sides, "WIDTH * HEIGHT = 18446744065119617025 points");
+  const std::string counts = TempPath("counts.pcd");
+  std::ofstream(counts) << "FIELDS x y z h\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 2000000000\n"
+                        << "WIDTH 1\nPOINTS 1\nDATA binary\n";
+  ExpectFormatError(counts, "field 'h': unsupported SIZE 4 / COUNT 2000000000");
+}
+
 }  // namespace
 }  // namespace ssg::perception
