@@ -1,7 +1,6 @@
 #include "ssg/perception/pcd_io.h"
 
 #include <climits>
-
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -131,8 +130,8 @@ void CheckHeader(const std::string& path, PcdHeader* h) {
   }
   if (h->points < 0) h->points = static_cast<long long>(product);
   if (h->points < 0 || static_cast<unsigned long long>(h->points) != product) {
-    Fail(path, "POINTS " + std::to_string(h->points) + " != WIDTH * HEIGHT " +
-                   std::to_string(product));
+    Fail(path,
+         "POINTS " + std::to_string(h->points) + " != WIDTH * HEIGHT " + std::to_string(product));
   }
 }
 
@@ -189,8 +188,9 @@ RecordLayout LayOutFields(const std::string& path, PcdHeader* h) {
     if (!(f.size == 1 || f.size == 2 || f.size == 4 || f.size == 8) ||
         (f.type == 'F' && f.size != 4 && f.size != 8) || f.count < 1 || f.count > kMaxCount) {
       Fail(path, "field '" + f.name + "': unsupported SIZE " + std::to_string(f.size) +
-                     " / COUNT " + std::to_string(f.count) + " (SIZE 1, 2, 4 or 8, F 4 or 8; COUNT 1 to " +
-                     std::to_string(kMaxCount) + ")");
+                     " / COUNT " + std::to_string(f.count) +
+                     " (SIZE 1, 2, 4 or 8, F 4 or 8; COUNT 1 to " + std::to_string(kMaxCount) +
+                     ")");
     }
     f.offset = layout.bytes;
     layout.bytes += static_cast<size_t>(f.size) * f.count;
