@@ -9,6 +9,7 @@
 // (170-200, this helper's range).
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -87,8 +88,13 @@ std::string WithRecorder(const std::string& name, const std::string& out_file,
 
 // Starts `ssg args` in the repository root (the deployments' paths are relative to it).
 pid_t SsgBackground(const std::string& args, const std::string& log) {
+  const pid_t parent = getpid();
   pid_t pid = fork();
   if (pid == 0) {
+    // A test killed by ctest's timeout takes the run with it (the supervisor's children
+    // follow it): a run left behind would hold its fixed DDS domain for the next test.
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) _exit(127);
     if (chdir(SSG_SOURCE_DIR) != 0) _exit(127);
     const std::string cmd = "exec " SSG_BIN " " + args + " > " + log + " 2>&1";
     execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));

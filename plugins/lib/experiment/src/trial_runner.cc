@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -62,6 +63,7 @@ pid_t TrialRunner::Spawn(const ChildSpec& spec) {
   std::vector<char*> argv;
   for (const std::string& a : spec.argv) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) {
     close(out);
@@ -70,6 +72,11 @@ pid_t TrialRunner::Spawn(const ChildSpec& spec) {
   }
   if (pid == 0) {
     setpgid(0, 0);
+    // A trial must not outlive its experiment (killed with -9, it cannot kill its
+    // children): a trial left running would hold its DDS domain, and `--resume` would
+    // then record a collision with it as a failure. The exec keeps the setting.
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != parent) _exit(127);  // the parent died before prctl
     dup2(out, STDOUT_FILENO);
     dup2(err, STDERR_FILENO);
     const int devnull = open("/dev/null", O_RDONLY);
