@@ -184,3 +184,23 @@ endif()
 expect_bad_args("existing records" "already holds 2 trial record\\(s\\): add --resume" ${run})
 expect_bad_args("resume with another seed" "--resume: seed differs"
                 --objects ${OBJECTS} --seed 2 --trials 2 --object cbox --out ${OUT_DIR}/run --resume)
+# A catalog edited since the run began (same path, other contents) cannot resume it:
+# the run's record of the catalog's contents, changed as an edit would change it.
+file(COPY ${OUT_DIR}/run/ DESTINATION ${OUT_DIR}/run_edited)
+file(READ ${OUT_DIR}/run_edited/run.json run_json)
+string(JSON hash GET "${run_json}" objects_fnv1a)
+if(NOT hash MATCHES "^[0-9a-f]+$")
+  message(FATAL_ERROR "run.json: objects_fnv1a '${hash}' is not a hash")
+endif()
+string(JSON run_json SET "${run_json}" objects_fnv1a "\"0123456789abcdef\"")
+file(WRITE ${OUT_DIR}/run_edited/run.json "${run_json}")
+expect_bad_args("resume after the catalog changed" "--resume: objects_fnv1a differs"
+                --objects ${OBJECTS} --seed 1 --trials 2 --object cbox --out ${OUT_DIR}/run_edited --resume)
+# A directory of something else is not written into.
+file(WRITE ${OUT_DIR}/not_a_run/notes.txt "someone's notes\n")
+expect_bad_args("--out a directory of other files" "is not empty and holds no experiment"
+                --objects ${OBJECTS} --seed 1 --trials 1 --object cbox --out ${OUT_DIR}/not_a_run)
+file(READ ${OUT_DIR}/not_a_run/notes.txt notes)
+if(NOT notes STREQUAL "someone's notes\n" OR EXISTS ${OUT_DIR}/not_a_run/report.html)
+  message(FATAL_ERROR "--out a directory of other files: it was written into")
+endif()

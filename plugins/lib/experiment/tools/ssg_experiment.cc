@@ -353,6 +353,14 @@ Setup CheckArguments(const Args& a) {
 // Creates --out with its logs/ and images/ folders; refuses one that cannot be written.
 void PrepareOutputDirectory(const std::string& out) {
   std::error_code ec;
+  // Writing report.html and summary.json into a directory of something else would
+  // overwrite its files: a directory that holds files is taken only as a run's.
+  if (fs::is_directory(out, ec) && !fs::is_empty(out, ec) && !fs::exists(out + "/run.json") &&
+      !fs::exists(out + "/trials.jsonl")) {
+    throw UsageError("--out '" + out +
+                     "' is not empty and holds no experiment (no run.json, no trials.jsonl): "
+                     "choose a new or empty directory");
+  }
   fs::create_directories(out, ec);
   if (ec || !fs::is_directory(out))
     throw UsageError("--out '" + out + "': cannot create the directory" +
@@ -369,6 +377,22 @@ void PrepareOutputDirectory(const std::string& out) {
   fs::create_directories(out + "/images", ec);
 }
 
+// FNV-1a (64 bits) of a file's bytes, in hex: whether a catalog was edited between two
+// invocations of a run (its path alone says nothing of that).
+std::string ContentHash(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw UsageError("--objects '" + path + "': cannot read it");
+  uint64_t h = 1469598103934665603ull;
+  char c;
+  while (in.get(c)) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ull;
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
 // The run's identity in run.json (seed, catalog, deployment, region: what a --resume
 // must match) and its invocations so far. Refuses an --out that holds records without
 // --resume, and a --resume of another experiment: the records would mix.
@@ -377,6 +401,7 @@ json OpenRunInfo(const Args& a, const Setup& s, const ex::TrialLog& log,
   const ex::Region& region = s.region;
   json run_info = {{"seed", a.seed},
                    {"objects", fs::absolute(a.objects).lexically_normal().string()},
+                   {"objects_fnv1a", ContentHash(a.objects)},
                    {"deployment", s.deployment.empty() ? json() : json(s.deployment)},
                    {"region",
                     {region.x_min_m, region.x_max_m, region.y_min_m, region.y_max_m,
@@ -394,7 +419,9 @@ json OpenRunInfo(const Args& a, const Setup& s, const ex::TrialLog& log,
     } catch (const std::exception& e) {
       throw UsageError(run_path + ": not readable JSON (" + e.what() + ")");
     }
-    for (const char* k : {"seed", "objects", "region", "deployment"}) {
+    for (const char* k : {"seed", "objects", "objects_fnv1a", "region", "deployment"}) {
+      // A run recorded before the catalog's hash was kept is compared without it.
+      if (std::string(k) == "objects_fnv1a" && !prev.contains(k)) continue;
       if (prev.value(k, json()) != run_info[k]) {
         throw UsageError("--resume: " + std::string(k) + " differs from the run in '" + a.out +
                          "' (" + prev.value(k, json()).dump() + " there, " + run_info[k].dump() +
