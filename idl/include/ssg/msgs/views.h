@@ -3,9 +3,10 @@
 // Typed views of the generated C message structs, so that plugins read C++ values and
 // never a sequence's `_buffer` / `_length`: one decode per message type, which checks
 // lengths, names and finiteness once and says what was wrong (header only; needs Eigen).
-#include <Eigen/Core>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <Eigen/Core>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -71,11 +72,6 @@ struct JointStateValues {
 };
 
 namespace internal {
-inline std::string Joined(const std::vector<std::string>& names) {
-  std::string out;
-  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
-  return out;
-}
 inline std::string NumberText(double v) { return std::isnan(v) ? "NaN" : fmt::format("{}", v); }
 
 // For each entry of `names` (a message's), the index of that joint in `joint_names`;
@@ -90,7 +86,7 @@ std::vector<size_t> IndexByName(const Names& names, const char* field,
   if (names.empty()) return index;
   if (names.size() != n) {
     *error = fmt::format("{} has {} entries, expected {} or none (then the order is {})", field,
-                         names.size(), n, Joined(joint_names));
+                         names.size(), n, fmt::join(joint_names, ", "));
     return {};
   }
   std::vector<bool> seen(n, false);
@@ -100,7 +96,7 @@ std::vector<size_t> IndexByName(const Names& names, const char* field,
     while (j < n && joint_names[j] != name) ++j;
     if (j == n) {
       *error = fmt::format("{}[{}] '{}' is not a joint of the arm (known: {})", field, i, name,
-                           Joined(joint_names));
+                           fmt::join(joint_names, ", "));
       return {};
     }
     if (seen[j]) {
@@ -124,7 +120,7 @@ inline bool PlaceByIndex(const SeqView<const double>& in, const std::string& fie
   if (in.empty() && !required) return true;
   if (in.size() != n) {
     *error = fmt::format("{} has {} value(s), expected {}{} ({})", field, in.size(), n,
-                         required ? "" : " or none", Joined(joint_names));
+                         required ? "" : " or none", fmt::join(joint_names, ", "));
     return false;
   }
   to->resize(static_cast<Eigen::Index>(n));
@@ -155,8 +151,8 @@ inline Decoded<JointStateValues> DecodeJointState(const ssg_msgs_JointState& msg
   v.stamp_ns = msg.header.stamp_ns;
   if (!internal::PlaceByIndex(View(msg.position_rad), "position_rad", true, index, joint_names,
                               &v.position_rad, &out.error) ||
-      !internal::PlaceByIndex(View(msg.velocity_radps), "velocity_radps", false, index,
-                              joint_names, &v.velocity_radps, &out.error) ||
+      !internal::PlaceByIndex(View(msg.velocity_radps), "velocity_radps", false, index, joint_names,
+                              &v.velocity_radps, &out.error) ||
       !internal::PlaceByIndex(View(msg.effort_nm), "effort_nm", false, index, joint_names,
                               &v.effort_nm, &out.error)) {
     return out;
@@ -190,8 +186,8 @@ inline Decoded<std::vector<JointTrajectoryPointValues>> DecodeJointTrajectory(
     JointTrajectoryPointValues& v = values[k];
     v.time_s = p.time_from_start_ns * 1e-9;
     const std::string at = fmt::format("points[{}].", k);
-    if (!internal::PlaceByIndex(View(p.position_rad), at + "position_rad", true, index,
-                                joint_names, &v.position_rad, &out.error) ||
+    if (!internal::PlaceByIndex(View(p.position_rad), at + "position_rad", true, index, joint_names,
+                                &v.position_rad, &out.error) ||
         !internal::PlaceByIndex(View(p.velocity_radps), at + "velocity_radps", false, index,
                                 joint_names, &v.velocity_radps, &out.error) ||
         !internal::PlaceByIndex(View(p.acceleration_radps2), at + "acceleration_radps2", false,

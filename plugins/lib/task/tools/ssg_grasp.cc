@@ -187,8 +187,9 @@ class Evaluator final : public ssg::Component {
 
   void OnJointState(const ssg_msgs_JointState& m) {
     static const std::vector<std::string> kJointNames = [] {
+      const ssg::arm::RobotModel model = ssg::arm::RobotModel::LoadDefault();
       std::vector<std::string> names;
-      for (const auto& j : ssg::arm::RobotModel::LoadDefault().joints()) names.push_back(j.name);
+      for (const auto& j : model.joints()) names.push_back(j.name);
       return names;
     }();
     const auto js = ssg::msgs::DecodeJointState(m, kJointNames);

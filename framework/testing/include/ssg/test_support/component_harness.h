@@ -134,29 +134,30 @@ class ComponentHarness final : public ComponentHost {
     int64_t next_ns;
   };
 
-  const PortBase& FindPort(const std::string& name, PortDirection direction) const {
-    const PortBase* port = component_->FindPort(name);
+  PortBase& FindPort(const std::string& name, PortDirection direction) const {
+    PortBase* port = component_->FindPort(name);
     if (port == nullptr || port->direction() != direction) {
       std::string known;
       for (const auto& p : component_->ports()) {
         if (p->direction() == direction) known += (known.empty() ? "" : ", ") + p->name();
       }
-      throw std::invalid_argument("ComponentHarness: no " +
-                                  std::string(direction == PortDirection::kInput ? "input" : "output") +
-                                  " named '" + name + "'; the component's: " + known);
+      throw std::invalid_argument(
+          "ComponentHarness: no " +
+          std::string(direction == PortDirection::kInput ? "input" : "output") + " named '" + name +
+          "'; the component's: " + known);
     }
     return *port;
   }
 
   template <typename Base, typename T>
   Base& Port(const std::string& name, PortDirection direction) {
-    const PortBase& port = FindPort(name, direction);
+    PortBase& port = FindPort(name, direction);
     if (port.descriptor() != dds::MessageTraits<T>::descriptor()) {
       throw std::invalid_argument("ComponentHarness: port '" + name + "' carries " +
                                   port.type_name() + ", not " +
                                   dds::MessageTraits<T>::descriptor()->m_typename);
     }
-    return const_cast<Base&>(static_cast<const Base&>(port));
+    return static_cast<Base&>(port);
   }
 
   std::unique_ptr<Component> component_;
